@@ -1,0 +1,416 @@
+//! The `uavc` subcommands.
+
+use crate::output::{write_atomic, Table};
+use crate::{bad_input, read_input, BadInput};
+use clap::Args;
+use nalgebra::Point2;
+use serde_json::json;
+use std::path::PathBuf;
+use uav_coalitions::generator::{energy_statistic, GeneratorError, PAPER_ENERGY_GRID};
+use uav_coalitions::geometry::{
+    dubins_longest_path, dubins_shortest_path, manathara_eta, shortest_distance_to_point,
+    stretch_to_length, Pose,
+};
+use uav_coalitions::{generate as generate_scenario, GeneratorSettings, Objective, Scenario};
+use uav_coalitions_solvers::registry::{solver_by_name, SolverOptions};
+
+/// The paper's §5.4.3 figures (also in `experiments/data/paper_numbers.toml`).
+const PAPER_ENERGY_DRAWS: usize = 1600;
+const PAPER_ENERGY_INFEASIBLE: usize = 457;
+
+fn check_finite(flag: &str, value: f64) -> anyhow::Result<()> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        bad_input(format!("{flag} must be a finite number, got {value}"))
+    }
+}
+
+fn check_positive(flag: &str, value: f64) -> anyhow::Result<()> {
+    check_finite(flag, value)?;
+    if value > 0.0 {
+        Ok(())
+    } else {
+        bad_input(format!("{flag} must be positive, got {value}"))
+    }
+}
+
+fn generator_error(e: GeneratorError) -> anyhow::Error {
+    match e {
+        GeneratorError::InvalidSetting { field, reason } => {
+            BadInput(format!("--{}: {reason}", field.replace('_', "-"))).into()
+        }
+        other => anyhow::Error::new(other),
+    }
+}
+
+#[derive(Args, Debug)]
+pub struct GenerateArgs {
+    /// Number of UAVs N.
+    #[arg(long)]
+    uavs: usize,
+    /// Number of locations M.
+    #[arg(long)]
+    locations: usize,
+    /// Number of resource types C.
+    #[arg(long, default_value_t = 3)]
+    types: usize,
+    /// Seed of the portable generator.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Sensor range, metres (default covers the whole area).
+    #[arg(long, allow_hyphen_values = true)]
+    sensor_range: Option<f64>,
+    /// Side of the square area, metres.
+    #[arg(long, allow_hyphen_values = true)]
+    side: Option<f64>,
+    /// Width of the strip kept free of locations and search flight, metres.
+    #[arg(long, allow_hyphen_values = true)]
+    margin: Option<f64>,
+    /// UAV speed, m/s.
+    #[arg(long, allow_hyphen_values = true)]
+    speed: Option<f64>,
+    /// Minimum turning radius, metres.
+    #[arg(long, allow_hyphen_values = true)]
+    min_turn_radius: Option<f64>,
+    /// Requirements per type are uniform in 0..=this.
+    #[arg(long, default_value_t = 3)]
+    requirement_max: u32,
+    /// Capacities per type are uniform in 0..=this (default ⌊M/2⌋).
+    #[arg(long)]
+    capacity_max: Option<u32>,
+    /// Skip the feasibility filter (total capacity ≥ total requirement per type).
+    #[arg(long)]
+    no_filter: bool,
+    /// Write here instead of standard output.
+    #[arg(long, short)]
+    output: Option<PathBuf>,
+}
+
+pub fn generate(args: GenerateArgs) -> anyhow::Result<()> {
+    let defaults = GeneratorSettings::default();
+    let settings = GeneratorSettings {
+        uavs: args.uavs,
+        locations: args.locations,
+        resource_types: args.types,
+        side: args.side.unwrap_or(defaults.side),
+        margin: args.margin.unwrap_or(defaults.margin),
+        speed: args.speed.unwrap_or(defaults.speed),
+        min_turn_radius: args.min_turn_radius.unwrap_or(defaults.min_turn_radius),
+        sensor_range: args.sensor_range.unwrap_or(defaults.sensor_range),
+        requirement_max: args.requirement_max,
+        capacity_max: args.capacity_max,
+        feasibility_filter: !args.no_filter,
+        ..defaults
+    };
+    if settings.resource_types == 0 {
+        return bad_input("--types: at least one resource type is required");
+    }
+    let scenario = generate_scenario(&settings, args.seed).map_err(generator_error)?;
+    for w in scenario.warnings() {
+        eprintln!("warning: {w}");
+    }
+    let json = scenario.to_json() + "\n";
+    match args.output {
+        Some(path) => write_atomic(&path, json.as_bytes()),
+        None => {
+            print!("{json}");
+            Ok(())
+        }
+    }
+}
+
+#[derive(Args, Debug)]
+pub struct DubinsArgs {
+    /// UAV x, metres.
+    #[arg(long, allow_hyphen_values = true)]
+    x: f64,
+    /// UAV y, metres.
+    #[arg(long, allow_hyphen_values = true)]
+    y: f64,
+    /// UAV heading, degrees counter-clockwise from +x.
+    #[arg(long, allow_hyphen_values = true)]
+    heading_deg: f64,
+    /// Target x, metres.
+    #[arg(long, allow_hyphen_values = true)]
+    tx: f64,
+    /// Target y, metres.
+    #[arg(long, allow_hyphen_values = true)]
+    ty: f64,
+    /// Turning radius, metres.
+    #[arg(long, allow_hyphen_values = true)]
+    radius: f64,
+    /// Stretch the radius so the DLP has this length, metres.
+    #[arg(long, allow_hyphen_values = true)]
+    length: Option<f64>,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn dubins(args: DubinsArgs) -> anyhow::Result<()> {
+    for (flag, v) in [
+        ("--x", args.x),
+        ("--y", args.y),
+        ("--heading-deg", args.heading_deg),
+        ("--tx", args.tx),
+        ("--ty", args.ty),
+    ] {
+        check_finite(flag, v)?;
+    }
+    check_positive("--radius", args.radius)?;
+    if let Some(l) = args.length {
+        check_finite("--length", l)?;
+    }
+    let pose = Pose::new(args.x, args.y, args.heading_deg.to_radians());
+    let target = Point2::new(args.tx, args.ty);
+    let dlp = dubins_longest_path(&pose, &target, args.radius)?;
+    let dsp = dubins_shortest_path(&pose, &target, args.radius)?;
+    let shortest = shortest_distance_to_point(&pose, &target, args.radius)?;
+    let manathara = manathara_eta(&pose, &target, args.radius)?;
+    let stretched = match args.length {
+        Some(l) => Some(
+            stretch_to_length(&pose, &target, args.radius, l)
+                .or_else(|e| bad_input(format!("--length: {e}")))?,
+        ),
+        None => None,
+    };
+    if args.json {
+        let mut value = json!({
+            "length": dlp.length,
+            "omega": dlp.omega,
+            "omega_deg": dlp.omega.to_degrees(),
+            "turn": dlp.turn.as_str(),
+            "center": dlp.center.map(|c| [c.x, c.y]),
+            "exit": [dlp.exit.x, dlp.exit.y],
+            "incoming_heading_deg": dlp.incoming_heading.to_degrees(),
+            "dsp_length": dsp.map(|p| p.length),
+            "shortest_to_point": shortest,
+            "manathara_length": manathara.length,
+        });
+        if let Some(s) = stretched {
+            value["stretched_radius"] = json!(s.radius);
+            value["stretched_length"] = json!(s.path.length);
+        }
+        println!("{}", serde_json::to_string_pretty(&value)?);
+    } else {
+        println!("Dubins longest path (turn away from the target, then straight)");
+        println!("  length            {:.6} m", dlp.length);
+        println!("  turn              {}", dlp.turn.as_str());
+        println!("  central angle ω   {:.6}°", dlp.omega.to_degrees());
+        match dlp.center {
+            Some(c) => println!("  centre            ({:.6}, {:.6})", c.x, c.y),
+            None => println!("  centre            none (straight)"),
+        }
+        println!("  exit point        ({:.6}, {:.6})", dlp.exit.x, dlp.exit.y);
+        println!(
+            "  incoming heading  {:.6}°",
+            dlp.incoming_heading.to_degrees()
+        );
+        match dsp {
+            Some(p) => println!("Dubins shortest two-segment path: {:.6} m", p.length),
+            None => println!(
+                "Dubins shortest two-segment path: none (target inside the turning circle)"
+            ),
+        }
+        println!("Shortest path with free final heading: {:.6} m", shortest);
+        println!(
+            "Manathara θ-based ETA length: {:.6} m (differs from the DLP by {:+.6} m)",
+            manathara.length,
+            manathara.discrepancy()
+        );
+        if let Some(s) = stretched {
+            println!(
+                "Stretched to {:.6} m: radius {:.6} m",
+                s.path.length, s.radius
+            );
+        }
+    }
+    Ok(())
+}
+
+#[derive(Args, Debug)]
+pub struct EnergyArgs {
+    /// Unfiltered draws in each (locations, UAVs) cell.
+    #[arg(long, default_value_t = 100)]
+    draws_per_cell: usize,
+    /// Master seed.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn energy(args: EnergyArgs) -> anyhow::Result<()> {
+    if args.draws_per_cell == 0 {
+        return bad_input("--draws-per-cell must be at least 1");
+    }
+    let base = GeneratorSettings::default();
+    let stat = energy_statistic(
+        &base,
+        &PAPER_ENERGY_GRID,
+        &PAPER_ENERGY_GRID,
+        args.draws_per_cell,
+        args.seed,
+    )
+    .map_err(generator_error)?;
+    let paper_share = PAPER_ENERGY_INFEASIBLE as f64 / PAPER_ENERGY_DRAWS as f64;
+    // The paper's 1600 draws (100 per cell) under our model: its standard error.
+    let paper_variance: f64 = stat
+        .cells
+        .iter()
+        .map(|c| 100.0 * c.exact_share * (1.0 - c.exact_share))
+        .sum();
+    let paper_se = paper_variance.sqrt() / PAPER_ENERGY_DRAWS as f64;
+    let paper_z = (paper_share - stat.exact_share) / paper_se;
+    if args.json {
+        let value = json!({
+            "share": stat.share,
+            "exact_share": stat.exact_share,
+            "standard_error": stat.standard_error,
+            "draws": stat.draws,
+            "infeasible": stat.infeasible,
+            "paper_share": paper_share,
+            "paper_draws": PAPER_ENERGY_DRAWS,
+            "paper_infeasible": PAPER_ENERGY_INFEASIBLE,
+            "paper_z": paper_z,
+            "seed": args.seed,
+            "cells": stat.cells,
+        });
+        println!("{}", serde_json::to_string_pretty(&value)?);
+        return Ok(());
+    }
+    let mut table = Table::new(&["locations", "uavs", "draws", "infeasible", "share", "exact"]);
+    for c in &stat.cells {
+        table.row(vec![
+            c.locations.to_string(),
+            c.uavs.to_string(),
+            c.draws.to_string(),
+            c.infeasible.to_string(),
+            format!("{:.3}", c.share),
+            format!("{:.3}", c.exact_share),
+        ]);
+    }
+    print!("{}", table.render());
+    println!();
+    println!(
+        "Monte-Carlo: {} of {} unfiltered draws fail the storage check: {:.1} % (± {:.1} % s.e.)",
+        stat.infeasible,
+        stat.draws,
+        100.0 * stat.share,
+        100.0 * stat.standard_error
+    );
+    println!(
+        "Exact probability (convolution): {:.1} %",
+        100.0 * stat.exact_share
+    );
+    println!(
+        "Paper (§5.4.3): {} of {} = {:.1} %; energy savings {:.1} %",
+        PAPER_ENERGY_INFEASIBLE,
+        PAPER_ENERGY_DRAWS,
+        100.0 * paper_share,
+        100.0 * (1.0 - paper_share)
+    );
+    println!(
+        "The paper's share is {:+.1} standard errors (of 1600 draws under this model) from the exact value{}",
+        paper_z,
+        if paper_z.abs() > 3.0 {
+            ": the model as specified does not reproduce it."
+        } else {
+            "."
+        }
+    );
+    Ok(())
+}
+
+#[derive(Args, Debug)]
+pub struct SolveArgs {
+    /// Scenario JSON file.
+    scenario: PathBuf,
+    /// Solver name (see `uavc solve --help`).
+    #[arg(long)]
+    solver: String,
+    /// mission-time or coalition-time.
+    #[arg(long, default_value = "mission-time")]
+    objective: String,
+    /// Print the report as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn load_scenario(path: &PathBuf) -> anyhow::Result<Scenario> {
+    let text = read_input(path)?;
+    Scenario::from_json(&text).or_else(|e| bad_input(format!("{}: {e}", path.display())))
+}
+
+pub fn solve(args: SolveArgs) -> anyhow::Result<()> {
+    let objective: Objective = args
+        .objective
+        .parse()
+        .or_else(|e: String| bad_input(format!("--objective: {e}")))?;
+    let solver = solver_by_name(&args.solver, &SolverOptions::default())
+        .or_else(|e| bad_input(format!("--solver: {e}")))?;
+    let scenario = load_scenario(&args.scenario)?;
+    for w in scenario.warnings() {
+        eprintln!("warning: {w}");
+    }
+    let report = solver.solve(&scenario, objective)?;
+    if args.json {
+        println!("{}", report.to_json());
+        return Ok(());
+    }
+    let mut table = Table::new(&[
+        "location",
+        "agents",
+        "detected at (s)",
+        "formed at (s)",
+        "path length (m)",
+        "coalition time (s)",
+        "leader",
+        "arrival (s)",
+    ]);
+    for c in &report.coalitions {
+        table.row(vec![
+            c.location.to_string(),
+            format!(
+                "[{}]",
+                c.members
+                    .iter()
+                    .map(|m| m.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            format!("{:.1}", c.detected_at),
+            format!("{:.1}", c.formed_at),
+            format!("{:.2}", c.path_length),
+            format!("{:.1}", c.coalition_time),
+            c.leader.to_string(),
+            format!("{:.1}", c.arrival),
+        ]);
+    }
+    println!(
+        "{} ({}), status {}",
+        report.solver, report.objective, report.status
+    );
+    print!("{}", table.render());
+    println!("mission time            {:.2} s", report.mission_time);
+    println!(
+        "total coalition time    {:.2} s",
+        report.total_coalition_time
+    );
+    println!(
+        "total path length       {:.2} m",
+        report.total_coalition_path_length
+    );
+    println!("total distance flown    {:.2} m", report.total_distance);
+    println!(
+        "coalitions              {} (mean size {:.2})",
+        report.coalition_count, report.mean_coalition_size
+    );
+    println!("compute time            {:.3} ms", report.compute_ms);
+    if !report.unserved.is_empty() {
+        println!("unserved locations      {:?}", report.unserved);
+    }
+    Ok(())
+}

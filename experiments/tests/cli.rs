@@ -1,0 +1,248 @@
+//! End-to-end tests that drive the real `uavc` binary.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn uavc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_uavc"))
+        .args(args)
+        .output()
+        .expect("uavc runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn write_scenario(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.to_string_lossy().into_owned()
+}
+
+#[test]
+fn generate_is_deterministic_and_solvable() {
+    let a = uavc(&["generate", "--uavs", "6", "--locations", "7", "--seed", "5"]);
+    let b = uavc(&["generate", "--uavs", "6", "--locations", "7", "--seed", "5"]);
+    assert!(a.status.success(), "{}", stderr(&a));
+    assert_eq!(a.stdout, b.stdout);
+    let c = uavc(&["generate", "--uavs", "6", "--locations", "7", "--seed", "6"]);
+    assert_ne!(a.stdout, c.stdout);
+
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("s.json");
+    let out = uavc(&[
+        "generate",
+        "--uavs",
+        "6",
+        "--locations",
+        "7",
+        "--seed",
+        "5",
+        "--output",
+        path.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    assert_eq!(std::fs::read(&path).unwrap(), a.stdout);
+    for solver in ["ptcfa", "ocfa"] {
+        let out = uavc(&[
+            "solve",
+            path.to_str().unwrap(),
+            "--solver",
+            solver,
+            "--json",
+        ]);
+        assert!(out.status.success(), "{}", stderr(&out));
+        let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        for key in [
+            "solver",
+            "objective",
+            "status",
+            "mission_time",
+            "total_coalition_time",
+            "total_coalition_path_length",
+            "total_distance",
+            "compute_ms",
+            "coalitions",
+            "unserved",
+        ] {
+            assert!(report.get(key).is_some(), "missing {key}");
+        }
+        assert_eq!(report["solver"], solver);
+        assert_eq!(report["status"], "heuristic");
+        assert_eq!(report["coalitions"].as_array().unwrap().len(), 7);
+        let table = uavc(&["solve", path.to_str().unwrap(), "--solver", solver]);
+        let text = String::from_utf8_lossy(&table.stdout);
+        assert!(text.contains("coalition time (s)") && text.contains("mission time"));
+    }
+}
+
+#[test]
+fn bad_input_exits_2_naming_the_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (
+            "dubins --x 0 --y 0 --heading-deg 0 --tx 10 --ty 10 --radius -5"
+                .split(' ')
+                .map(String::from)
+                .collect(),
+            "--radius",
+        ),
+        (
+            "dubins --x NaN --y 0 --heading-deg 0 --tx 10 --ty 10 --radius 5"
+                .split(' ')
+                .map(String::from)
+                .collect(),
+            "--x",
+        ),
+        (
+            "generate --uavs 0 --locations 3"
+                .split(' ')
+                .map(String::from)
+                .collect(),
+            "--uavs",
+        ),
+        (
+            "generate --uavs 3 --locations 3 --min-turn-radius -1"
+                .split(' ')
+                .map(String::from)
+                .collect(),
+            "--min-turn-radius",
+        ),
+        (
+            vec![
+                "solve".into(),
+                write_scenario(
+                    dir.path(),
+                    "unknown.json",
+                    r#"{"uavs":[{"x":1,"y":1,"capacity":[1]}],"locations":[{"x":5,"y":5,"requirement":[1]}],"wind":3}"#,
+                ),
+                "--solver".into(),
+                "ptcfa".into(),
+            ],
+            "wind",
+        ),
+        (
+            vec![
+                "solve".into(),
+                write_scenario(
+                    dir.path(),
+                    "negative.json",
+                    r#"{"min_turn_radius":-5,"uavs":[{"x":1,"y":1,"capacity":[1]}],"locations":[{"x":5,"y":5,"requirement":[1]}]}"#,
+                ),
+                "--solver".into(),
+                "ocfa".into(),
+            ],
+            "min_turn_radius",
+        ),
+        (
+            vec![
+                "solve".into(),
+                write_scenario(dir.path(), "broken.json", "{ \"uavs\": [ "),
+                "--solver".into(),
+                "ptcfa".into(),
+            ],
+            "broken.json",
+        ),
+        (
+            vec![
+                "solve".into(),
+                write_scenario(
+                    dir.path(),
+                    "ok.json",
+                    r#"{"uavs":[{"x":1,"y":1,"capacity":[1]}],"locations":[{"x":5,"y":5,"requirement":[1]}]}"#,
+                ),
+                "--solver".into(),
+                "simplex".into(),
+            ],
+            "ptcfa",
+        ),
+        (
+            "solve /no/such/file.json --solver ptcfa"
+                .split(' ')
+                .map(String::from)
+                .collect(),
+            "file.json",
+        ),
+    ];
+    for (args, needle) in cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let out = uavc(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
+        let err = stderr(&out);
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "one message: {err}");
+        assert!(out.stdout.is_empty(), "nothing partial on stdout");
+    }
+}
+
+#[test]
+fn failed_generate_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("never.json");
+    let out = uavc(&[
+        "generate",
+        "--uavs",
+        "0",
+        "--locations",
+        "3",
+        "--output",
+        path.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(!path.exists());
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}
+
+#[test]
+fn dubins_accepts_negative_numbers_and_prints_json() {
+    let out = uavc(&[
+        "dubins",
+        "--x",
+        "0",
+        "--y",
+        "0",
+        "--heading-deg",
+        "-90",
+        "--tx",
+        "100",
+        "--ty",
+        "50",
+        "--radius",
+        "50",
+        "--length",
+        "600",
+        "--json",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in [
+        "length",
+        "omega",
+        "turn",
+        "center",
+        "exit",
+        "incoming_heading_deg",
+        "dsp_length",
+        "shortest_to_point",
+        "stretched_radius",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    // Heading −y with the target to the left (+x side): turn right, away from it.
+    assert_eq!(v["turn"], "right");
+    assert!(v["stretched_radius"].as_f64().unwrap() > 50.0);
+    assert!(v["shortest_to_point"].as_f64().unwrap() <= v["length"].as_f64().unwrap());
+}
+
+#[test]
+fn energy_reports_monte_carlo_exact_and_paper() {
+    let out = uavc(&["energy", "--draws-per-cell", "20", "--json"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["draws"], 320);
+    assert_eq!(v["cells"].as_array().unwrap().len(), 16);
+    assert!((v["paper_share"].as_f64().unwrap() - 457.0 / 1600.0).abs() < 1e-12);
+    let exact = v["exact_share"].as_f64().unwrap();
+    assert!(exact > 0.0 && exact < 1.0);
+}

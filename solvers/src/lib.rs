@@ -1,0 +1,51 @@
+//! # uav-coalitions-solvers
+//!
+//! The coalition-formation solvers of uav-coalitions, each a [`Solver`] measured by the one
+//! mission engine of the core crate:
+//!
+//! - [`Ptcfa`] (paper §3.1) and [`Ocfa`] (§3.2, its second part an exact MILP in good_lp) —
+//!   online rules ([`PtcfaRule`], [`OcfaRule`]) that decide at every event;
+//! - [`registry::solver_by_name`]: the solvers by their names.
+//!
+//! ```
+//! use uav_coalitions::{generate, GeneratorSettings, Objective, Status};
+//! use uav_coalitions_solvers::registry::solver_by_name;
+//!
+//! let scenario = generate(&GeneratorSettings::new(5, 5).unwrap(), 3).unwrap();
+//! let ptcfa = solver_by_name("ptcfa", &Default::default()).unwrap();
+//! let report = ptcfa.solve(&scenario, Objective::MissionTime).unwrap();
+//! assert_eq!(report.status, Status::Heuristic);
+//! assert!(report.unserved.is_empty());
+//! ```
+
+pub mod ocfa;
+pub mod ptcfa;
+pub mod registry;
+
+pub use ocfa::{Ocfa, OcfaRule};
+pub use ptcfa::{Ptcfa, PtcfaRule};
+
+use std::time::Instant;
+use uav_coalitions::engine::{run_online, CoalitionRule, EngineOptions};
+use uav_coalitions::{MissionReport, Objective, Scenario, SolveError, Status};
+
+/// Run an online rule through the engine and time it: the whole simulated mission is the solve.
+pub(crate) fn run_online_solver(
+    name: &str,
+    scenario: &Scenario,
+    objective: Objective,
+    rule: &mut dyn CoalitionRule,
+) -> Result<MissionReport, SolveError> {
+    scenario.validate()?;
+    let start = Instant::now();
+    let outcome = run_online(scenario, rule, EngineOptions::default())?;
+    let compute_ms = start.elapsed().as_secs_f64() * 1e3;
+    let status = if outcome.complete {
+        Status::Heuristic
+    } else {
+        Status::Incomplete
+    };
+    Ok(MissionReport::from_outcome(
+        name, objective, status, scenario, &outcome, compute_ms,
+    ))
+}

@@ -1,0 +1,248 @@
+//! Forming one coalition (DESIGN §4 "Radius stretching", §5 "Flight" and "Resources"): each
+//! member's DLP, the common length D*, the stretched radii, the arrival instant and the resource
+//! hand-over. Shared by the event engine and the full-knowledge plan simulator, so every solver
+//! is measured by the same code.
+
+use crate::geometry::{
+    dubins_longest_path, reachable_lengths, stretch_to_length, GeometryError, Pose, StretchedPath,
+    STRETCH_TOLERANCE,
+};
+use crate::scenario::Scenario;
+
+/// One member entering a coalition: its index, its pose at the formation instant and its
+/// remaining resources.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Joining<'a> {
+    pub uav: usize,
+    pub pose: Pose,
+    pub remaining: &'a [u32],
+}
+
+/// A formed coalition: who flies which path and who gives what.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Formation {
+    pub location: usize,
+    /// Members in hand-over order: ascending DLP length at r_min, then index.
+    pub members: Vec<usize>,
+    /// Each member's DLP length at r_min (same order).
+    pub base_lengths: Vec<f64>,
+    /// Each member's path stretched to the common length (same order).
+    pub paths: Vec<StretchedPath>,
+    /// The common length D*, metres.
+    pub common_length: f64,
+    pub formed_at: f64,
+    /// `formed_at + common_length / speed`.
+    pub arrival: f64,
+    /// Units of each type each member gives (same order).
+    pub given: Vec<Vec<u32>>,
+}
+
+/// Why a coalition could not be formed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FormationError {
+    #[error("a coalition needs at least one member")]
+    Empty,
+    #[error("UAV {0} appears twice in one coalition")]
+    DuplicateMember(usize),
+    #[error("the members' resources do not cover location {location}'s requirement (type {resource_type} short by {short})")]
+    NotCovered {
+        location: usize,
+        resource_type: usize,
+        short: u32,
+    },
+    #[error("geometry: {0}")]
+    Geometry(#[from] GeometryError),
+}
+
+/// Whether `resources` (summed per type over the given UAVs) covers `requirement`.
+pub fn covers<'a>(requirement: &[u32], resources: impl IntoIterator<Item = &'a [u32]>) -> bool {
+    let mut short: Vec<u64> = requirement.iter().map(|&r| r as u64).collect();
+    for r in resources {
+        for (s, &have) in short.iter_mut().zip(r) {
+            *s = s.saturating_sub(have as u64);
+        }
+    }
+    short.iter().all(|&s| s == 0)
+}
+
+/// The common length every member can fly: max over members of L(r_min), raised past the gap of
+/// any member whose target is exactly ahead (it can fly straight or a full loop, nothing
+/// between). Iterates to a fixed point; D* only grows and each member can raise it once.
+pub fn common_length(
+    scenario: &Scenario,
+    location: usize,
+    poses: &[Pose],
+) -> Result<f64, GeometryError> {
+    let target = scenario.locations[location].position;
+    let sets = poses
+        .iter()
+        .map(|p| reachable_lengths(p, &target, scenario.min_turn_radius))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut length = sets
+        .iter()
+        .map(|s| s.smallest_at_least(0.0, STRETCH_TOLERANCE))
+        .fold(0.0, f64::max);
+    for _ in 0..=sets.len() {
+        let raised = sets
+            .iter()
+            .map(|s| s.smallest_at_least(length, STRETCH_TOLERANCE))
+            .fold(length, f64::max);
+        if raised <= length {
+            break;
+        }
+        length = raised;
+    }
+    Ok(length)
+}
+
+/// Form a coalition for `location` at time `t` from `joining`.
+pub fn form_coalition(
+    scenario: &Scenario,
+    location: usize,
+    joining: &[Joining<'_>],
+    t: f64,
+) -> Result<Formation, FormationError> {
+    if joining.is_empty() {
+        return Err(FormationError::Empty);
+    }
+    for (i, a) in joining.iter().enumerate() {
+        if joining[..i].iter().any(|b| b.uav == a.uav) {
+            return Err(FormationError::DuplicateMember(a.uav));
+        }
+    }
+    let target = scenario.locations[location].position;
+    let r_min = scenario.min_turn_radius;
+    let mut order: Vec<(f64, usize)> = joining
+        .iter()
+        .enumerate()
+        .map(|(i, j)| Ok((dubins_longest_path(&j.pose, &target, r_min)?.length, i)))
+        .collect::<Result<_, GeometryError>>()?;
+    order.sort_by(|a, b| {
+        a.0.total_cmp(&b.0)
+            .then(joining[a.1].uav.cmp(&joining[b.1].uav))
+    });
+    let poses: Vec<Pose> = order.iter().map(|&(_, i)| joining[i].pose).collect();
+    let d_star = common_length(scenario, location, &poses)?;
+    let paths = poses
+        .iter()
+        .map(|p| stretch_to_length(p, &target, r_min, d_star))
+        .collect::<Result<Vec<_>, _>>()?;
+    let requirement = &scenario.locations[location].requirement;
+    let mut still: Vec<u32> = requirement.clone();
+    let mut given = Vec::with_capacity(order.len());
+    for &(_, i) in &order {
+        let g: Vec<u32> = still
+            .iter_mut()
+            .zip(joining[i].remaining)
+            .map(|(s, &have)| {
+                let give = have.min(*s);
+                *s -= give;
+                give
+            })
+            .collect();
+        given.push(g);
+    }
+    if let Some((resource_type, &short)) = still.iter().enumerate().find(|(_, &s)| s > 0) {
+        return Err(FormationError::NotCovered {
+            location,
+            resource_type,
+            short,
+        });
+    }
+    Ok(Formation {
+        location,
+        members: order.iter().map(|&(_, i)| joining[i].uav).collect(),
+        base_lengths: order.iter().map(|&(l, _)| l).collect(),
+        paths,
+        common_length: d_star,
+        formed_at: t,
+        arrival: t + d_star / scenario.speed,
+        given,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::{Location, Uav};
+    use nalgebra::Point2;
+
+    fn scenario(uavs: Vec<(f64, f64, f64, Vec<u32>)>, loc: (f64, f64, Vec<u32>)) -> Scenario {
+        Scenario::new(
+            uavs.into_iter()
+                .map(|(x, y, h, capacity)| Uav {
+                    pose: Pose::new(x, y, h),
+                    capacity,
+                })
+                .collect(),
+            vec![Location {
+                position: Point2::new(loc.0, loc.1),
+                requirement: loc.2,
+            }],
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn members_arrive_together_and_give_in_eta_order() {
+        let s = scenario(
+            vec![
+                (200.0, 500.0, 0.0, vec![2, 1]),
+                (700.0, 700.0, 3.0, vec![2, 2]),
+            ],
+            (500.0, 500.0, vec![3, 1]),
+        );
+        let joining: Vec<Joining> = s
+            .uavs
+            .iter()
+            .enumerate()
+            .map(|(uav, u)| Joining {
+                uav,
+                pose: u.pose,
+                remaining: &u.capacity,
+            })
+            .collect();
+        let f = form_coalition(&s, 0, &joining, 10.0).unwrap();
+        // UAV 0 flies straight 300 m: the nearer one gives first.
+        assert_eq!(f.members, vec![0, 1]);
+        assert_eq!(f.given, vec![vec![2, 1], vec![1, 0]]);
+        for p in &f.paths {
+            assert!((p.path.length - f.common_length).abs() < 1e-6);
+        }
+        assert!((f.arrival - 10.0 - f.common_length / 10.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn straight_member_forces_a_loop_length() {
+        // UAV 0 straight ahead at 300 m; UAV 1 (target 200 m behind) needs a little more:
+        // D* jumps to 300 + 2π·50.
+        let s = scenario(
+            vec![
+                (200.0, 500.0, 0.0, vec![1]),
+                (500.0, 700.0, std::f64::consts::FRAC_PI_2, vec![1]),
+            ],
+            (500.0, 500.0, vec![2]),
+        );
+        let poses: Vec<Pose> = s.uavs.iter().map(|u| u.pose).collect();
+        let l1 = dubins_longest_path(&poses[1], &s.locations[0].position, 50.0)
+            .unwrap()
+            .length;
+        assert!(l1 > 300.0 && l1 < 300.0 + std::f64::consts::TAU * 50.0);
+        let d = common_length(&s, 0, &poses).unwrap();
+        assert!((d - (300.0 + std::f64::consts::TAU * 50.0)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn uncovered_requirement_is_an_error() {
+        let s = scenario(vec![(200.0, 500.0, 0.0, vec![1])], (500.0, 500.0, vec![2]));
+        let joining = [Joining {
+            uav: 0,
+            pose: s.uavs[0].pose,
+            remaining: &s.uavs[0].capacity,
+        }];
+        assert!(matches!(
+            form_coalition(&s, 0, &joining, 0.0),
+            Err(FormationError::NotCovered { short: 1, .. })
+        ));
+    }
+}

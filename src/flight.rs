@@ -1,0 +1,387 @@
+//! Trajectory pieces: straight lines and circular arcs flown at constant speed, the search-flight
+//! rule (DESIGN §5), and exact detection instants (circle–segment and circle–arc intersections).
+
+use crate::geometry::{angle_of, normalize_angle, Pose, Turn, TwoSegmentPath};
+use nalgebra::{Point2, Vector2};
+use std::f64::consts::{PI, TAU};
+
+/// Distance tolerance for "on the boundary", metres.
+const BOUNDARY_TOLERANCE: f64 = 1e-7;
+
+/// The geometric part of a piece.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Motion {
+    Line {
+        start: Point2<f64>,
+        heading: f64,
+    },
+    Arc {
+        center: Point2<f64>,
+        radius: f64,
+        /// Angle of `start − center`.
+        start_angle: f64,
+        /// +1 counter-clockwise, −1 clockwise.
+        sign: f64,
+    },
+}
+
+/// A piece of trajectory flown from `start_time` to `end_time` (possibly infinite) at `speed`.
+/// The end is stored, not the duration, so that pieces chained end to start and coalition
+/// arrivals land on exactly the computed instants.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Piece {
+    pub motion: Motion,
+    pub start_time: f64,
+    pub end_time: f64,
+    pub speed: f64,
+}
+
+impl Piece {
+    pub fn end_time(&self) -> f64 {
+        self.end_time
+    }
+
+    pub fn duration(&self) -> f64 {
+        self.end_time - self.start_time
+    }
+
+    /// Pose at absolute time `t` (clamped to the piece's start).
+    pub fn pose_at(&self, t: f64) -> Pose {
+        let s = (t - self.start_time).max(0.0) * self.speed;
+        match self.motion {
+            Motion::Line { start, heading } => {
+                let (sin, cos) = heading.sin_cos();
+                Pose {
+                    position: start + s * Vector2::new(cos, sin),
+                    heading,
+                }
+            }
+            Motion::Arc {
+                center,
+                radius,
+                start_angle,
+                sign,
+            } => {
+                let angle = start_angle + sign * s / radius;
+                let (sin, cos) = angle.sin_cos();
+                Pose {
+                    position: center + radius * Vector2::new(cos, sin),
+                    heading: normalize_angle(angle + sign * PI / 2.0),
+                }
+            }
+        }
+    }
+
+    /// Pose at the end of the piece (finite pieces only).
+    pub fn end_pose(&self) -> Pose {
+        self.pose_at(self.end_time())
+    }
+
+    /// First absolute time in `[start_time, end_time]` at which the flown point is within `range`
+    /// of `point`, if any.
+    pub fn first_within(&self, point: &Point2<f64>, range: f64) -> Option<f64> {
+        let local = match self.motion {
+            Motion::Line { start, heading } => {
+                let (sin, cos) = heading.sin_cos();
+                let u = Vector2::new(cos, sin);
+                let w = start - point;
+                let b = w.dot(&u);
+                let c = w.norm_squared() - range * range;
+                if c <= 0.0 {
+                    Some(0.0)
+                } else {
+                    let disc = b * b - c;
+                    if disc < 0.0 {
+                        None
+                    } else {
+                        let s = -b - disc.sqrt();
+                        (s >= 0.0).then_some(s / self.speed)
+                    }
+                }
+            }
+            Motion::Arc {
+                center,
+                radius,
+                start_angle,
+                sign,
+            } => {
+                let w = point - center;
+                let d = w.norm();
+                if d == 0.0 {
+                    (radius <= range).then_some(0.0)
+                } else {
+                    // |flown − point|² = d² + r² − 2 r d cos(θ − ψ) ≤ R²  ⇔  cos(θ − ψ) ≥ k
+                    let k = (d * d + radius * radius - range * range) / (2.0 * radius * d);
+                    if k > 1.0 {
+                        None
+                    } else if k <= -1.0 {
+                        Some(0.0)
+                    } else {
+                        let half = k.acos();
+                        let psi = angle_of(w);
+                        // offset in (−π, π]
+                        let mut offset = normalize_angle(start_angle - psi);
+                        if offset > PI {
+                            offset -= TAU;
+                        }
+                        if offset.abs() <= half {
+                            Some(0.0)
+                        } else {
+                            let travel = if sign > 0.0 {
+                                normalize_angle(-half - offset)
+                            } else {
+                                normalize_angle(offset - half)
+                            };
+                            Some(travel * radius / self.speed)
+                        }
+                    }
+                }
+            }
+        }?;
+        (self.start_time + local <= self.end_time).then_some(self.start_time + local)
+    }
+
+    /// Length flown over the piece (infinite pieces: infinite).
+    pub fn length(&self) -> f64 {
+        self.duration() * self.speed
+    }
+}
+
+/// The pieces of a two-segment path flown from `start_time` at `speed`, ending exactly at
+/// `arrival` (so that all members of a coalition arrive at the same instant).
+pub fn path_pieces(path: &TwoSegmentPath, start_time: f64, arrival: f64, speed: f64) -> Vec<Piece> {
+    let mut pieces = Vec::with_capacity(2);
+    let arc_time = path.arc_length() / speed;
+    if path.turn != Turn::Straight && path.omega > 0.0 {
+        let center = path.center.expect("arcs have centres");
+        pieces.push(Piece {
+            motion: Motion::Arc {
+                center,
+                radius: path.radius,
+                start_angle: angle_of(path.start.position - center),
+                sign: path.turn.sign(),
+            },
+            start_time,
+            end_time: (start_time + arc_time).min(arrival),
+            speed,
+        });
+    }
+    let line_start = start_time + if pieces.is_empty() { 0.0 } else { arc_time };
+    pieces.push(Piece {
+        motion: Motion::Line {
+            start: path.exit,
+            heading: path.incoming_heading,
+        },
+        start_time: line_start.min(arrival),
+        end_time: arrival,
+        speed,
+    });
+    pieces
+}
+
+/// The search-flight rule of DESIGN §5 for a square fly zone `[low, high]²`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SearchRule {
+    pub low: f64,
+    pub high: f64,
+    pub turn_radius: f64,
+    pub speed: f64,
+}
+
+impl SearchRule {
+    fn inside(&self, p: &Point2<f64>) -> bool {
+        let lo = self.low - BOUNDARY_TOLERANCE;
+        let hi = self.high + BOUNDARY_TOLERANCE;
+        (lo..=hi).contains(&p.x) && (lo..=hi).contains(&p.y)
+    }
+
+    /// The search piece that starts at `pose` at time `t`: straight to the zone's boundary while
+    /// inside, a counter-clockwise `turn_radius` arc until re-entry while outside (or heading out
+    /// on the boundary). An arc that never re-enters lasts for ever.
+    pub fn piece_from(&self, pose: &Pose, t: f64) -> Piece {
+        if self.inside(&pose.position) {
+            let exit = self.exit_distance(pose);
+            if exit > BOUNDARY_TOLERANCE {
+                return Piece {
+                    motion: Motion::Line {
+                        start: pose.position,
+                        heading: pose.heading,
+                    },
+                    start_time: t,
+                    end_time: t + exit / self.speed,
+                    speed: self.speed,
+                };
+            }
+        }
+        let r = self.turn_radius;
+        let (sin, cos) = pose.heading.sin_cos();
+        let center = Point2::new(pose.position.x - r * sin, pose.position.y + r * cos);
+        let start_angle = angle_of(pose.position - center);
+        let sweep = self.reentry_angle(&center, start_angle);
+        Piece {
+            motion: Motion::Arc {
+                center,
+                radius: r,
+                start_angle,
+                sign: 1.0,
+            },
+            start_time: t,
+            end_time: sweep.map_or(f64::INFINITY, |a| t + a * r / self.speed),
+            speed: self.speed,
+        }
+    }
+
+    /// Distance along the heading to the boundary of the zone, from a point inside it.
+    fn exit_distance(&self, pose: &Pose) -> f64 {
+        let u = pose.direction();
+        let mut best = f64::INFINITY;
+        for (p, d) in [(pose.position.x, u.x), (pose.position.y, u.y)] {
+            let p = p.clamp(self.low, self.high);
+            if d > 1e-15 {
+                best = best.min((self.high - p) / d);
+            } else if d < -1e-15 {
+                best = best.min((self.low - p) / d);
+            }
+        }
+        best.max(0.0)
+    }
+
+    /// Smallest counter-clockwise sweep (> 0) after which the point on the circle enters the zone.
+    fn reentry_angle(&self, center: &Point2<f64>, start_angle: f64) -> Option<f64> {
+        let r = self.turn_radius;
+        let mut best: Option<f64> = None;
+        // Lines x = const (axis 0) and y = const (axis 1), with the inward direction's sign.
+        for (axis, value, inward) in [
+            (0, self.low, 1.0),
+            (0, self.high, -1.0),
+            (1, self.low, 1.0),
+            (1, self.high, -1.0),
+        ] {
+            let c = if axis == 0 { center.x } else { center.y };
+            let ratio = (value - c) / r;
+            if ratio.abs() > 1.0 {
+                continue;
+            }
+            let base = if axis == 0 {
+                ratio.acos()
+            } else {
+                ratio.asin()
+            };
+            let candidates = if axis == 0 {
+                [base, -base]
+            } else {
+                [base, PI - base]
+            };
+            for theta in candidates {
+                let (sin, cos) = theta.sin_cos();
+                // Velocity of a counter-clockwise point: (−sin θ, cos θ).
+                let velocity = if axis == 0 { -sin } else { cos };
+                if velocity * inward <= 0.0 {
+                    continue;
+                }
+                let other = if axis == 0 {
+                    center.y + r * sin
+                } else {
+                    center.x + r * cos
+                };
+                if other < self.low - BOUNDARY_TOLERANCE || other > self.high + BOUNDARY_TOLERANCE {
+                    continue;
+                }
+                let mut sweep = normalize_angle(theta - start_angle);
+                if sweep < 1e-12 {
+                    sweep += TAU;
+                }
+                best = Some(best.map_or(sweep, |b: f64| b.min(sweep)));
+            }
+        }
+        best
+    }
+
+    /// Pose after flying search flight for `duration` seconds from `pose` at time `t`, and the
+    /// piece containing that instant.
+    pub fn advance(&self, pose: &Pose, t: f64, duration: f64) -> (Pose, Piece) {
+        let end = t + duration;
+        let mut piece = self.piece_from(pose, t);
+        // Bounded: each piece of a re-entering flight is at least a fraction of the zone long.
+        for _ in 0..1_000_000 {
+            if piece.end_time() >= end {
+                break;
+            }
+            piece = self.piece_from(&piece.end_pose(), piece.end_time());
+        }
+        (piece.pose_at(end), piece)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rule() -> SearchRule {
+        SearchRule {
+            low: 100.0,
+            high: 900.0,
+            turn_radius: 50.0,
+            speed: 10.0,
+        }
+    }
+
+    #[test]
+    fn straight_until_the_boundary_then_turn_back_in() {
+        let r = rule();
+        let p = r.piece_from(&Pose::new(500.0, 500.0, 0.0), 0.0);
+        assert!((p.duration() - 40.0).abs() < 1e-9);
+        let arc = r.piece_from(&p.end_pose(), p.end_time());
+        assert!(matches!(arc.motion, Motion::Arc { .. }));
+        // Heading +x at x = 900 turning left: a half circle brings it back to x = 900 heading −x.
+        assert!(
+            (arc.duration() - PI * 50.0 / 10.0).abs() < 1e-6,
+            "{}",
+            arc.duration()
+        );
+        let back = arc.end_pose();
+        assert!((back.position.x - 900.0).abs() < 1e-6);
+        let line = r.piece_from(&back, arc.end_time());
+        assert!(matches!(line.motion, Motion::Line { .. }));
+    }
+
+    #[test]
+    fn line_detection_is_exact() {
+        let p = Piece {
+            motion: Motion::Line {
+                start: Point2::new(0.0, 0.0),
+                heading: 0.0,
+            },
+            start_time: 5.0,
+            end_time: 105.0,
+            speed: 10.0,
+        };
+        let t = p.first_within(&Point2::new(500.0, 30.0), 50.0).unwrap();
+        // Enters range at x = 500 − 40.
+        assert!((t - (5.0 + 46.0)).abs() < 1e-9);
+        assert!(p.first_within(&Point2::new(500.0, 60.0), 50.0).is_none());
+    }
+
+    #[test]
+    fn arc_detection_is_exact() {
+        for sign in [1.0, -1.0] {
+            let p = Piece {
+                motion: Motion::Arc {
+                    center: Point2::new(0.0, 0.0),
+                    radius: 50.0,
+                    start_angle: 0.0,
+                    sign,
+                },
+                start_time: 0.0,
+                end_time: f64::INFINITY,
+                speed: 10.0,
+            };
+            let target = Point2::new(0.0, 100.0 * sign);
+            let t = p.first_within(&target, 60.0).unwrap();
+            let d = (p.pose_at(t).position - target).norm();
+            assert!((d - 60.0).abs() < 1e-6, "{d}");
+            // Slightly earlier it was out of range.
+            assert!((p.pose_at(t - 1e-3).position - target).norm() > 60.0);
+        }
+    }
+}

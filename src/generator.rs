@@ -1,0 +1,501 @@
+//! The paper's scenario generator (§5) and the energy-savings statistic (§5.4.3).
+//!
+//! A scenario is a pure function of ([`GeneratorSettings`], seed): every draw comes from
+//! ChaCha8 (`rand_chacha`), whose output is documented as portable across platforms and
+//! versions, seeded with [`derive_seed`].
+
+use crate::geometry::Pose;
+use crate::scenario::{
+    Location, Scenario, ScenarioError, Uav, DEFAULT_MARGIN, DEFAULT_MIN_TURN_RADIUS,
+    DEFAULT_SENSOR_RANGE, DEFAULT_SIDE, DEFAULT_SPEED,
+};
+use nalgebra::Point2;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::TAU;
+
+/// Mix a master seed with a path of indices (cell, repetition, …) into one seed.
+///
+/// SplitMix64's finaliser applied along the path (a few lines written here rather than a
+/// dependency): distinct paths give well-spread, independent-looking seeds, and the result
+/// depends only on the numbers, never on the platform or on which solver asks.
+pub fn derive_seed(master: u64, path: &[u64]) -> u64 {
+    fn mix(mut z: u64) -> u64 {
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+    let mut state = mix(master.wrapping_add(0x9e37_79b9_7f4a_7c15));
+    for &p in path {
+        state = mix(state ^ mix(p.wrapping_add(0x9e37_79b9_7f4a_7c15)));
+    }
+    state
+}
+
+/// Requirement draws before the feasibility filter gives up (see `max_retries`).
+pub const REQUIREMENT_ROUNDS: u32 = 100;
+
+/// The generator's parameters; defaults are the paper's (§5).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GeneratorSettings {
+    pub uavs: usize,
+    pub locations: usize,
+    pub resource_types: usize,
+    pub side: f64,
+    pub margin: f64,
+    pub speed: f64,
+    pub min_turn_radius: f64,
+    pub sensor_range: f64,
+    /// Requirements per type are uniform in `0..=requirement_max` (paper: 3).
+    pub requirement_max: u32,
+    /// Capacities per type are uniform in `0..=capacity_max`; `None` means ⌊M/2⌋ (paper).
+    pub capacity_max: Option<u32>,
+    /// Redraw capacities until total capacity covers total requirement for every type.
+    pub feasibility_filter: bool,
+    /// Capacity redraws per requirement draw. When they run out, or when a type's total
+    /// requirement exceeds what any capacity draw can give (N · capacity_max), the requirements
+    /// are drawn again, up to [`REQUIREMENT_ROUNDS`] times; then [`GeneratorError::FilterExhausted`].
+    pub max_retries: u32,
+}
+
+impl Default for GeneratorSettings {
+    fn default() -> Self {
+        GeneratorSettings {
+            uavs: 5,
+            locations: 5,
+            resource_types: 3,
+            side: DEFAULT_SIDE,
+            margin: DEFAULT_MARGIN,
+            speed: DEFAULT_SPEED,
+            min_turn_radius: DEFAULT_MIN_TURN_RADIUS,
+            sensor_range: DEFAULT_SENSOR_RANGE,
+            requirement_max: 3,
+            capacity_max: None,
+            feasibility_filter: true,
+            max_retries: 10_000,
+        }
+    }
+}
+
+/// Why a scenario could not be generated.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum GeneratorError {
+    #[error("{field}: {reason}")]
+    InvalidSetting { field: &'static str, reason: String },
+    #[error("no draw passed the feasibility filter in {retries} capacity draws (uavs {uavs}, locations {locations}); raise capacity_max or max_retries, or turn the filter off")]
+    FilterExhausted {
+        retries: u32,
+        uavs: usize,
+        locations: usize,
+    },
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+}
+
+impl GeneratorSettings {
+    /// Settings for N UAVs and M locations, all else at the paper's defaults.
+    pub fn new(uavs: usize, locations: usize) -> Result<Self, GeneratorError> {
+        let s = GeneratorSettings {
+            uavs,
+            locations,
+            ..Default::default()
+        };
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// The capacity bound in force: `capacity_max` or ⌊M/2⌋.
+    pub fn effective_capacity_max(&self) -> u32 {
+        self.capacity_max.unwrap_or((self.locations / 2) as u32)
+    }
+
+    pub fn validate(&self) -> Result<(), GeneratorError> {
+        let bad = |field: &'static str, reason: String| {
+            Err(GeneratorError::InvalidSetting { field, reason })
+        };
+        if self.uavs == 0 {
+            return bad("uavs", "at least one UAV is required".into());
+        }
+        if self.locations == 0 {
+            return bad("locations", "at least one location is required".into());
+        }
+        if self.resource_types == 0 {
+            return bad(
+                "resource_types",
+                "at least one resource type is required".into(),
+            );
+        }
+        for (field, v) in [
+            ("side", self.side),
+            ("speed", self.speed),
+            ("min_turn_radius", self.min_turn_radius),
+            ("sensor_range", self.sensor_range),
+        ] {
+            if !v.is_finite() || v <= 0.0 {
+                return bad(field, format!("must be a positive finite number, got {v}"));
+            }
+        }
+        if !self.margin.is_finite() || self.margin < 0.0 || self.margin >= self.side / 2.0 {
+            return bad(
+                "margin",
+                format!(
+                    "must be in [0, side/2) = [0, {}), got {}",
+                    self.side / 2.0,
+                    self.margin
+                ),
+            );
+        }
+        Ok(())
+    }
+}
+
+/// Generate one scenario from `settings` and `seed`.
+///
+/// ```
+/// use uav_coalitions::generator::{generate, GeneratorSettings};
+/// let settings = GeneratorSettings::new(5, 5).unwrap();
+/// let a = generate(&settings, 7).unwrap();
+/// assert_eq!(a, generate(&settings, 7).unwrap()); // a pure function of (settings, seed)
+/// assert!(a.has_enough_capacity());               // the feasibility filter is on by default
+/// ```
+pub fn generate(settings: &GeneratorSettings, seed: u64) -> Result<Scenario, GeneratorError> {
+    settings.validate()?;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let (low, high) = (settings.margin, settings.side - settings.margin);
+    let point = |rng: &mut ChaCha8Rng| {
+        if high > low {
+            Point2::new(rng.random_range(low..high), rng.random_range(low..high))
+        } else {
+            Point2::new(low, low)
+        }
+    };
+    let location_points: Vec<_> = (0..settings.locations).map(|_| point(&mut rng)).collect();
+    let poses: Vec<_> = (0..settings.uavs)
+        .map(|_| {
+            let p = point(&mut rng);
+            Pose::new(p.x, p.y, rng.random_range(0.0..TAU))
+        })
+        .collect();
+    let types = settings.resource_types;
+    let capacity_max = settings.effective_capacity_max();
+    let most_capacity = settings.uavs as u64 * capacity_max as u64;
+    let mut capacity_draws = 0;
+    let (requirements, capacities) = 'rounds: {
+        for _round in 0..REQUIREMENT_ROUNDS {
+            let requirements: Vec<Vec<u32>> = (0..settings.locations)
+                .map(|_| {
+                    (0..types)
+                        .map(|_| rng.random_range(0..=settings.requirement_max))
+                        .collect()
+                })
+                .collect();
+            let required: Vec<u64> = (0..types)
+                .map(|t| requirements.iter().map(|r| r[t] as u64).sum())
+                .collect();
+            // A requirement no capacity draw can cover: draw the requirements again.
+            let hopeless =
+                settings.feasibility_filter && required.iter().any(|&r| r > most_capacity);
+            if hopeless {
+                continue;
+            }
+            for _ in 0..settings.max_retries.max(1) {
+                capacity_draws += 1;
+                let capacities: Vec<Vec<u32>> = (0..settings.uavs)
+                    .map(|_| {
+                        (0..types)
+                            .map(|_| rng.random_range(0..=capacity_max))
+                            .collect()
+                    })
+                    .collect();
+                let covered = !settings.feasibility_filter
+                    || (0..types).all(|t| {
+                        capacities.iter().map(|c| c[t] as u64).sum::<u64>() >= required[t]
+                    });
+                if covered {
+                    break 'rounds (requirements, capacities);
+                }
+            }
+        }
+        return Err(GeneratorError::FilterExhausted {
+            retries: capacity_draws,
+            uavs: settings.uavs,
+            locations: settings.locations,
+        });
+    };
+    let locations: Vec<Location> = location_points
+        .into_iter()
+        .zip(requirements)
+        .map(|(position, requirement)| Location {
+            position,
+            requirement,
+        })
+        .collect();
+    let uavs = poses
+        .into_iter()
+        .zip(capacities)
+        .map(|(pose, capacity)| Uav { pose, capacity })
+        .collect();
+    let scenario = Scenario {
+        side: settings.side,
+        margin: settings.margin,
+        speed: settings.speed,
+        min_turn_radius: settings.min_turn_radius,
+        sensor_range: settings.sensor_range,
+        uavs,
+        locations,
+    };
+    scenario.validate()?;
+    Ok(scenario)
+}
+
+/// Probability mass function of the sum of `count` independent uniform integers on `0..=max`.
+pub fn uniform_sum_pmf(count: usize, max: u32) -> Vec<f64> {
+    let single = vec![1.0 / (max as f64 + 1.0); max as usize + 1];
+    let mut pmf = vec![1.0];
+    for _ in 0..count {
+        let mut next = vec![0.0; pmf.len() + single.len() - 1];
+        for (i, &a) in pmf.iter().enumerate() {
+            for (j, &b) in single.iter().enumerate() {
+                next[i + j] += a * b;
+            }
+        }
+        pmf = next;
+    }
+    pmf
+}
+
+/// Exact probability that one unfiltered draw fails the storage check: some type's total
+/// capacity (sum of N uniforms on `0..=cap_max`) is below its total requirement (sum of M
+/// uniforms on `0..=req_max`). Types are independent, so P(fail) = 1 − P(one type passes)^C.
+pub fn exact_failure_probability(settings: &GeneratorSettings) -> f64 {
+    let capacity = uniform_sum_pmf(settings.uavs, settings.effective_capacity_max());
+    let requirement = uniform_sum_pmf(settings.locations, settings.requirement_max);
+    // P(capacity ≥ requirement) = Σ_r P(req = r) · P(cap ≥ r)
+    let mut tail = vec![0.0; capacity.len() + 1];
+    for k in (0..capacity.len()).rev() {
+        tail[k] = tail[k + 1] + capacity[k];
+    }
+    let pass: f64 = requirement
+        .iter()
+        .enumerate()
+        .map(|(r, &p)| p * tail.get(r).copied().unwrap_or(0.0))
+        .sum();
+    1.0 - pass.powi(settings.resource_types as i32)
+}
+
+/// One cell of the energy-savings study.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EnergyCell {
+    pub locations: usize,
+    pub uavs: usize,
+    pub draws: usize,
+    pub infeasible: usize,
+    pub share: f64,
+    pub exact_share: f64,
+}
+
+/// The energy-savings statistic over a grid of (locations, UAVs) cells.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EnergyStatistic {
+    pub draws: usize,
+    pub infeasible: usize,
+    /// Monte-Carlo share of unfiltered draws that fail the storage check.
+    pub share: f64,
+    /// Exact probability averaged over the cells (equal draws per cell).
+    pub exact_share: f64,
+    /// Standard error of `share` under the exact model (binomial per cell).
+    pub standard_error: f64,
+    pub cells: Vec<EnergyCell>,
+}
+
+/// The paper's §5.4.3 design: locations {5,10,15,20} × UAVs {5,10,15,20}.
+pub const PAPER_ENERGY_GRID: [usize; 4] = [5, 10, 15, 20];
+
+/// Run the energy-savings study: `draws_per_cell` unfiltered draws in every (locations, uavs)
+/// cell of `grid` × `grid`, each scenario seeded by `derive_seed(seed, [cell, draw])`.
+pub fn energy_statistic(
+    base: &GeneratorSettings,
+    location_grid: &[usize],
+    uav_grid: &[usize],
+    draws_per_cell: usize,
+    seed: u64,
+) -> Result<EnergyStatistic, GeneratorError> {
+    let mut cells = Vec::new();
+    let mut variance = 0.0;
+    for (li, &locations) in location_grid.iter().enumerate() {
+        for (ui, &uavs) in uav_grid.iter().enumerate() {
+            let cell_index = (li * uav_grid.len() + ui) as u64;
+            let settings = GeneratorSettings {
+                uavs,
+                locations,
+                feasibility_filter: false,
+                ..base.clone()
+            };
+            let mut infeasible = 0;
+            for draw in 0..draws_per_cell {
+                let s = generate(&settings, derive_seed(seed, &[cell_index, draw as u64]))?;
+                if !s.has_enough_capacity() {
+                    infeasible += 1;
+                }
+            }
+            let exact = exact_failure_probability(&settings);
+            variance += draws_per_cell as f64 * exact * (1.0 - exact);
+            cells.push(EnergyCell {
+                locations,
+                uavs,
+                draws: draws_per_cell,
+                infeasible,
+                share: infeasible as f64 / draws_per_cell.max(1) as f64,
+                exact_share: exact,
+            });
+        }
+    }
+    let draws: usize = cells.iter().map(|c| c.draws).sum();
+    let infeasible: usize = cells.iter().map(|c| c.infeasible).sum();
+    let exact_share = cells.iter().map(|c| c.exact_share).sum::<f64>() / cells.len().max(1) as f64;
+    Ok(EnergyStatistic {
+        draws,
+        infeasible,
+        share: infeasible as f64 / draws.max(1) as f64,
+        exact_share,
+        standard_error: variance.sqrt() / draws.max(1) as f64,
+        cells,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn same_seed_same_bytes_and_different_seed_differs() {
+        let settings = GeneratorSettings::new(10, 15).unwrap();
+        let a = generate(&settings, 42).unwrap().to_json();
+        assert_eq!(a, generate(&settings, 42).unwrap().to_json());
+        assert_ne!(a, generate(&settings, 43).unwrap().to_json());
+    }
+
+    #[test]
+    fn filter_holds_and_draws_stay_in_range() {
+        let settings = GeneratorSettings::new(5, 10).unwrap();
+        for seed in 0..300 {
+            let s = generate(&settings, seed).unwrap();
+            assert!(s.has_enough_capacity());
+            for u in &s.uavs {
+                assert!(u.capacity.iter().all(|&c| c <= 5));
+                assert!((100.0..900.0).contains(&u.pose.position.x));
+                assert!((0.0..TAU).contains(&u.pose.heading));
+            }
+            for l in &s.locations {
+                assert!(l.requirement.iter().all(|&r| r <= 3));
+            }
+        }
+    }
+
+    #[test]
+    fn sample_means_match_the_distributions() {
+        let settings = GeneratorSettings {
+            feasibility_filter: false,
+            ..GeneratorSettings::new(20, 20).unwrap()
+        };
+        let (mut req, mut cap, mut x, mut heading, mut n_req, mut n_cap) =
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        for seed in 0..500 {
+            let s = generate(&settings, seed).unwrap();
+            for l in &s.locations {
+                req += l.requirement.iter().sum::<u32>() as f64;
+                n_req += l.requirement.len() as f64;
+                x += l.position.x;
+            }
+            for u in &s.uavs {
+                cap += u.capacity.iter().sum::<u32>() as f64;
+                n_cap += u.capacity.len() as f64;
+                heading += u.pose.heading;
+            }
+        }
+        // Means 1.5 (U{0..3}), 5 (U{0..10}), 500 (U[100, 900)), π (U[0, 2π)); 30 000 draws each,
+        // tolerances about 5 standard errors.
+        assert!((req / n_req - 1.5).abs() < 0.035, "{}", req / n_req);
+        assert!((cap / n_cap - 5.0).abs() < 0.1, "{}", cap / n_cap);
+        assert!((x / 10_000.0 - 500.0).abs() < 12.0, "{}", x / 10_000.0);
+        assert!((heading / 10_000.0 - std::f64::consts::PI).abs() < 0.1);
+    }
+
+    #[test]
+    fn filter_gives_up_with_a_clear_error() {
+        let settings = GeneratorSettings {
+            capacity_max: Some(0),
+            requirement_max: 3,
+            max_retries: 50,
+            ..GeneratorSettings::new(2, 10).unwrap()
+        };
+        // With zero capacity only an all-zero requirement (30 zero draws) passes: never, in
+        // practice; every round is hopeless, so no capacity is drawn at all.
+        let err = generate(&settings, 0).unwrap_err();
+        assert!(
+            matches!(err, GeneratorError::FilterExhausted { retries: 0, .. }),
+            "{err}"
+        );
+        // A requirement that is coverable but rarely covered runs out of capacity draws.
+        let settings = GeneratorSettings {
+            capacity_max: Some(1),
+            max_retries: 2,
+            ..GeneratorSettings::new(3, 10).unwrap()
+        };
+        let err = generate(&settings, 0).unwrap_err();
+        assert!(
+            matches!(err, GeneratorError::FilterExhausted { .. }),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn invalid_settings_name_the_field() {
+        let err = GeneratorSettings::new(0, 5).unwrap_err();
+        assert!(err.to_string().starts_with("uavs"));
+        let bad = GeneratorSettings {
+            min_turn_radius: -5.0,
+            ..Default::default()
+        };
+        assert!(generate(&bad, 0)
+            .unwrap_err()
+            .to_string()
+            .starts_with("min_turn_radius"));
+    }
+
+    #[test]
+    fn uniform_sum_pmf_is_a_distribution() {
+        let pmf = uniform_sum_pmf(3, 2);
+        assert_eq!(pmf.len(), 7);
+        assert!((pmf.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+        assert!((pmf[0] - 1.0 / 27.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn exact_probability_matches_a_large_monte_carlo() {
+        let settings = GeneratorSettings {
+            feasibility_filter: false,
+            ..GeneratorSettings::new(5, 10).unwrap()
+        };
+        let exact = exact_failure_probability(&settings);
+        let n = 20_000;
+        let fails = (0..n)
+            .filter(|&seed| !generate(&settings, seed).unwrap().has_enough_capacity())
+            .count();
+        let share = fails as f64 / n as f64;
+        let se = (exact * (1.0 - exact) / n as f64).sqrt();
+        assert!(
+            (share - exact).abs() < 3.0 * se,
+            "share {share}, exact {exact}, se {se}"
+        );
+    }
+
+    #[test]
+    fn derived_seeds_differ_by_path() {
+        assert_ne!(derive_seed(1, &[0, 1]), derive_seed(1, &[1, 0]));
+        assert_ne!(derive_seed(1, &[0]), derive_seed(2, &[0]));
+        assert_eq!(derive_seed(9, &[3, 4]), derive_seed(9, &[3, 4]));
+    }
+}

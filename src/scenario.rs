@@ -1,0 +1,480 @@
+//! The scenario model (DESIGN §3) and its JSON form (DESIGN §7).
+//!
+//! A [`Scenario`] is a square search area, N UAVs with poses and capacities, and M locations with
+//! requirements. Inside the code headings are radians; the JSON form shows `heading_deg`.
+
+use crate::geometry::{normalize_angle, Pose};
+use nalgebra::Point2;
+use serde::{Deserialize, Serialize};
+
+/// Default side of the search area, metres.
+pub const DEFAULT_SIDE: f64 = 1000.0;
+/// Default width of the strip kept free of locations and search flight, metres.
+pub const DEFAULT_MARGIN: f64 = 100.0;
+/// Default UAV speed, m/s.
+pub const DEFAULT_SPEED: f64 = 10.0;
+/// Default minimum turning radius, metres.
+pub const DEFAULT_MIN_TURN_RADIUS: f64 = 50.0;
+/// Default sensor range, metres: covers the whole default area (full knowledge).
+pub const DEFAULT_SENSOR_RANGE: f64 = 1500.0;
+
+/// A UAV: its start pose and its capacity per resource type.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Uav {
+    pub pose: Pose,
+    pub capacity: Vec<u32>,
+}
+
+/// A location of interest: its position and its requirement per resource type.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Location {
+    pub position: Point2<f64>,
+    pub requirement: Vec<u32>,
+}
+
+/// One mission's instance. Build it with [`Scenario::new`] or [`Scenario::from_json`], which
+/// validate it; code that changes the public fields should call [`Scenario::validate`] again.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    pub side: f64,
+    pub margin: f64,
+    pub speed: f64,
+    pub min_turn_radius: f64,
+    pub sensor_range: f64,
+    pub uavs: Vec<Uav>,
+    pub locations: Vec<Location>,
+}
+
+/// A scenario that breaks the model's rules; `field` is a path such as `uavs[2].capacity[1]`.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ScenarioError {
+    #[error("invalid scenario JSON: {0}")]
+    Json(String),
+    #[error("{field}: {reason}")]
+    InvalidField { field: String, reason: String },
+}
+
+fn invalid(field: impl Into<String>, reason: impl Into<String>) -> ScenarioError {
+    ScenarioError::InvalidField {
+        field: field.into(),
+        reason: reason.into(),
+    }
+}
+
+fn finite(field: &str, value: f64) -> Result<(), ScenarioError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(invalid(
+            field,
+            format!("must be a finite number, got {value}"),
+        ))
+    }
+}
+
+fn positive(field: &str, value: f64) -> Result<(), ScenarioError> {
+    finite(field, value)?;
+    if value > 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(field, format!("must be positive, got {value}")))
+    }
+}
+
+impl Scenario {
+    /// A validated scenario with the default area, speed, radius and sensor range.
+    pub fn new(uavs: Vec<Uav>, locations: Vec<Location>) -> Result<Self, ScenarioError> {
+        let scenario = Scenario {
+            side: DEFAULT_SIDE,
+            margin: DEFAULT_MARGIN,
+            speed: DEFAULT_SPEED,
+            min_turn_radius: DEFAULT_MIN_TURN_RADIUS,
+            sensor_range: DEFAULT_SENSOR_RANGE,
+            uavs,
+            locations,
+        };
+        scenario.validate()?;
+        Ok(scenario)
+    }
+
+    /// Number of resource types C.
+    pub fn resource_types(&self) -> usize {
+        self.uavs
+            .first()
+            .map(|u| u.capacity.len())
+            .or_else(|| self.locations.first().map(|l| l.requirement.len()))
+            .unwrap_or(0)
+    }
+
+    /// The fly zone (and location zone): `[margin, side − margin]²`, as `(low, high)`.
+    pub fn fly_zone(&self) -> (f64, f64) {
+        (self.margin, self.side - self.margin)
+    }
+
+    /// Check every rule of the model; the error names the first offending field.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        positive("side", self.side)?;
+        finite("margin", self.margin)?;
+        if self.margin < 0.0 {
+            return Err(invalid(
+                "margin",
+                format!("must not be negative, got {}", self.margin),
+            ));
+        }
+        if self.margin >= self.side / 2.0 {
+            return Err(invalid(
+                "margin",
+                format!(
+                    "must be less than side/2 = {}, got {}",
+                    self.side / 2.0,
+                    self.margin
+                ),
+            ));
+        }
+        positive("speed", self.speed)?;
+        positive("min_turn_radius", self.min_turn_radius)?;
+        positive("sensor_range", self.sensor_range)?;
+        if self.uavs.is_empty() {
+            return Err(invalid("uavs", "at least one UAV is required"));
+        }
+        if self.locations.is_empty() {
+            return Err(invalid("locations", "at least one location is required"));
+        }
+        let types = self.resource_types();
+        let inside = |v: f64| (0.0..=self.side).contains(&v);
+        for (i, uav) in self.uavs.iter().enumerate() {
+            for (name, value) in [("x", uav.pose.position.x), ("y", uav.pose.position.y)] {
+                let field = format!("uavs[{i}].{name}");
+                finite(&field, value)?;
+                if !inside(value) {
+                    return Err(invalid(
+                        field,
+                        format!("{value} is outside the area [0, {}]", self.side),
+                    ));
+                }
+            }
+            finite(&format!("uavs[{i}].heading_deg"), uav.pose.heading)?;
+            if uav.capacity.len() != types {
+                return Err(invalid(
+                    format!("uavs[{i}].capacity"),
+                    format!(
+                        "has {} resource types, expected {types}",
+                        uav.capacity.len()
+                    ),
+                ));
+            }
+        }
+        for (j, location) in self.locations.iter().enumerate() {
+            for (name, value) in [("x", location.position.x), ("y", location.position.y)] {
+                let field = format!("locations[{j}].{name}");
+                finite(&field, value)?;
+                if !inside(value) {
+                    return Err(invalid(
+                        field,
+                        format!("{value} is outside the area [0, {}]", self.side),
+                    ));
+                }
+            }
+            if location.requirement.len() != types {
+                return Err(invalid(
+                    format!("locations[{j}].requirement"),
+                    format!(
+                        "has {} resource types, expected {types}",
+                        location.requirement.len()
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Conditions the model allows but the paper's assumptions do not: search flight can leave
+    /// the area when `margin < 2·min_turn_radius`; locations in the margin strip.
+    pub fn warnings(&self) -> Vec<String> {
+        let mut warnings = Vec::new();
+        if self.margin < 2.0 * self.min_turn_radius {
+            warnings.push(format!(
+                "margin {} m is less than 2·min_turn_radius = {} m: search flight may leave the area",
+                self.margin,
+                2.0 * self.min_turn_radius
+            ));
+        }
+        let (low, high) = self.fly_zone();
+        for (j, l) in self.locations.iter().enumerate() {
+            if !(low..=high).contains(&l.position.x) || !(low..=high).contains(&l.position.y) {
+                warnings.push(format!(
+                    "locations[{j}] lies outside the location zone [{low}, {high}]²"
+                ));
+            }
+        }
+        warnings
+    }
+
+    /// Total capacity per type over all UAVs.
+    pub fn total_capacity(&self) -> Vec<u64> {
+        let mut total = vec![0u64; self.resource_types()];
+        for u in &self.uavs {
+            for (t, &c) in total.iter_mut().zip(&u.capacity) {
+                *t += c as u64;
+            }
+        }
+        total
+    }
+
+    /// Total requirement per type over all locations.
+    pub fn total_requirement(&self) -> Vec<u64> {
+        let mut total = vec![0u64; self.resource_types()];
+        for l in &self.locations {
+            for (t, &r) in total.iter_mut().zip(&l.requirement) {
+                *t += r as u64;
+            }
+        }
+        total
+    }
+
+    /// The paper's storage check: for every type the UAVs' total capacity covers the
+    /// locations' total requirement.
+    pub fn has_enough_capacity(&self) -> bool {
+        self.total_capacity()
+            .iter()
+            .zip(self.total_requirement())
+            .all(|(&c, r)| c >= r)
+    }
+
+    /// Whether every location is within sensor range of some UAV at t = 0.
+    pub fn is_full_knowledge(&self) -> bool {
+        self.locations.iter().all(|l| {
+            self.uavs
+                .iter()
+                .any(|u| (u.pose.position - l.position).norm() <= self.sensor_range)
+        })
+    }
+
+    /// Parse and validate the JSON form. Omitted fields with defaults take them; unknown fields
+    /// are an error.
+    pub fn from_json(text: &str) -> Result<Self, ScenarioError> {
+        let file: ScenarioFile =
+            serde_json::from_str(text).map_err(|e| ScenarioError::Json(e.to_string()))?;
+        file.into_scenario()
+    }
+
+    /// The JSON form (pretty-printed, stable field order).
+    pub fn to_json(&self) -> String {
+        let file = ScenarioFile::from(self);
+        serde_json::to_string_pretty(&file).expect("a scenario always serialises")
+    }
+}
+
+/// The JSON form of a scenario (DESIGN §7). Amounts are read as signed integers so a negative
+/// one is reported with its field instead of as a parse error.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    #[serde(default = "default_side")]
+    pub side: f64,
+    #[serde(default = "default_margin")]
+    pub margin: f64,
+    #[serde(default = "default_speed")]
+    pub speed: f64,
+    #[serde(default = "default_radius")]
+    pub min_turn_radius: f64,
+    #[serde(default = "default_range")]
+    pub sensor_range: f64,
+    pub uavs: Vec<UavFile>,
+    pub locations: Vec<LocationFile>,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UavFile {
+    pub x: f64,
+    pub y: f64,
+    #[serde(default)]
+    pub heading_deg: f64,
+    pub capacity: Vec<i64>,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LocationFile {
+    pub x: f64,
+    pub y: f64,
+    pub requirement: Vec<i64>,
+}
+
+fn default_side() -> f64 {
+    DEFAULT_SIDE
+}
+fn default_margin() -> f64 {
+    DEFAULT_MARGIN
+}
+fn default_speed() -> f64 {
+    DEFAULT_SPEED
+}
+fn default_radius() -> f64 {
+    DEFAULT_MIN_TURN_RADIUS
+}
+fn default_range() -> f64 {
+    DEFAULT_SENSOR_RANGE
+}
+
+fn amounts(field: String, values: &[i64]) -> Result<Vec<u32>, ScenarioError> {
+    values
+        .iter()
+        .enumerate()
+        .map(|(t, &v)| {
+            u32::try_from(v).map_err(|_| {
+                invalid(
+                    format!("{field}[{t}]"),
+                    format!("must be a non-negative integer below 2^32, got {v}"),
+                )
+            })
+        })
+        .collect()
+}
+
+impl ScenarioFile {
+    pub fn into_scenario(self) -> Result<Scenario, ScenarioError> {
+        let mut uavs = Vec::with_capacity(self.uavs.len());
+        for (i, u) in self.uavs.iter().enumerate() {
+            finite(&format!("uavs[{i}].heading_deg"), u.heading_deg)?;
+            uavs.push(Uav {
+                pose: Pose::new(u.x, u.y, normalize_angle(u.heading_deg.to_radians())),
+                capacity: amounts(format!("uavs[{i}].capacity"), &u.capacity)?,
+            });
+        }
+        let mut locations = Vec::with_capacity(self.locations.len());
+        for (j, l) in self.locations.iter().enumerate() {
+            locations.push(Location {
+                position: Point2::new(l.x, l.y),
+                requirement: amounts(format!("locations[{j}].requirement"), &l.requirement)?,
+            });
+        }
+        let scenario = Scenario {
+            side: self.side,
+            margin: self.margin,
+            speed: self.speed,
+            min_turn_radius: self.min_turn_radius,
+            sensor_range: self.sensor_range,
+            uavs,
+            locations,
+        };
+        scenario.validate()?;
+        Ok(scenario)
+    }
+}
+
+impl From<&Scenario> for ScenarioFile {
+    fn from(s: &Scenario) -> Self {
+        ScenarioFile {
+            side: s.side,
+            margin: s.margin,
+            speed: s.speed,
+            min_turn_radius: s.min_turn_radius,
+            sensor_range: s.sensor_range,
+            uavs: s
+                .uavs
+                .iter()
+                .map(|u| UavFile {
+                    x: u.pose.position.x,
+                    y: u.pose.position.y,
+                    heading_deg: u.pose.heading.to_degrees(),
+                    capacity: u.capacity.iter().map(|&c| c as i64).collect(),
+                })
+                .collect(),
+            locations: s
+                .locations
+                .iter()
+                .map(|l| LocationFile {
+                    x: l.position.x,
+                    y: l.position.y,
+                    requirement: l.requirement.iter().map(|&r| r as i64).collect(),
+                })
+                .collect(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MINIMAL: &str = r#"{ "uavs": [ { "x": 120.0, "y": 300.5, "heading_deg": 90.0, "capacity": [1, 0, 2] } ],
+        "locations": [ { "x": 400.0, "y": 410.0, "requirement": [1, 0, 1] } ] }"#;
+
+    #[test]
+    fn defaults_fill_omitted_fields() {
+        let s = Scenario::from_json(MINIMAL).unwrap();
+        assert_eq!(s.side, DEFAULT_SIDE);
+        assert_eq!(s.sensor_range, DEFAULT_SENSOR_RANGE);
+        assert!((s.uavs[0].pose.heading - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+        assert_eq!(s.resource_types(), 3);
+    }
+
+    #[test]
+    fn json_round_trip_is_stable() {
+        let s = Scenario::from_json(MINIMAL).unwrap();
+        let again = Scenario::from_json(&s.to_json()).unwrap();
+        assert_eq!(s.to_json(), again.to_json());
+    }
+
+    #[test]
+    fn unknown_field_is_named() {
+        let text = MINIMAL.replacen("\"uavs\"", "\"colour\": 1, \"uavs\"", 1);
+        let err = Scenario::from_json(&text).unwrap_err().to_string();
+        assert!(err.contains("colour"), "{err}");
+    }
+
+    #[test]
+    fn negative_amount_is_named() {
+        let text = MINIMAL.replace("[1, 0, 2]", "[1, -1, 2]");
+        let err = Scenario::from_json(&text).unwrap_err().to_string();
+        assert!(err.contains("uavs[0].capacity[1]"), "{err}");
+    }
+
+    #[test]
+    fn mismatched_vector_lengths_are_named() {
+        let text = MINIMAL.replace("[1, 0, 1]", "[1, 0]");
+        let err = Scenario::from_json(&text).unwrap_err().to_string();
+        assert!(err.contains("locations[0].requirement"), "{err}");
+    }
+
+    #[test]
+    fn bad_numbers_are_named() {
+        for (text, field) in [
+            (MINIMAL.replacen("{", "{ \"speed\": 0,", 1), "speed"),
+            (
+                MINIMAL.replacen("{", "{ \"min_turn_radius\": -5,", 1),
+                "min_turn_radius",
+            ),
+            (MINIMAL.replacen("{", "{ \"margin\": 500,", 1), "margin"),
+            (MINIMAL.replacen("{", "{ \"side\": -1,", 1), "side"),
+            (
+                MINIMAL.replace("\"x\": 400.0", "\"x\": 1400.0"),
+                "locations[0].x",
+            ),
+        ] {
+            let err = Scenario::from_json(&text).unwrap_err().to_string();
+            assert!(err.starts_with(field), "{field}: {err}");
+        }
+    }
+
+    #[test]
+    fn nan_and_empty_lists_are_rejected() {
+        let mut s = Scenario::from_json(MINIMAL).unwrap();
+        s.uavs[0].pose.position.x = f64::NAN;
+        assert!(s
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .starts_with("uavs[0].x"));
+        let text = MINIMAL.replace(
+            r#"[ { "x": 120.0, "y": 300.5, "heading_deg": 90.0, "capacity": [1, 0, 2] } ]"#,
+            "[]",
+        );
+        assert!(Scenario::from_json(&text)
+            .unwrap_err()
+            .to_string()
+            .starts_with("uavs"));
+    }
+}
