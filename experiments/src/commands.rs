@@ -11,8 +11,12 @@ use uav_coalitions::geometry::{
     dubins_longest_path, dubins_shortest_path, manathara_eta, shortest_distance_to_point,
     stretch_to_length, Pose,
 };
-use uav_coalitions::{generate as generate_scenario, GeneratorSettings, Objective, Scenario};
+use uav_coalitions::{
+    derive_seed, generate as generate_scenario, GeneratorSettings, MissionReport, Objective,
+    Scenario, SolveError, Status,
+};
 use uav_coalitions_solvers::registry::{solver_by_name, SolverOptions};
+use uav_coalitions_solvers::{mission_time_lower_bound, Oracle, OracleOptions, PsoOptions};
 
 /// The paper's §5.4.3 figures (also in `experiments/data/paper_numbers.toml`).
 const PAPER_ENERGY_DRAWS: usize = 1600;
@@ -328,7 +332,7 @@ pub fn energy(args: EnergyArgs) -> anyhow::Result<()> {
 pub struct SolveArgs {
     /// Scenario JSON file.
     scenario: PathBuf,
-    /// Solver name (see `uavc solve --help`).
+    /// Solver name: ptcfa, ocfa, pso or oracle.
     #[arg(long)]
     solver: String,
     /// mission-time or coalition-time.
@@ -337,6 +341,8 @@ pub struct SolveArgs {
     /// Print the report as JSON.
     #[arg(long)]
     json: bool,
+    #[command(flatten)]
+    planners: PlannerArgs,
 }
 
 pub fn load_scenario(path: &PathBuf) -> anyhow::Result<Scenario> {
@@ -349,13 +355,19 @@ pub fn solve(args: SolveArgs) -> anyhow::Result<()> {
         .objective
         .parse()
         .or_else(|e: String| bad_input(format!("--objective: {e}")))?;
-    let solver = solver_by_name(&args.solver, &SolverOptions::default())
-        .or_else(|e| bad_input(format!("--solver: {e}")))?;
+    let options = args.planners.options()?;
+    let solver =
+        solver_by_name(&args.solver, &options).or_else(|e| bad_input(format!("--solver: {e}")))?;
     let scenario = load_scenario(&args.scenario)?;
     for w in scenario.warnings() {
         eprintln!("warning: {w}");
     }
-    let report = solver.solve(&scenario, objective)?;
+    let report = match solver.solve(&scenario, objective) {
+        Err(e @ SolveError::NeedsFullKnowledge { .. }) => {
+            return bad_input(format!("--solver: {e}"))
+        }
+        other => other?,
+    };
     if args.json {
         println!("{}", report.to_json());
         return Ok(());
@@ -411,6 +423,321 @@ pub fn solve(args: SolveArgs) -> anyhow::Result<()> {
     println!("compute time            {:.3} ms", report.compute_ms);
     if !report.unserved.is_empty() {
         println!("unserved locations      {:?}", report.unserved);
+    }
+    Ok(())
+}
+
+/// Options of the planners shared by `solve` and `gap`.
+#[derive(Args, Debug, Clone)]
+pub struct PlannerArgs {
+    /// PSO swarm size.
+    #[arg(long, default_value_t = PsoOptions::default().swarm_size)]
+    pso_swarm: usize,
+    /// PSO iterations.
+    #[arg(long, default_value_t = PsoOptions::default().iterations)]
+    pso_iterations: u64,
+    /// PSO inertia factor.
+    #[arg(long, allow_hyphen_values = true, default_value_t = PsoOptions::default().inertia)]
+    pso_inertia: f64,
+    /// PSO cognitive factor.
+    #[arg(long, allow_hyphen_values = true, default_value_t = PsoOptions::default().cognitive)]
+    pso_cognitive: f64,
+    /// PSO social factor.
+    #[arg(long, allow_hyphen_values = true, default_value_t = PsoOptions::default().social)]
+    pso_social: f64,
+    /// PSO seed (`gap` uses each instance's seed instead).
+    #[arg(long, default_value_t = 0)]
+    pso_seed: u64,
+    /// Oracle budget: coalitions previewed before `budget-exceeded`.
+    #[arg(long, default_value_t = 20_000_000)]
+    oracle_budget: u64,
+    /// Oracle wall-clock limit in seconds (makes results depend on the machine).
+    #[arg(long, allow_hyphen_values = true)]
+    oracle_seconds: Option<f64>,
+}
+
+impl PlannerArgs {
+    pub fn options(&self) -> anyhow::Result<SolverOptions> {
+        let pso = PsoOptions {
+            swarm_size: self.pso_swarm,
+            iterations: self.pso_iterations,
+            inertia: self.pso_inertia,
+            cognitive: self.pso_cognitive,
+            social: self.pso_social,
+            seed: self.pso_seed,
+        };
+        if let Err(e) = pso.validate() {
+            return bad_input(format!(
+                "--pso-{}",
+                e.to_string()
+                    .replace("invalid parameter ", "")
+                    .replace('_', "-")
+            ));
+        }
+        let oracle = OracleOptions {
+            max_plans: Some(self.oracle_budget),
+            max_seconds: self.oracle_seconds,
+            prune: true,
+        };
+        if let Err(e) = Oracle::new(oracle.clone()) {
+            return bad_input(format!("--oracle-budget/--oracle-seconds: {e}"));
+        }
+        Ok(SolverOptions { pso, oracle })
+    }
+}
+
+fn parse_list(flag: &str, text: &str) -> anyhow::Result<Vec<usize>> {
+    let values: Result<Vec<usize>, _> =
+        text.split(',').map(|v| v.trim().parse::<usize>()).collect();
+    match values {
+        Ok(v) if !v.is_empty() && v.iter().all(|&x| x > 0) => Ok(v),
+        _ => bad_input(format!(
+            "{flag} must be a comma-separated list of positive integers, got '{text}'"
+        )),
+    }
+}
+
+#[derive(Args, Debug)]
+pub struct GapArgs {
+    /// UAV counts, comma-separated.
+    #[arg(long)]
+    uavs: String,
+    /// Location counts, comma-separated.
+    #[arg(long)]
+    locations: String,
+    /// Resource types.
+    #[arg(long, default_value_t = 3)]
+    types: usize,
+    /// Instances per (uavs, locations) cell.
+    #[arg(long, default_value_t = 10)]
+    reps: usize,
+    /// Master seed; instance seeds derive from (seed, cell, repetition).
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Solvers to compare, comma-separated.
+    #[arg(long, default_value = "ptcfa,ocfa,pso")]
+    solvers: String,
+    /// mission-time or coalition-time.
+    #[arg(long, default_value = "mission-time")]
+    objective: String,
+    /// Run the oracle only on instances with at most this many UAVs.
+    #[arg(long, default_value_t = 5)]
+    oracle_max_uavs: usize,
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Print one JSON object per instance instead of the tables.
+    #[arg(long)]
+    json: bool,
+    #[command(flatten)]
+    planners: PlannerArgs,
+}
+
+struct GapRow {
+    seed: u64,
+    uavs: usize,
+    locations: usize,
+    rep: usize,
+    oracle: Option<MissionReport>,
+    lower_bound: Option<f64>,
+    reports: Vec<MissionReport>,
+}
+
+pub fn gap(args: GapArgs) -> anyhow::Result<()> {
+    let uav_list = parse_list("--uavs", &args.uavs)?;
+    let location_list = parse_list("--locations", &args.locations)?;
+    if args.reps == 0 {
+        return bad_input("--reps must be at least 1");
+    }
+    if args.types == 0 {
+        return bad_input("--types: at least one resource type is required");
+    }
+    let objective: Objective = args
+        .objective
+        .parse()
+        .or_else(|e: String| bad_input(format!("--objective: {e}")))?;
+    let options = args.planners.options()?;
+    let names: Vec<String> = args
+        .solvers
+        .split(',')
+        .map(|s| s.trim().to_string())
+        .collect();
+    for name in &names {
+        if name == "oracle" {
+            return bad_input(
+                "--solvers: the oracle is the reference of `gap`, not one of the compared solvers",
+            );
+        }
+        solver_by_name(name, &options).or_else(|e| bad_input(format!("--solvers: {e}")))?;
+    }
+    let mut work = Vec::new();
+    for (ui, &n) in uav_list.iter().enumerate() {
+        for (li, &m) in location_list.iter().enumerate() {
+            let cell = (ui * location_list.len() + li) as u64;
+            for rep in 0..args.reps {
+                work.push((n, m, rep, derive_seed(args.seed, &[cell, rep as u64])));
+            }
+        }
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.jobs.unwrap_or(0))
+        .build()?;
+    let progress = indicatif::ProgressBar::new(work.len() as u64);
+    progress.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} instances, ETA {eta}")
+            .expect("valid template"),
+    );
+    let types = args.types;
+    let oracle_max = args.oracle_max_uavs;
+    let rows: Vec<anyhow::Result<GapRow>> = pool.install(|| {
+        use rayon::prelude::*;
+        work.par_iter()
+            .map(|&(n, m, rep, seed)| {
+                let settings = GeneratorSettings {
+                    resource_types: types,
+                    ..GeneratorSettings::new(n, m).map_err(generator_error)?
+                };
+                let scenario = generate_scenario(&settings, seed).map_err(generator_error)?;
+                let mut instance_options = options.clone();
+                instance_options.pso.seed = seed;
+                let mut reports = Vec::new();
+                for name in &names {
+                    let solver = solver_by_name(name, &instance_options)?;
+                    reports.push(solver.solve(&scenario, objective)?);
+                }
+                let oracle = if n <= oracle_max {
+                    Some(solver_by_name("oracle", &instance_options)?.solve(&scenario, objective)?)
+                } else {
+                    None
+                };
+                let lower_bound = if objective == Objective::MissionTime {
+                    mission_time_lower_bound(&scenario)?.mission_time
+                } else {
+                    None
+                };
+                progress.inc(1);
+                Ok(GapRow {
+                    seed,
+                    uavs: n,
+                    locations: m,
+                    rep,
+                    oracle,
+                    lower_bound,
+                    reports,
+                })
+            })
+            .collect()
+    });
+    progress.finish_and_clear();
+    let rows: Vec<GapRow> = rows.into_iter().collect::<anyhow::Result<_>>()?;
+    if args.json {
+        for r in &rows {
+            let mut v = json!({
+                "seed": r.seed,
+                "uavs": r.uavs,
+                "locations": r.locations,
+                "rep": r.rep,
+                "objective": objective.as_str(),
+                "oracle_mission_time": r.oracle.as_ref().map(|o| o.mission_time),
+                "oracle_objective": r.oracle.as_ref().map(|o| objective.value(o)),
+                "oracle_status": r.oracle.as_ref().map_or("skipped", |o| o.status.as_str()),
+                "oracle_compute_ms": r.oracle.as_ref().map(|o| o.compute_ms),
+                "lower_bound": r.lower_bound,
+            });
+            for rep in &r.reports {
+                v[format!("{}_mission_time", rep.solver)] = json!(rep.mission_time);
+                v[format!("{}_objective", rep.solver)] = json!(objective.value(rep));
+                v[format!("{}_status", rep.solver)] = json!(rep.status.as_str());
+                v[format!("{}_compute_ms", rep.solver)] = json!(rep.compute_ms);
+            }
+            println!("{}", serde_json::to_string(&v)?);
+        }
+        return Ok(());
+    }
+    let mut table = Table::new(&[
+        "uavs",
+        "locations",
+        "solver",
+        "reference",
+        "n",
+        "mean gap %",
+        "median gap %",
+        "max gap %",
+    ]);
+    for &n in &uav_list {
+        for &m in &location_list {
+            let cell: Vec<&GapRow> = rows
+                .iter()
+                .filter(|r| r.uavs == n && r.locations == m)
+                .collect();
+            for (si, name) in names.iter().enumerate() {
+                let mut gaps = Vec::new();
+                let mut references = std::collections::BTreeSet::new();
+                for r in &cell {
+                    let oracle_value = r
+                        .oracle
+                        .as_ref()
+                        .filter(|o| o.status == Status::Optimal)
+                        .map(|o| objective.value(o));
+                    let (reference, kind) = match (oracle_value, r.lower_bound) {
+                        (Some(v), _) => (v, "oracle"),
+                        (None, Some(b)) => (b, "bound"),
+                        (None, None) => continue,
+                    };
+                    let report = &r.reports[si];
+                    if report.status != Status::Heuristic && report.status != Status::Optimal {
+                        continue;
+                    }
+                    if reference > 0.0 {
+                        gaps.push(100.0 * (objective.value(report) - reference) / reference);
+                        references.insert(kind);
+                    }
+                }
+                if gaps.is_empty() {
+                    table.row(vec![
+                        n.to_string(),
+                        m.to_string(),
+                        name.clone(),
+                        "-".into(),
+                        "0".into(),
+                        "-".into(),
+                        "-".into(),
+                        "-".into(),
+                    ]);
+                    continue;
+                }
+                gaps.sort_by(f64::total_cmp);
+                let mean = gaps.iter().sum::<f64>() / gaps.len() as f64;
+                let median = if gaps.len() % 2 == 1 {
+                    gaps[gaps.len() / 2]
+                } else {
+                    (gaps[gaps.len() / 2 - 1] + gaps[gaps.len() / 2]) / 2.0
+                };
+                table.row(vec![
+                    n.to_string(),
+                    m.to_string(),
+                    name.clone(),
+                    references.into_iter().collect::<Vec<_>>().join("+"),
+                    gaps.len().to_string(),
+                    format!("{mean:.2}"),
+                    format!("{median:.2}"),
+                    format!("{:.2}", gaps[gaps.len() - 1]),
+                ]);
+            }
+        }
+    }
+    println!("Gap of each solver's {objective} to the oracle's proven optimum, or to the LP lower bound where the oracle did not run or finish:");
+    print!("{}", table.render());
+    let oracle_runs: Vec<&MissionReport> = rows.iter().filter_map(|r| r.oracle.as_ref()).collect();
+    if !oracle_runs.is_empty() {
+        let optimal = oracle_runs
+            .iter()
+            .filter(|o| o.status == Status::Optimal)
+            .count();
+        println!(
+            "oracle: {optimal} of {} instances proven optimal",
+            oracle_runs.len()
+        );
     }
     Ok(())
 }

@@ -48,6 +48,8 @@ enum Command {
     Energy(commands::EnergyArgs),
     /// Solve one mission and print its per-coalition trace.
     Solve(commands::SolveArgs),
+    /// Solvers against the oracle's optimum or the LP lower bound on generated instances.
+    Gap(commands::GapArgs),
 }
 
 fn main() -> ExitCode {
@@ -64,6 +66,7 @@ fn main() -> ExitCode {
         Command::Dubins(args) => commands::dubins(args),
         Command::Energy(args) => commands::energy(args),
         Command::Solve(args) => commands::solve(args),
+        Command::Gap(args) => commands::gap(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

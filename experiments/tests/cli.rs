@@ -246,3 +246,111 @@ fn energy_reports_monte_carlo_exact_and_paper() {
     let exact = v["exact_share"].as_f64().unwrap();
     assert!(exact > 0.0 && exact < 1.0);
 }
+
+#[test]
+fn solve_accepts_the_planners_and_gap_reports_every_solver() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("s.json");
+    let out = uavc(&[
+        "generate",
+        "--uavs",
+        "3",
+        "--locations",
+        "3",
+        "--seed",
+        "2",
+        "--output",
+        path.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    let mut oracle_time = None;
+    let mut times = Vec::new();
+    for solver in ["ptcfa", "ocfa", "pso", "oracle"] {
+        let out = uavc(&[
+            "solve",
+            path.to_str().unwrap(),
+            "--solver",
+            solver,
+            "--json",
+            "--pso-iterations",
+            "20",
+        ]);
+        assert!(out.status.success(), "{solver}: {}", stderr(&out));
+        let r: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let t = r["mission_time"].as_f64().unwrap();
+        if solver == "oracle" {
+            assert_eq!(r["status"], "optimal");
+            oracle_time = Some(t);
+        } else if solver == "pso" {
+            times.push(t);
+        }
+    }
+    // PSO's plans lie in the oracle's plan space, so the optimum is no worse. (Online solvers
+    // may let free UAVs wait, which plans do not, so they are not bounded by it.)
+    let best = oracle_time.unwrap();
+    assert!(
+        times.iter().all(|&t| t >= best - 1e-9),
+        "{times:?} vs {best}"
+    );
+
+    let out = uavc(&[
+        "gap",
+        "--uavs",
+        "3",
+        "--locations",
+        "2,3",
+        "--reps",
+        "2",
+        "--solvers",
+        "ptcfa,pso",
+        "--pso-iterations",
+        "10",
+        "--json",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let lines: Vec<serde_json::Value> = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 4);
+    for v in &lines {
+        for key in [
+            "seed",
+            "uavs",
+            "locations",
+            "oracle_mission_time",
+            "oracle_status",
+            "lower_bound",
+            "ptcfa_mission_time",
+            "pso_mission_time",
+        ] {
+            assert!(v.get(key).is_some(), "missing {key}");
+        }
+        let bound = v["lower_bound"].as_f64().unwrap();
+        let oracle = v["oracle_mission_time"].as_f64().unwrap();
+        assert!(bound <= oracle + 1e-9);
+        assert!(oracle <= v["pso_mission_time"].as_f64().unwrap() + 1e-9);
+        assert!(bound <= v["ptcfa_mission_time"].as_f64().unwrap() + 1e-9);
+    }
+    let out = uavc(&[
+        "gap",
+        "--uavs",
+        "3,x",
+        "--locations",
+        "3",
+        "--solvers",
+        "ptcfa",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("--uavs"));
+    let out = uavc(&[
+        "solve",
+        path.to_str().unwrap(),
+        "--solver",
+        "pso",
+        "--pso-swarm",
+        "0",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("swarm"), "{}", stderr(&out));
+}

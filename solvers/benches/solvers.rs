@@ -1,12 +1,16 @@
 //! Whole-mission solver timings.
 //!
-//! Target: a full PTCFA and a full OCFA mission with 20 UAVs and 20 locations, at sensor range
-//! 1500 m and 300 m, median ≤ 1 ms on one core (the paper's Table 1 reports 19–30 ms).
+//! Targets (one core):
+//! - a full PTCFA and a full OCFA mission with 20 UAVs and 20 locations, at sensor range 1500 m
+//!   and 300 m: median ≤ 1 ms (the paper's Table 1 reports 19–30 ms);
+//! - PSO on 20 × 20 with the default swarm: ≤ 2 s (the paper's Table 1: 50–90 s);
+//! - the oracle on 4 × 4, proven optimal: ≤ 1 s;
+//! - the LP lower bound on 20 × 20: no target, reported.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use uav_coalitions::{generate, GeneratorSettings, Objective, Solver};
-use uav_coalitions_solvers::{Ocfa, Ptcfa};
+use uav_coalitions_solvers::{mission_time_lower_bound, Ocfa, Oracle, Pso, Ptcfa};
 
 fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("mission_20x20");
@@ -32,6 +36,40 @@ fn bench(c: &mut Criterion) {
             });
         }
     }
+    group.finish();
+
+    let mut group = c.benchmark_group("planners");
+    group.sample_size(10);
+    let big = generate(&GeneratorSettings::new(20, 20).unwrap(), 3).unwrap();
+    group.bench_function("pso_default_20x20", |b| {
+        b.iter(|| {
+            Pso::default()
+                .solve(black_box(&big), Objective::MissionTime)
+                .unwrap()
+                .mission_time
+        })
+    });
+    group.bench_function("bound_20x20", |b| {
+        b.iter(|| {
+            mission_time_lower_bound(black_box(&big))
+                .unwrap()
+                .mission_time
+        })
+    });
+    let small: Vec<_> = (0..4)
+        .map(|seed| generate(&GeneratorSettings::new(4, 4).unwrap(), seed).unwrap())
+        .collect();
+    let mut i = 0;
+    group.bench_function("oracle_4x4", |b| {
+        b.iter(|| {
+            i = (i + 1) % small.len();
+            let r = Oracle::default()
+                .solve(black_box(&small[i]), Objective::MissionTime)
+                .unwrap();
+            assert_eq!(r.status.as_str(), "optimal");
+            r.mission_time
+        })
+    });
     group.finish();
 }
 

@@ -5,6 +5,9 @@
 //!
 //! - [`Ptcfa`] (paper §3.1) and [`Ocfa`] (§3.2, its second part an exact MILP in good_lp) —
 //!   online rules ([`PtcfaRule`], [`OcfaRule`]) that decide at every event;
+//! - [`Pso`] (§3.3) on argmin's particle swarm, a full-knowledge planner;
+//! - [`Oracle`]: exhaustive search over plans, proven optimal on small instances;
+//! - [`bound::mission_time_lower_bound`]: an LP lower bound (clarabel) for large ones;
 //! - [`registry::solver_by_name`]: the solvers by their names.
 //!
 //! ```
@@ -18,16 +21,44 @@
 //! assert!(report.unserved.is_empty());
 //! ```
 
+pub mod bound;
 pub mod ocfa;
+pub mod oracle;
+pub mod pso;
 pub mod ptcfa;
 pub mod registry;
 
+pub use bound::{mission_time_lower_bound, LowerBound};
 pub use ocfa::{Ocfa, OcfaRule};
+pub use oracle::{Oracle, OracleOptions};
+pub use pso::{Pso, PsoOptions};
 pub use ptcfa::{Ptcfa, PtcfaRule};
 
 use std::time::Instant;
-use uav_coalitions::engine::{run_online, CoalitionRule, EngineOptions};
-use uav_coalitions::{MissionReport, Objective, Scenario, SolveError, Status};
+use uav_coalitions::engine::{run_online, run_plan, CoalitionRule, EngineOptions};
+use uav_coalitions::{MissionReport, Objective, Plan, Scenario, SolveError, Status};
+
+/// Execute a planner's plan through the engine (the one yardstick) and report it; the compute
+/// time runs from `started` (planning included). An incomplete execution is `incomplete`.
+pub(crate) fn plan_report(
+    name: &str,
+    scenario: &Scenario,
+    objective: Objective,
+    plan: &Plan,
+    status_if_complete: Status,
+    started: Instant,
+) -> Result<MissionReport, SolveError> {
+    let outcome = run_plan(scenario, plan, EngineOptions::default())?;
+    let compute_ms = started.elapsed().as_secs_f64() * 1e3;
+    let status = if outcome.complete {
+        status_if_complete
+    } else {
+        Status::Incomplete
+    };
+    Ok(MissionReport::from_outcome(
+        name, objective, status, scenario, &outcome, compute_ms,
+    ))
+}
 
 /// Run an online rule through the engine and time it: the whole simulated mission is the solve.
 pub(crate) fn run_online_solver(

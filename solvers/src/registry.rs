@@ -1,32 +1,38 @@
 //! Solvers by name.
 
-use crate::{Ocfa, Ptcfa};
-use uav_coalitions::Solver;
+use crate::{Ocfa, Oracle, OracleOptions, Pso, PsoOptions, Ptcfa};
+use uav_coalitions::{SolveError, Solver};
 
 /// The names [`solver_by_name`] knows, in the order the CLI lists them.
-pub const SOLVER_NAMES: [&str; 2] = ["ptcfa", "ocfa"];
+pub const SOLVER_NAMES: [&str; 4] = ["ptcfa", "ocfa", "pso", "oracle"];
 
 /// Parameters of the solvers that have any; each solver reads its own.
 #[derive(Debug, Clone, Default, PartialEq)]
-pub struct SolverOptions {}
-
-/// An unknown solver name.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown solver '{name}' (known: {known})")]
-pub struct UnknownSolver {
-    pub name: String,
-    pub known: String,
+pub struct SolverOptions {
+    pub pso: PsoOptions,
+    pub oracle: OracleOptions,
 }
 
-/// The solver registered as `name`.
+/// Why [`solver_by_name`] failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RegistryError {
+    #[error("unknown solver '{name}' (known: {known})")]
+    UnknownSolver { name: String, known: String },
+    #[error(transparent)]
+    InvalidOptions(#[from] SolveError),
+}
+
+/// The solver registered as `name`, with its options from `options`.
 pub fn solver_by_name(
     name: &str,
-    _options: &SolverOptions,
-) -> Result<Box<dyn Solver>, UnknownSolver> {
+    options: &SolverOptions,
+) -> Result<Box<dyn Solver>, RegistryError> {
     match name {
         "ptcfa" => Ok(Box::new(Ptcfa)),
         "ocfa" => Ok(Box::new(Ocfa)),
-        _ => Err(UnknownSolver {
+        "pso" => Ok(Box::new(Pso::new(options.pso.clone())?)),
+        "oracle" => Ok(Box::new(Oracle::new(options.oracle.clone())?)),
+        _ => Err(RegistryError::UnknownSolver {
             name: name.to_string(),
             known: SOLVER_NAMES.join(", "),
         }),
@@ -50,6 +56,6 @@ mod tests {
         let err = solver_by_name("simplex", &SolverOptions::default())
             .err()
             .unwrap();
-        assert!(err.to_string().contains("ptcfa"));
+        assert!(err.to_string().contains("ptcfa") && err.to_string().contains("oracle"));
     }
 }

@@ -1,0 +1,362 @@
+//! The exhaustive oracle: the best plan by the objective over every plan the engine accepts
+//! (orderings of the locations × non-empty member subsets, each covering its location with the
+//! resources left by the coalitions before it), for small full-knowledge instances.
+//!
+//! Depth-first search with two prunings that keep it exact:
+//! - **partial-order reduction**: adjacent coalitions with disjoint members commute (their
+//!   formation instants depend only on their own members), so of the two orders only the one
+//!   with the smaller location first is explored;
+//! - **branch and bound**: a prefix's arrivals are final, and every unserved location still needs
+//!   a UAV that holds something it requires to fly there, at least the free-heading shortest
+//!   distance from that UAV's pose when it became free (mission-time objective; for
+//!   coalition time only the prefix's sum is used, since waiting UAVs move).
+//!
+//! A budget of previewed coalitions (and optionally seconds) turns an unfinished search into
+//! `budget-exceeded` with the best plan found.
+//!
+//! The optimum is over *plans*, in which a coalition forms as soon as its members are free.
+//! PSO's plans lie in that space, so the oracle bounds PSO; the online rules (PTCFA, OCFA) may
+//! keep a free UAV waiting for a later event, which no plan does, so on rare instances they can
+//! beat the oracle (a negative gap). The LP bound holds for every mission.
+
+use crate::plan_report;
+use std::time::Instant;
+use uav_coalitions::coalition::covers;
+use uav_coalitions::geometry::shortest_distance_to_point;
+use uav_coalitions::plan::PlanSimulator;
+use uav_coalitions::{MissionReport, Objective, Plan, Scenario, SolveError, Solver, Status};
+
+/// Oracle parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OracleOptions {
+    /// Coalitions previewed before giving up (deterministic); `None` for no limit.
+    pub max_plans: Option<u64>,
+    /// Wall-clock limit in seconds (not reproducible across machines); `None` for no limit.
+    pub max_seconds: Option<f64>,
+    /// Partial-order reduction and branch and bound; off only to check them.
+    pub prune: bool,
+}
+
+impl Default for OracleOptions {
+    fn default() -> Self {
+        OracleOptions {
+            max_plans: Some(20_000_000),
+            max_seconds: None,
+            prune: true,
+        }
+    }
+}
+
+/// How a search ended.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OracleResult {
+    /// The best complete plan found, if any.
+    pub plan: Option<Plan>,
+    /// Its objective value.
+    pub value: f64,
+    /// Whether the whole plan space was searched (the plan is then optimal, or none exists).
+    pub finished: bool,
+    /// Coalitions previewed.
+    pub plans: u64,
+}
+
+/// The oracle as a [`Solver`]. Needs full knowledge.
+#[derive(Debug, Clone, Default)]
+pub struct Oracle {
+    options: OracleOptions,
+}
+
+impl Oracle {
+    pub fn new(options: OracleOptions) -> Result<Self, SolveError> {
+        if let Some(s) = options.max_seconds {
+            if !s.is_finite() || s <= 0.0 {
+                return Err(SolveError::InvalidParameter {
+                    parameter: "max_seconds".into(),
+                    reason: format!("must be a positive finite number, got {s}"),
+                });
+            }
+        }
+        if options.max_plans == Some(0) {
+            return Err(SolveError::InvalidParameter {
+                parameter: "max_plans".into(),
+                reason: "must be at least 1".into(),
+            });
+        }
+        Ok(Oracle { options })
+    }
+
+    /// Search the plan space.
+    pub fn search(
+        &self,
+        scenario: &Scenario,
+        objective: Objective,
+    ) -> Result<OracleResult, SolveError> {
+        scenario.validate()?;
+        let start = PlanSimulator::new(scenario).ok_or_else(|| SolveError::NeedsFullKnowledge {
+            solver: "oracle".into(),
+        })?;
+        if scenario.uavs.len() > 24 {
+            return Err(SolveError::InvalidParameter {
+                parameter: "uavs".into(),
+                reason: format!(
+                    "the oracle enumerates member subsets; {} UAVs is far beyond its reach",
+                    scenario.uavs.len()
+                ),
+            });
+        }
+        let mut search = Search {
+            objective,
+            options: &self.options,
+            best_value: f64::INFINITY,
+            best_plan: None,
+            plans: 0,
+            exhausted: false,
+            started: Instant::now(),
+        };
+        search.dfs(&start, None);
+        Ok(OracleResult {
+            plan: search.best_plan,
+            value: search.best_value,
+            finished: !search.exhausted,
+            plans: search.plans,
+        })
+    }
+}
+
+struct Search<'o> {
+    objective: Objective,
+    options: &'o OracleOptions,
+    best_value: f64,
+    best_plan: Option<Plan>,
+    plans: u64,
+    exhausted: bool,
+    started: Instant,
+}
+
+/// Values closer than this are equal for pruning (only one optimum is needed).
+const TIE: f64 = 1e-9;
+
+fn objective_value(sim: &PlanSimulator<'_>, objective: Objective) -> f64 {
+    match objective {
+        Objective::MissionTime => sim.mission_time(),
+        Objective::CoalitionTime => sim.total_coalition_time(),
+    }
+}
+
+/// A lower bound on the objective of every completion of `sim` (see the module docs);
+/// infinity when no completion can cover the unserved locations.
+pub fn completion_bound(sim: &PlanSimulator<'_>, objective: Objective) -> f64 {
+    let scenario = sim.scenario();
+    let types = scenario.resource_types();
+    // Resources left must cover what is still required.
+    for t in 0..types {
+        let left: u64 = sim.uavs().iter().map(|u| u.remaining[t] as u64).sum();
+        let needed: u64 = (0..scenario.locations.len())
+            .filter(|&j| !sim.is_served(j))
+            .map(|j| scenario.locations[j].requirement[t] as u64)
+            .sum();
+        if left < needed {
+            return f64::INFINITY;
+        }
+    }
+    let mut bound = objective_value(sim, objective);
+    if objective == Objective::CoalitionTime {
+        return bound;
+    }
+    for (j, l) in scenario.locations.iter().enumerate() {
+        if sim.is_served(j) {
+            continue;
+        }
+        let needs_any = l.requirement.iter().any(|&r| r > 0);
+        let mut earliest = f64::INFINITY;
+        for u in sim.uavs() {
+            let useful = !needs_any
+                || l.requirement
+                    .iter()
+                    .zip(&u.remaining)
+                    .any(|(&r, &h)| r > 0 && h > 0);
+            if !useful {
+                continue;
+            }
+            let d = shortest_distance_to_point(&u.pose, &l.position, scenario.min_turn_radius)
+                .unwrap_or(0.0);
+            earliest = earliest.min(u.free_at + d / scenario.speed);
+        }
+        bound = bound.max(earliest);
+    }
+    bound
+}
+
+impl Search<'_> {
+    fn out_of_budget(&mut self) -> bool {
+        if self.exhausted {
+            return true;
+        }
+        let over_plans = self.options.max_plans.is_some_and(|m| self.plans >= m);
+        let over_time = self.options.max_seconds.is_some_and(|s| {
+            self.plans.is_multiple_of(256) && self.started.elapsed().as_secs_f64() >= s
+        });
+        if over_plans || over_time {
+            self.exhausted = true;
+        }
+        self.exhausted
+    }
+
+    /// `last`: the location and member mask of the plan's last coalition.
+    fn dfs(&mut self, sim: &PlanSimulator<'_>, last: Option<(usize, u32)>) {
+        if sim.all_served() {
+            let value = objective_value(sim, self.objective);
+            if value < self.best_value - TIE || self.best_plan.is_none() {
+                self.best_value = value;
+                self.best_plan = Some(sim.plan());
+            }
+            return;
+        }
+        let scenario = sim.scenario();
+        let n = scenario.uavs.len();
+        let prune = self.options.prune;
+        let mut children = Vec::new();
+        for (j, l) in scenario.locations.iter().enumerate() {
+            if sim.is_served(j) {
+                continue;
+            }
+            for mask in 1u32..(1u32 << n) {
+                if prune {
+                    if let Some((last_location, last_mask)) = last {
+                        if mask & last_mask == 0 && j < last_location {
+                            continue; // the commuted order is explored instead
+                        }
+                    }
+                }
+                let members: Vec<usize> = (0..n).filter(|&k| mask & (1 << k) != 0).collect();
+                if !covers(
+                    &l.requirement,
+                    members.iter().map(|&k| sim.uavs()[k].remaining.as_slice()),
+                ) {
+                    continue;
+                }
+                if self.out_of_budget() {
+                    return;
+                }
+                self.plans += 1;
+                let Ok(formation) = sim.preview(j, &members) else {
+                    continue;
+                };
+                let mut child = sim.clone();
+                child.commit(formation);
+                let key = if prune {
+                    let bound = completion_bound(&child, self.objective);
+                    if bound >= self.best_value - TIE {
+                        continue;
+                    }
+                    bound
+                } else {
+                    0.0
+                };
+                children.push((key, j, mask, child));
+            }
+        }
+        if prune {
+            // Most promising first, so good incumbents come early.
+            children.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+        }
+        for (key, j, mask, child) in children {
+            if prune && key >= self.best_value - TIE {
+                continue;
+            }
+            self.dfs(&child, Some((j, mask)));
+            if self.exhausted {
+                return;
+            }
+        }
+    }
+}
+
+impl Solver for Oracle {
+    fn name(&self) -> &str {
+        "oracle"
+    }
+
+    fn solve(
+        &self,
+        scenario: &Scenario,
+        objective: Objective,
+    ) -> Result<MissionReport, SolveError> {
+        let started = Instant::now();
+        let result = self.search(scenario, objective)?;
+        let status = match (&result.plan, result.finished) {
+            (Some(_), true) => Status::Optimal,
+            (None, true) => Status::Infeasible,
+            (_, false) => Status::BudgetExceeded,
+        };
+        let plan = result.plan.unwrap_or_default();
+        let mut report = plan_report(self.name(), scenario, objective, &plan, status, started)?;
+        if status != Status::Optimal {
+            report.status = status; // an empty or partial plan is not "incomplete" by itself
+        }
+        Ok(report)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use uav_coalitions::{generate, GeneratorSettings};
+
+    #[test]
+    fn pruned_search_finds_the_plain_enumeration_optimum() {
+        let mut compared = 0;
+        for seed in 0..120u64 {
+            let (n, m) = [(2, 2), (3, 2), (2, 3), (3, 3)][(seed % 4) as usize];
+            let settings = GeneratorSettings {
+                capacity_max: Some(2),
+                ..GeneratorSettings::new(n, m).unwrap()
+            };
+            let s = generate(&settings, seed).unwrap();
+            for objective in Objective::ALL {
+                let pruned = Oracle::default().search(&s, objective).unwrap();
+                let plain = Oracle::new(OracleOptions {
+                    prune: false,
+                    max_plans: None,
+                    ..OracleOptions::default()
+                })
+                .unwrap()
+                .search(&s, objective)
+                .unwrap();
+                assert!(pruned.finished && plain.finished);
+                assert_eq!(pruned.plan.is_some(), plain.plan.is_some(), "seed {seed}");
+                assert!(
+                    (pruned.value - plain.value).abs() < 1e-6 || pruned.plan.is_none(),
+                    "seed {seed} {objective}: pruned {} vs plain {}",
+                    pruned.value,
+                    plain.value
+                );
+                assert!(pruned.plans <= plain.plans);
+                compared += 1;
+            }
+        }
+        assert!(compared >= 200);
+    }
+
+    #[test]
+    fn optimal_report_matches_the_search_value() {
+        let s = generate(&GeneratorSettings::new(3, 3).unwrap(), 4).unwrap();
+        let oracle = Oracle::default();
+        let result = oracle.search(&s, Objective::MissionTime).unwrap();
+        let report = oracle.solve(&s, Objective::MissionTime).unwrap();
+        assert_eq!(report.status, Status::Optimal);
+        assert!((report.mission_time - result.value).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_tiny_budget_is_budget_exceeded() {
+        let s = generate(&GeneratorSettings::new(4, 4).unwrap(), 4).unwrap();
+        let oracle = Oracle::new(OracleOptions {
+            max_plans: Some(3),
+            ..OracleOptions::default()
+        })
+        .unwrap();
+        let report = oracle.solve(&s, Objective::MissionTime).unwrap();
+        assert_eq!(report.status, Status::BudgetExceeded);
+    }
+}
