@@ -90,9 +90,19 @@ pub enum GeneratorError {
         uavs: usize,
         locations: usize,
     },
+    #[error("the feasibility filter would pass with probability {pass_probability:.2e} (uavs {uavs}, locations {locations}, resource_types {resource_types}): the capacity distribution cannot cover the requirements; raise capacity_max or the UAV count, or turn the filter off")]
+    FilterHopeless {
+        pass_probability: f64,
+        uavs: usize,
+        locations: usize,
+        resource_types: usize,
+    },
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
 }
+
+/// Below this exact pass probability the feasibility filter is not attempted.
+pub const HOPELESS_PASS_PROBABILITY: f64 = 1e-6;
 
 impl GeneratorSettings {
     /// Settings for N UAVs and M locations, all else at the paper's defaults.
@@ -162,6 +172,18 @@ impl GeneratorSettings {
 /// ```
 pub fn generate(settings: &GeneratorSettings, seed: u64) -> Result<Scenario, GeneratorError> {
     settings.validate()?;
+    if settings.feasibility_filter {
+        // Fail fast, before millions of redraws, where the filter (almost) never passes.
+        let pass_probability = 1.0 - exact_failure_probability(settings);
+        if pass_probability < HOPELESS_PASS_PROBABILITY {
+            return Err(GeneratorError::FilterHopeless {
+                pass_probability,
+                uavs: settings.uavs,
+                locations: settings.locations,
+                resource_types: settings.resource_types,
+            });
+        }
+    }
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let (low, high) = (settings.margin, settings.side - settings.margin);
     let point = |rng: &mut ChaCha8Rng| {
@@ -431,19 +453,32 @@ mod tests {
             max_retries: 50,
             ..GeneratorSettings::new(2, 10).unwrap()
         };
-        // With zero capacity only an all-zero requirement (30 zero draws) passes: never, in
-        // practice; every round is hopeless, so no capacity is drawn at all.
+        // With zero capacity only an all-zero requirement (30 zero draws) passes: probability
+        // 4^-30, refused before any draw.
         let err = generate(&settings, 0).unwrap_err();
         assert!(
-            matches!(err, GeneratorError::FilterExhausted { retries: 0, .. }),
+            matches!(err, GeneratorError::FilterHopeless { .. }),
             "{err}"
         );
-        // A requirement that is coverable but rarely covered runs out of capacity draws.
-        let settings = GeneratorSettings {
-            capacity_max: Some(1),
-            max_retries: 2,
-            ..GeneratorSettings::new(3, 10).unwrap()
+        // Five UAVs cannot cover eleven types of fifteen locations (pass probability ≈ 1e-7).
+        let paper_fig12 = GeneratorSettings {
+            resource_types: 11,
+            ..GeneratorSettings::new(5, 15).unwrap()
         };
+        assert!(matches!(
+            generate(&paper_fig12, 0),
+            Err(GeneratorError::FilterHopeless { .. })
+        ));
+        // A requirement that is coverable but rarely covered runs out of capacity draws.
+        // (Two types, capacities 0..=2: passes with probability ≈ 3e-5 per draw, 100 draws.)
+        let settings = GeneratorSettings {
+            capacity_max: Some(2),
+            resource_types: 2,
+            max_retries: 1,
+            ..GeneratorSettings::new(5, 10).unwrap()
+        };
+        let pass = 1.0 - exact_failure_probability(&settings);
+        assert!(pass > HOPELESS_PASS_PROBABILITY && pass < 1e-3, "{pass}");
         let err = generate(&settings, 0).unwrap_err();
         assert!(
             matches!(err, GeneratorError::FilterExhausted { .. }),

@@ -1,6 +1,9 @@
 //! The `uavc` subcommands.
 
+use crate::manifest::{parse, Experiment};
 use crate::output::{write_atomic, Table};
+use crate::paper::{execute, finish, paper_experiments};
+use crate::runner::{merge_rows, RunOptions, SharedRuns};
 use crate::{bad_input, read_input, BadInput};
 use clap::Args;
 use nalgebra::Point2;
@@ -739,5 +742,195 @@ pub fn gap(args: GapArgs) -> anyhow::Result<()> {
             oracle_runs.len()
         );
     }
+    Ok(())
+}
+
+fn parse_shard(text: Option<&str>) -> anyhow::Result<Option<(usize, usize)>> {
+    let from_env = || -> Option<String> {
+        let id: usize = std::env::var("SLURM_ARRAY_TASK_ID").ok()?.parse().ok()?;
+        let count: usize = std::env::var("SLURM_ARRAY_TASK_COUNT").ok()?.parse().ok()?;
+        let min: usize = std::env::var("SLURM_ARRAY_TASK_MIN")
+            .ok()
+            .and_then(|m| m.parse().ok())
+            .unwrap_or(0);
+        Some(format!("{}/{count}", id.checked_sub(min)?))
+    };
+    let Some(text) = text.map(str::to_string).or_else(from_env) else {
+        return Ok(None);
+    };
+    let parsed = text.split_once('/').and_then(|(i, n)| {
+        Some((
+            i.trim().parse::<usize>().ok()?,
+            n.trim().parse::<usize>().ok()?,
+        ))
+    });
+    match parsed {
+        Some((i, n)) if n > 0 && i < n => Ok(Some((i, n))),
+        _ => bad_input(format!(
+            "--shard must be I/N with 0 ≤ I < N (for example 0/4), got '{text}'"
+        )),
+    }
+}
+
+fn check_jobs(jobs: Option<usize>) -> anyhow::Result<()> {
+    if jobs == Some(0) {
+        return bad_input("--jobs must be at least 1");
+    }
+    Ok(())
+}
+
+fn load_manifest(path: &PathBuf, reps: Option<usize>) -> anyhow::Result<Experiment> {
+    let text = read_input(path)?;
+    let mut experiment =
+        parse(&path.display().to_string(), &text).or_else(|e| bad_input(e.to_string()))?;
+    if let Some(r) = reps {
+        if r == 0 {
+            return bad_input("--reps must be at least 1");
+        }
+        experiment.repetitions = r;
+        experiment.source = format!("{text}\n# repetitions overridden on the command line: {r}\n");
+    }
+    Ok(experiment)
+}
+
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    /// The manifest (TOML).
+    manifest: PathBuf,
+    /// Output folder (default: results/<manifest name>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Override the manifest's repetitions.
+    #[arg(long)]
+    reps: Option<usize>,
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Finish an interrupted run in the same folder without redoing finished units.
+    #[arg(long)]
+    resume: bool,
+    /// Run every N-th unit, starting at I (`I/N`, 0-based); default from SLURM_ARRAY_TASK_ID
+    /// and SLURM_ARRAY_TASK_COUNT when set.
+    #[arg(long)]
+    shard: Option<String>,
+}
+
+pub fn run(args: RunArgs) -> anyhow::Result<()> {
+    check_jobs(args.jobs)?;
+    let shard = parse_shard(args.shard.as_deref())?;
+    let experiment = load_manifest(&args.manifest, args.reps)?;
+    let out = args
+        .out
+        .unwrap_or_else(|| PathBuf::from("results").join(&experiment.name));
+    let options = RunOptions {
+        jobs: args.jobs,
+        shard,
+        resume: args.resume,
+        progress: true,
+    };
+    let started = std::time::Instant::now();
+    execute(&experiment, &out, &options, None)?;
+    eprintln!(
+        "{}: done in {:.1} s, written to {}",
+        experiment.name,
+        started.elapsed().as_secs_f64(),
+        out.display()
+    );
+    Ok(())
+}
+
+#[derive(Args, Debug)]
+pub struct MergeArgs {
+    /// Shard output folders of one manifest.
+    #[arg(required = true)]
+    dirs: Vec<PathBuf>,
+    /// Where to write the merged tables and charts (default: merged/<manifest name>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+pub fn merge(args: MergeArgs) -> anyhow::Result<()> {
+    let first = args.dirs[0].join("manifest.toml");
+    let text = read_input(&first)?;
+    let experiment =
+        parse(&first.display().to_string(), &text).or_else(|e| bad_input(e.to_string()))?;
+    // A --reps override is recorded in the stored manifest's last line.
+    let mut experiment = experiment;
+    if let Some(r) = text
+        .lines()
+        .last()
+        .and_then(|l| l.strip_prefix("# repetitions overridden on the command line: "))
+        .and_then(|r| r.trim().parse().ok())
+    {
+        experiment.repetitions = r;
+    }
+    experiment.source = text;
+    let rows = merge_rows(&experiment, &args.dirs)?;
+    let out = args
+        .out
+        .unwrap_or_else(|| PathBuf::from("merged").join(&experiment.name));
+    finish(&experiment, &rows, &out)?;
+    eprintln!("merged {} rows into {}", rows.len(), out.display());
+    Ok(())
+}
+
+#[derive(Args, Debug)]
+pub struct PaperArgs {
+    /// Override every manifest's repetitions (the paper: 100).
+    #[arg(long)]
+    reps: Option<usize>,
+    /// Output folder; one sub-folder per manifest.
+    #[arg(long, default_value = "reports")]
+    out: PathBuf,
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Finish an interrupted run without redoing finished units.
+    #[arg(long)]
+    resume: bool,
+}
+
+pub fn paper(args: PaperArgs) -> anyhow::Result<()> {
+    check_jobs(args.jobs)?;
+    if args.reps == Some(0) {
+        return bad_input("--reps must be at least 1");
+    }
+    let experiments = paper_experiments(args.reps)?;
+    let shared = SharedRuns::default();
+    let started = std::time::Instant::now();
+    let options = RunOptions {
+        jobs: args.jobs,
+        shard: None,
+        resume: true,
+        progress: true,
+    };
+    for (i, experiment) in experiments.iter().enumerate() {
+        let dir = args.out.join(&experiment.name);
+        if !args.resume {
+            // A fresh regeneration: forget this folder's previous rows (every other file is
+            // rewritten whole).
+            for stale in ["rows.jsonl", "manifest.toml"] {
+                let p = dir.join(stale);
+                if p.exists() {
+                    std::fs::remove_file(&p)?;
+                }
+            }
+        }
+        let t = std::time::Instant::now();
+        execute(experiment, &dir, &options, Some(&shared))?;
+        eprintln!(
+            "[{}/{}] {:<22} {:>8.1} s  {}",
+            i + 1,
+            experiments.len(),
+            experiment.name,
+            t.elapsed().as_secs_f64(),
+            experiment.description
+        );
+    }
+    eprintln!(
+        "all paper artefacts in {} after {:.1} s",
+        args.out.display(),
+        started.elapsed().as_secs_f64()
+    );
     Ok(())
 }

@@ -3,8 +3,13 @@
 //! Bad input (an unknown solver, a malformed file, a negative radius, NaN, zero UAVs) exits with
 //! code 2 and one message naming the field; nothing partial is written. Other failures exit 1.
 
+mod charts;
 mod commands;
+mod frames;
+mod manifest;
 mod output;
+mod paper;
+mod runner;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -50,6 +55,12 @@ enum Command {
     Solve(commands::SolveArgs),
     /// Solvers against the oracle's optimum or the LP lower bound on generated instances.
     Gap(commands::GapArgs),
+    /// Run a sweep manifest (TOML).
+    Run(commands::RunArgs),
+    /// Join shard outputs of one manifest into one table.
+    Merge(commands::MergeArgs),
+    /// Regenerate every artefact of the paper from the embedded manifests.
+    Paper(commands::PaperArgs),
 }
 
 fn main() -> ExitCode {
@@ -67,6 +78,9 @@ fn main() -> ExitCode {
         Command::Energy(args) => commands::energy(args),
         Command::Solve(args) => commands::solve(args),
         Command::Gap(args) => commands::gap(args),
+        Command::Run(args) => commands::run(args),
+        Command::Merge(args) => commands::merge(args),
+        Command::Paper(args) => commands::paper(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

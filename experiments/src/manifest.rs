@@ -139,6 +139,8 @@ pub struct Experiment {
     pub charts: Vec<ChartSpec>,
     /// Run the oracle (gap experiments) only up to this many UAVs.
     pub oracle_max_uavs: usize,
+    /// A paper table to build beside the results (`table1`).
+    pub paper_table: Option<String>,
     /// The manifest's text, stored beside its results.
     pub source: String,
 }
@@ -179,6 +181,8 @@ struct RawManifest {
     chart: Vec<Spanned<ChartSpec>>,
     #[serde(default)]
     oracle_max_uavs: Option<usize>,
+    #[serde(default)]
+    paper_table: Option<Spanned<String>>,
 }
 
 #[derive(Deserialize, Default)]
@@ -240,7 +244,12 @@ struct Context<'a> {
 }
 
 impl Context<'_> {
-    fn error(&self, span: std::ops::Range<usize>, key: &str, message: impl Into<String>) -> ManifestError {
+    fn error(
+        &self,
+        span: std::ops::Range<usize>,
+        key: &str,
+        message: impl Into<String>,
+    ) -> ManifestError {
         let (line, column) = line_column(self.text, span.start);
         ManifestError {
             file: self.file.to_string(),
@@ -324,17 +333,32 @@ pub fn parse(file: &str, text: &str) -> Result<Experiment, ManifestError> {
     let raw: RawManifest = toml::from_str(text).map_err(|e| {
         let span = e.span().unwrap_or(0..0);
         let message = e.message().to_string();
-        // serde names the offending key in its message ("unknown field `x`"); pass it on.
-        let key = message
-            .split('`')
-            .nth(1)
-            .map(str::to_string)
-            .unwrap_or_else(|| text[span.clone()].lines().next().unwrap_or("").trim().to_string());
+        // serde names an unknown or missing key in its message ("unknown field `x`"); for
+        // other errors the key is the one assigned on the offending line.
+        let named = (message.starts_with("unknown field") || message.starts_with("missing field"))
+            .then(|| message.split('`').nth(1).map(str::to_string))
+            .flatten();
+        let key = named.unwrap_or_else(|| {
+            let (line, _) = line_column(text, span.start);
+            let source_line = text.lines().nth(line - 1).unwrap_or("");
+            match source_line.split_once('=') {
+                Some((k, _)) => k.trim().trim_matches('"').to_string(),
+                None => source_line.trim().to_string(),
+            }
+        });
         cx.error(span, &key, message)
     })?;
     let name = raw.name.get_ref().clone();
-    if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') {
-        return Err(cx.error(raw.name.span(), "name", "must be non-empty letters, digits, '_' or '-' (it names the output folder)"));
+    if name.is_empty()
+        || !name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+    {
+        return Err(cx.error(
+            raw.name.span(),
+            "name",
+            "must be non-empty letters, digits, '_' or '-' (it names the output folder)",
+        ));
     }
     let kind = match raw.kind.as_ref().map(|k| k.get_ref().as_str()) {
         None | Some("sweep") => Kind::Sweep,
@@ -351,7 +375,11 @@ pub fn parse(file: &str, text: &str) -> Result<Experiment, ManifestError> {
     };
     let reps = *raw.repetitions.get_ref();
     if reps < 1 {
-        return Err(cx.error(raw.repetitions.span(), "repetitions", format!("must be at least 1, got {reps}")));
+        return Err(cx.error(
+            raw.repetitions.span(),
+            "repetitions",
+            format!("must be at least 1, got {reps}"),
+        ));
     }
     let mut solver_options = SolverOptions::default();
     if let Some(pso) = &raw.solver.pso {
@@ -384,7 +412,11 @@ pub fn parse(file: &str, text: &str) -> Result<Experiment, ManifestError> {
         }
         None if kind == Kind::Energy => Vec::new(),
         None => {
-            return Err(cx.error(0..0, "solvers", format!("is missing (known: {})", SOLVER_NAMES.join(", "))))
+            return Err(cx.error(
+                0..0,
+                "solvers",
+                format!("is missing (known: {})", SOLVER_NAMES.join(", ")),
+            ))
         }
     };
     let objectives: Vec<Objective> = match &raw.objectives {
@@ -394,7 +426,11 @@ pub fn parse(file: &str, text: &str) -> Result<Experiment, ManifestError> {
             }
             list.get_ref()
                 .iter()
-                .map(|o| o.get_ref().parse().map_err(|e: String| cx.error(o.span(), "objectives", e)))
+                .map(|o| {
+                    o.get_ref()
+                        .parse()
+                        .map_err(|e: String| cx.error(o.span(), "objectives", e))
+                })
                 .collect::<Result<_, _>>()?
         }
         None => vec![Objective::MissionTime],
@@ -407,10 +443,18 @@ pub fn parse(file: &str, text: &str) -> Result<Experiment, ManifestError> {
     for (key, values) in &raw.sweep {
         let k = key.get_ref();
         if !SWEEP_KEYS.contains(&k.as_str()) {
-            return Err(cx.error(key.span(), &format!("sweep.{k}"), format!("unknown sweep parameter (known: {})", SWEEP_KEYS.join(", "))));
+            return Err(cx.error(
+                key.span(),
+                &format!("sweep.{k}"),
+                format!("unknown sweep parameter (known: {})", SWEEP_KEYS.join(", ")),
+            ));
         }
         if values.get_ref().is_empty() {
-            return Err(cx.error(values.span(), &format!("sweep.{k}"), "the sweep lists no value"));
+            return Err(cx.error(
+                values.span(),
+                &format!("sweep.{k}"),
+                "the sweep lists no value",
+            ));
         }
         let mut checked = Vec::new();
         for v in values.get_ref() {
@@ -419,12 +463,17 @@ pub fn parse(file: &str, text: &str) -> Result<Experiment, ManifestError> {
                 toml::Value::Float(f) => Value::Float(*f),
                 toml::Value::Boolean(b) => Value::Bool(*b),
                 other => {
-                    return Err(cx.error(values.span(), &format!("sweep.{k}"), format!("values must be numbers or booleans, got {other}")))
+                    return Err(cx.error(
+                        values.span(),
+                        &format!("sweep.{k}"),
+                        format!("values must be numbers or booleans, got {other}"),
+                    ))
                 }
             };
             let mut g = generator.clone();
             let mut o = solver_options.clone();
-            apply(k, value, &mut g, &mut o).map_err(|e| cx.error(values.span(), &format!("sweep.{k}"), e))?;
+            apply(k, value, &mut g, &mut o)
+                .map_err(|e| cx.error(values.span(), &format!("sweep.{k}"), e))?;
             checked.push(value);
         }
         sweep.push((k.clone(), checked));
@@ -443,42 +492,85 @@ pub fn parse(file: &str, text: &str) -> Result<Experiment, ManifestError> {
         sweep,
         charts: raw.chart.iter().map(|c| c.get_ref().clone()).collect(),
         oracle_max_uavs: raw.oracle_max_uavs.unwrap_or(5),
+        paper_table: raw.paper_table.as_ref().map(|t| t.get_ref().clone()),
         source: text.to_string(),
     };
     // Every cell's settings must be valid before anything runs.
     for cell in experiment.cells() {
-        cell.generator
-            .validate()
-            .map_err(|e| cx.error(generator_span.clone(), "generator", format!("cell {}: {e}", cell.describe())))?;
+        cell.generator.validate().map_err(|e| {
+            cx.error(
+                generator_span.clone(),
+                "generator",
+                format!("cell {}: {e}", cell.describe()),
+            )
+        })?;
         cell.solver_options
             .pso
             .validate()
             .map_err(|e| cx.error(0..0, "sweep", format!("cell {}: {e}", cell.describe())))?;
+    }
+    if let Some(t) = &raw.paper_table {
+        if t.get_ref() != "table1" {
+            return Err(cx.error(
+                t.span(),
+                "paper_table",
+                format!("unknown paper table '{}' (known: table1)", t.get_ref()),
+            ));
+        }
     }
     let sweep_keys: Vec<&str> = experiment.sweep.iter().map(|(k, _)| k.as_str()).collect();
     for chart in &raw.chart {
         let c = chart.get_ref();
         let param_ok = |p: &str| sweep_keys.contains(&p);
         if !param_ok(&c.x) {
-            return Err(cx.error(chart.span(), "chart.x", format!("'{}' is not a swept parameter (swept: {})", c.x, sweep_keys.join(", "))));
+            return Err(cx.error(
+                chart.span(),
+                "chart.x",
+                format!(
+                    "'{}' is not a swept parameter (swept: {})",
+                    c.x,
+                    sweep_keys.join(", ")
+                ),
+            ));
         }
         if !METRICS.contains(&c.y.as_str()) {
-            return Err(cx.error(chart.span(), "chart.y", format!("unknown metric '{}' (known: {})", c.y, METRICS.join(", "))));
+            return Err(cx.error(
+                chart.span(),
+                "chart.y",
+                format!("unknown metric '{}' (known: {})", c.y, METRICS.join(", ")),
+            ));
         }
         if c.series != "solver" && c.series != "objective" && !param_ok(&c.series) {
-            return Err(cx.error(chart.span(), "chart.series", format!("'{}' is neither a swept parameter nor solver/objective", c.series)));
+            return Err(cx.error(
+                chart.span(),
+                "chart.series",
+                format!(
+                    "'{}' is neither a swept parameter nor solver/objective",
+                    c.series
+                ),
+            ));
         }
         if let Some(p) = &c.panel {
             if !param_ok(p) {
-                return Err(cx.error(chart.span(), "chart.panel", format!("'{p}' is not a swept parameter")));
+                return Err(cx.error(
+                    chart.span(),
+                    "chart.panel",
+                    format!("'{p}' is not a swept parameter"),
+                ));
             }
         }
         if let Some(o) = &c.objective {
-            o.parse::<Objective>().map_err(|e| cx.error(chart.span(), "chart.objective", e))?;
+            o.parse::<Objective>()
+                .map_err(|e| cx.error(chart.span(), "chart.objective", e))?;
         }
     }
-    if kind == Kind::Energy && !(sweep_keys.contains(&"uavs") && sweep_keys.contains(&"locations")) {
-        return Err(cx.error(0..0, "sweep", "an energy experiment sweeps uavs and locations"));
+    if kind == Kind::Energy && !(sweep_keys.contains(&"uavs") && sweep_keys.contains(&"locations"))
+    {
+        return Err(cx.error(
+            0..0,
+            "sweep",
+            "an energy experiment sweeps uavs and locations",
+        ));
     }
     Ok(experiment)
 }
@@ -505,7 +597,8 @@ impl Experiment {
                 let mut generator = self.generator.clone();
                 let mut solver_options = self.solver_options.clone();
                 for (k, v) in &values {
-                    apply(k, *v, &mut generator, &mut solver_options).expect("checked at parse time");
+                    apply(k, *v, &mut generator, &mut solver_options)
+                        .expect("checked at parse time");
                 }
                 Cell {
                     index,
@@ -591,7 +684,10 @@ series = "sensor_range"
     #[test]
     fn errors_name_file_line_column_and_key() {
         let e = err(&GOOD.replace("seed = 4", "seed = 4\ncolour = 1"));
-        assert_eq!((e.file.as_str(), e.key.as_str(), e.line), ("m.toml", "colour", 5));
+        assert_eq!(
+            (e.file.as_str(), e.key.as_str(), e.line),
+            ("m.toml", "colour", 5)
+        );
         let e = err(&GOOD.replace("repetitions = 3", "repetitions = 0"));
         assert_eq!((e.key.as_str(), e.line), ("repetitions", 3));
         let e = err(&GOOD.replace("\"ocfa\"", "\"simplex\""));

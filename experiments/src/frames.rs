@@ -1,0 +1,323 @@
+//! Tables with polars: the long-format results (Parquet and CSV) and the per-cell summary.
+
+use crate::manifest::Experiment;
+use crate::output::write_atomic;
+use crate::runner::ResultRow;
+use polars::prelude::*;
+use std::path::Path;
+
+/// Metrics summarised per cell.
+pub const SUMMARY_METRICS: [&str; 8] = [
+    "mission_time",
+    "coalition_time",
+    "coalition_path_length",
+    "compute_ms",
+    "total_distance",
+    "member_path_length",
+    "coalition_count",
+    "mean_coalition_size",
+];
+
+/// Two-sided 95 % Student-t quantile t(0.975, df). Exact table to df = 30, then the
+/// Cornish–Fisher expansion around the normal quantile (error < 1e-4), written here rather than
+/// pulling in a statistics crate for one function.
+pub fn t_quantile_975(df: usize) -> f64 {
+    const TABLE: [f64; 30] = [
+        12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160,
+        2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056,
+        2.052, 2.048, 2.045, 2.042,
+    ];
+    match df {
+        0 => f64::NAN,
+        1..=30 => TABLE[df - 1],
+        _ => {
+            let z: f64 = 1.959_963_984_540_054;
+            let n = df as f64;
+            z + (z.powi(3) + z) / (4.0 * n)
+                + (5.0 * z.powi(5) + 16.0 * z.powi(3) + 3.0 * z) / (96.0 * n * n)
+        }
+    }
+}
+
+/// Mean, sample standard deviation and 95 % confidence half-width.
+pub fn mean_std_ci(values: &[f64]) -> (f64, f64, f64) {
+    let n = values.len();
+    if n == 0 {
+        return (f64::NAN, f64::NAN, f64::NAN);
+    }
+    let mean = values.iter().sum::<f64>() / n as f64;
+    if n == 1 {
+        return (mean, f64::NAN, f64::NAN);
+    }
+    let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
+    let std = var.sqrt();
+    (mean, std, t_quantile_975(n - 1) * std / (n as f64).sqrt())
+}
+
+fn column_f64(name: &str, rows: &[ResultRow], f: impl Fn(&ResultRow) -> Option<f64>) -> Column {
+    Column::new(
+        name.into(),
+        rows.iter().map(f).collect::<Vec<Option<f64>>>(),
+    )
+}
+
+/// The long-format results table: one row per unit.
+pub fn results_frame(rows: &[ResultRow]) -> PolarsResult<DataFrame> {
+    let s = |name: &str, f: &dyn Fn(&ResultRow) -> String| {
+        Column::new(name.into(), rows.iter().map(f).collect::<Vec<String>>())
+    };
+    let u = |name: &str, f: &dyn Fn(&ResultRow) -> u64| {
+        Column::new(name.into(), rows.iter().map(f).collect::<Vec<u64>>())
+    };
+    let columns = vec![
+        s("experiment", &|r| r.experiment.clone()),
+        u("unit", &|r| r.unit as u64),
+        u("cell", &|r| r.cell as u64),
+        u("rep", &|r| r.rep as u64),
+        u("seed", &|r| r.seed),
+        s("solver", &|r| r.solver.clone()),
+        s("objective", &|r| r.objective.clone()),
+        u("uavs", &|r| r.uavs as u64),
+        u("locations", &|r| r.locations as u64),
+        u("resource_types", &|r| r.resource_types as u64),
+        column_f64("sensor_range", rows, |r| Some(r.sensor_range)),
+        column_f64("side", rows, |r| Some(r.side)),
+        column_f64("margin", rows, |r| Some(r.margin)),
+        column_f64("speed", rows, |r| Some(r.speed)),
+        column_f64("min_turn_radius", rows, |r| Some(r.min_turn_radius)),
+        u("requirement_max", &|r| r.requirement_max as u64),
+        u("capacity_max", &|r| r.capacity_max as u64),
+        Column::new(
+            "feasibility_filter".into(),
+            rows.iter()
+                .map(|r| r.feasibility_filter)
+                .collect::<Vec<bool>>(),
+        ),
+        u("pso_swarm_size", &|r| r.pso_swarm_size as u64),
+        u("pso_iterations", &|r| r.pso_iterations),
+        column_f64("pso_inertia", rows, |r| Some(r.pso_inertia)),
+        column_f64("pso_cognitive", rows, |r| Some(r.pso_cognitive)),
+        column_f64("pso_social", rows, |r| Some(r.pso_social)),
+        Column::new(
+            "oracle_max_plans".into(),
+            rows.iter()
+                .map(|r| r.oracle_max_plans)
+                .collect::<Vec<Option<u64>>>(),
+        ),
+        s("status", &|r| r.status.clone()),
+        column_f64("mission_time", rows, |r| r.mission_time),
+        column_f64("coalition_time", rows, |r| r.coalition_time),
+        column_f64("coalition_path_length", rows, |r| r.coalition_path_length),
+        column_f64("total_distance", rows, |r| r.total_distance),
+        column_f64("member_path_length", rows, |r| r.member_path_length),
+        column_f64("coalition_count", rows, |r| r.coalition_count),
+        column_f64("mean_coalition_size", rows, |r| r.mean_coalition_size),
+        column_f64("compute_ms", rows, |r| r.compute_ms),
+        u("unserved", &|r| r.unserved as u64),
+        s("version", &|r| r.version.clone()),
+    ];
+    DataFrame::new_infer_height(columns)
+}
+
+/// One row of the summary: a cell × solver × objective.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SummaryRow {
+    pub cell: usize,
+    pub parameters: Vec<(String, f64)>,
+    pub solver: String,
+    pub objective: String,
+    pub n: usize,
+    pub incomplete: usize,
+    /// Per metric: (mean, std, ci95), over complete missions.
+    pub metrics: Vec<(String, (f64, f64, f64))>,
+}
+
+impl SummaryRow {
+    pub fn parameter(&self, name: &str) -> Option<f64> {
+        self.parameters
+            .iter()
+            .find(|(k, _)| k == name)
+            .map(|(_, v)| *v)
+    }
+
+    pub fn metric(&self, name: &str) -> Option<(f64, f64, f64)> {
+        self.metrics
+            .iter()
+            .find(|(k, _)| k == name)
+            .map(|(_, v)| *v)
+    }
+}
+
+/// Parameter columns of the summary: the generator's main settings and every swept key.
+fn summary_parameters(experiment: &Experiment) -> Vec<String> {
+    let mut names: Vec<String> = ["uavs", "locations", "resource_types", "sensor_range"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    for (k, _) in &experiment.sweep {
+        if !names.contains(k) {
+            names.push(k.clone());
+        }
+    }
+    names
+}
+
+/// (cell, solver, objective)
+type GroupKey = (usize, String, String);
+
+/// Summaries per (cell, solver, objective), in unit order.
+pub fn summarise(experiment: &Experiment, rows: &[ResultRow]) -> Vec<SummaryRow> {
+    let parameters = summary_parameters(experiment);
+    // Groups in order of first appearance (unit order).
+    let mut index: std::collections::HashMap<GroupKey, usize> = Default::default();
+    let mut groups: Vec<(GroupKey, Vec<&ResultRow>)> = Vec::new();
+    for r in rows {
+        let key = (r.cell, r.solver.clone(), r.objective.clone());
+        match index.get(&key) {
+            Some(&i) => groups[i].1.push(r),
+            None => {
+                index.insert(key.clone(), groups.len());
+                groups.push((key, vec![r]));
+            }
+        }
+    }
+    groups
+        .into_iter()
+        .map(|((cell, solver, objective), group)| {
+            let complete: Vec<&&ResultRow> = group.iter().filter(|r| r.is_complete()).collect();
+            SummaryRow {
+                cell,
+                parameters: parameters
+                    .iter()
+                    .map(|p| (p.clone(), group[0].parameter(p).unwrap_or(f64::NAN)))
+                    .collect(),
+                solver,
+                objective,
+                n: complete.len(),
+                incomplete: group.len() - complete.len(),
+                metrics: SUMMARY_METRICS
+                    .iter()
+                    .map(|m| {
+                        let values: Vec<f64> =
+                            complete.iter().filter_map(|r| r.metric(m)).collect();
+                        (m.to_string(), mean_std_ci(&values))
+                    })
+                    .collect(),
+            }
+        })
+        .collect()
+}
+
+/// The summary as a polars frame.
+pub fn summary_frame(summary: &[SummaryRow]) -> PolarsResult<DataFrame> {
+    let mut columns = vec![Column::new(
+        "cell".into(),
+        summary.iter().map(|s| s.cell as u64).collect::<Vec<u64>>(),
+    )];
+    if let Some(first) = summary.first() {
+        for (i, (name, _)) in first.parameters.iter().enumerate() {
+            columns.push(Column::new(
+                name.as_str().into(),
+                summary
+                    .iter()
+                    .map(|s| s.parameters[i].1)
+                    .collect::<Vec<f64>>(),
+            ));
+        }
+    }
+    columns.push(Column::new(
+        "solver".into(),
+        summary
+            .iter()
+            .map(|s| s.solver.clone())
+            .collect::<Vec<String>>(),
+    ));
+    columns.push(Column::new(
+        "objective".into(),
+        summary
+            .iter()
+            .map(|s| s.objective.clone())
+            .collect::<Vec<String>>(),
+    ));
+    columns.push(Column::new(
+        "n".into(),
+        summary.iter().map(|s| s.n as u64).collect::<Vec<u64>>(),
+    ));
+    columns.push(Column::new(
+        "incomplete".into(),
+        summary
+            .iter()
+            .map(|s| s.incomplete as u64)
+            .collect::<Vec<u64>>(),
+    ));
+    for (m, metric) in SUMMARY_METRICS.iter().enumerate() {
+        for (suffix, pick) in [("mean", 0usize), ("std", 1), ("ci95", 2)] {
+            let values: Vec<Option<f64>> = summary
+                .iter()
+                .map(|s| {
+                    let (mean, std, ci) = s.metrics[m].1;
+                    let v = [mean, std, ci][pick];
+                    v.is_finite().then_some(v)
+                })
+                .collect();
+            columns.push(Column::new(format!("{metric}_{suffix}").into(), values));
+        }
+    }
+    DataFrame::new_infer_height(columns)
+}
+
+fn csv_bytes(df: &mut DataFrame) -> anyhow::Result<Vec<u8>> {
+    let mut buffer = Vec::new();
+    CsvWriter::new(&mut buffer).finish(df)?;
+    Ok(buffer)
+}
+
+/// Write a frame as CSV, atomically.
+pub fn write_csv(path: &Path, df: &mut DataFrame) -> anyhow::Result<()> {
+    write_atomic(path, &csv_bytes(df)?)
+}
+
+/// Write a frame as Parquet, atomically.
+pub fn write_parquet(path: &Path, df: &mut DataFrame) -> anyhow::Result<()> {
+    let mut buffer = Vec::new();
+    ParquetWriter::new(&mut buffer)
+        .with_compression(ParquetCompression::Uncompressed)
+        .finish(df)
+        .map_err(|e| anyhow::anyhow!("encoding {}: {e}", path.display()))?;
+    write_atomic(path, &buffer)
+}
+
+/// Write `results.parquet`, `results.csv` and `summary.csv` into `dir`.
+pub fn write_tables(
+    experiment: &Experiment,
+    rows: &[ResultRow],
+    dir: &Path,
+) -> anyhow::Result<Vec<SummaryRow>> {
+    let mut results = results_frame(rows)?;
+    write_parquet(&dir.join("results.parquet"), &mut results)?;
+    write_csv(&dir.join("results.csv"), &mut results)?;
+    let summary = summarise(experiment, rows);
+    write_csv(&dir.join("summary.csv"), &mut summary_frame(&summary)?)?;
+    Ok(summary)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn t_quantiles_are_continuous_at_the_table_edge() {
+        assert!((t_quantile_975(30) - 2.042).abs() < 1e-9);
+        assert!((t_quantile_975(31) - 2.040).abs() < 2e-3);
+        assert!((t_quantile_975(99) - 1.984).abs() < 2e-3);
+        assert!((t_quantile_975(100_000) - 1.96).abs() < 1e-3);
+    }
+
+    #[test]
+    fn mean_std_ci_of_a_known_sample() {
+        let (m, s, c) = mean_std_ci(&[1.0, 2.0, 3.0, 4.0]);
+        assert!((m - 2.5).abs() < 1e-12);
+        assert!((s - 1.290_994_448_735_805_6).abs() < 1e-12);
+        assert!((c - 3.182 * s / 2.0).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,445 @@
+//! The sweep runner: units of work, parallel execution, crash-safe persistence, resume, shards.
+//!
+//! A **unit** is one (cell, repetition, solver, objective). Units run in parallel on a rayon
+//! pool; each finished unit is appended as one JSON line to `rows.jsonl` and flushed, so a run
+//! killed at any point (even `kill -9`) resumes without redoing finished units. The final tables
+//! are built from the rows sorted by unit, so they are identical whatever the thread count,
+//! interruptions or sharding (compute-time columns aside).
+
+use crate::manifest::{Cell, Experiment, Kind};
+use anyhow::Context;
+use serde::{Deserialize, Serialize};
+use std::collections::{BTreeMap, HashMap};
+use std::io::{BufRead, Write};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use uav_coalitions::generator::GeneratorError;
+use uav_coalitions::{generate, Objective, SolveError};
+use uav_coalitions_solvers::mission_time_lower_bound;
+use uav_coalitions_solvers::registry::solver_by_name;
+
+/// One finished unit: every parameter, every metric, the status, the seed and the version.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ResultRow {
+    pub experiment: String,
+    pub unit: usize,
+    pub cell: usize,
+    pub rep: usize,
+    pub seed: u64,
+    pub solver: String,
+    pub objective: String,
+    pub uavs: usize,
+    pub locations: usize,
+    pub resource_types: usize,
+    pub sensor_range: f64,
+    pub side: f64,
+    pub margin: f64,
+    pub speed: f64,
+    pub min_turn_radius: f64,
+    pub requirement_max: u32,
+    pub capacity_max: u32,
+    pub feasibility_filter: bool,
+    pub pso_swarm_size: usize,
+    pub pso_iterations: u64,
+    pub pso_inertia: f64,
+    pub pso_cognitive: f64,
+    pub pso_social: f64,
+    pub oracle_max_plans: Option<u64>,
+    pub status: String,
+    pub mission_time: Option<f64>,
+    pub coalition_time: Option<f64>,
+    pub coalition_path_length: Option<f64>,
+    pub total_distance: Option<f64>,
+    pub member_path_length: Option<f64>,
+    pub coalition_count: Option<f64>,
+    pub mean_coalition_size: Option<f64>,
+    pub compute_ms: Option<f64>,
+    pub unserved: usize,
+    pub version: String,
+}
+
+impl ResultRow {
+    /// A metric by its column name.
+    pub fn metric(&self, name: &str) -> Option<f64> {
+        match name {
+            "mission_time" => self.mission_time,
+            "coalition_time" => self.coalition_time,
+            "coalition_path_length" => self.coalition_path_length,
+            "total_distance" => self.total_distance,
+            "member_path_length" => self.member_path_length,
+            "coalition_count" => self.coalition_count,
+            "mean_coalition_size" => self.mean_coalition_size,
+            "compute_ms" => self.compute_ms,
+            _ => None,
+        }
+    }
+
+    /// A parameter by its manifest name.
+    pub fn parameter(&self, name: &str) -> Option<f64> {
+        Some(match name {
+            "uavs" => self.uavs as f64,
+            "locations" => self.locations as f64,
+            "resource_types" => self.resource_types as f64,
+            "sensor_range" => self.sensor_range,
+            "side" => self.side,
+            "margin" => self.margin,
+            "speed" => self.speed,
+            "min_turn_radius" => self.min_turn_radius,
+            "requirement_max" => self.requirement_max as f64,
+            "capacity_max" => self.capacity_max as f64,
+            "feasibility_filter" => self.feasibility_filter as u8 as f64,
+            "pso_swarm_size" => self.pso_swarm_size as f64,
+            "pso_iterations" => self.pso_iterations as f64,
+            "pso_inertia" => self.pso_inertia,
+            "pso_cognitive" => self.pso_cognitive,
+            "pso_social" => self.pso_social,
+            "oracle_max_plans" => self.oracle_max_plans? as f64,
+            _ => return None,
+        })
+    }
+
+    /// Whether the mission served every location (its metrics describe a whole mission).
+    pub fn is_complete(&self) -> bool {
+        self.unserved == 0 && self.mission_time.is_some() && self.status != "no-bound"
+    }
+}
+
+/// One unit of work.
+#[derive(Debug, Clone)]
+pub struct Unit {
+    pub index: usize,
+    pub cell: usize,
+    pub rep: usize,
+    pub solver: String,
+    pub objective: Objective,
+}
+
+/// The pseudo-solver name of the LP bound in gap experiments.
+pub const BOUND: &str = "bound";
+
+/// Every unit of an experiment, in order: cell, repetition, solver, objective.
+pub fn units(experiment: &Experiment, cells: &[Cell]) -> Vec<Unit> {
+    let mut units = Vec::new();
+    for cell in cells {
+        for rep in 0..experiment.repetitions {
+            let mut solvers: Vec<String> = experiment.solvers.clone();
+            if experiment.kind == Kind::Gap {
+                if cell.generator.uavs <= experiment.oracle_max_uavs
+                    && !solvers.iter().any(|s| s == "oracle")
+                {
+                    solvers.push("oracle".into());
+                }
+                solvers.push(BOUND.into());
+            }
+            for solver in solvers {
+                for &objective in &experiment.objectives {
+                    if solver == BOUND && objective != Objective::MissionTime {
+                        continue; // the LP bound is on mission time only
+                    }
+                    units.push(Unit {
+                        index: units.len(),
+                        cell: cell.index,
+                        rep,
+                        solver: solver.clone(),
+                        objective,
+                    });
+                }
+            }
+        }
+    }
+    units
+}
+
+/// Results shared between the experiments of one `uavc paper` run: the same instance, solver,
+/// parameters and objective are solved once (Table 1 and Figures 13–14 share their runs).
+#[derive(Default)]
+pub struct SharedRuns {
+    memo: Mutex<HashMap<String, ResultRow>>,
+}
+
+fn run_unit(
+    experiment: &Experiment,
+    cell: &Cell,
+    unit: &Unit,
+    shared: Option<&SharedRuns>,
+) -> anyhow::Result<ResultRow> {
+    let seed = cell.instance_seed(experiment.seed, unit.rep);
+    let mut options = cell.solver_options.clone();
+    options.pso.seed = seed; // the planner's own draws follow the instance, not the solver list
+    let key = format!(
+        "{}|{seed}|{}|{:?}|{:?}|{}",
+        serde_json::to_string(&cell.generator)?,
+        unit.solver,
+        options.pso,
+        options.oracle,
+        unit.objective
+    );
+    if let Some(shared) = shared {
+        if let Some(row) = shared.memo.lock().expect("memo lock").get(&key) {
+            return Ok(ResultRow {
+                experiment: experiment.name.clone(),
+                unit: unit.index,
+                cell: unit.cell,
+                rep: unit.rep,
+                ..row.clone()
+            });
+        }
+    }
+    let generated = generate(&cell.generator, seed);
+    let g = &cell.generator;
+    let mut row = ResultRow {
+        experiment: experiment.name.clone(),
+        unit: unit.index,
+        cell: unit.cell,
+        rep: unit.rep,
+        seed,
+        solver: unit.solver.clone(),
+        objective: unit.objective.as_str().into(),
+        uavs: g.uavs,
+        locations: g.locations,
+        resource_types: g.resource_types,
+        sensor_range: g.sensor_range,
+        side: g.side,
+        margin: g.margin,
+        speed: g.speed,
+        min_turn_radius: g.min_turn_radius,
+        requirement_max: g.requirement_max,
+        capacity_max: g.effective_capacity_max(),
+        feasibility_filter: g.feasibility_filter,
+        pso_swarm_size: options.pso.swarm_size,
+        pso_iterations: options.pso.iterations,
+        pso_inertia: options.pso.inertia,
+        pso_cognitive: options.pso.cognitive,
+        pso_social: options.pso.social,
+        oracle_max_plans: options.oracle.max_plans,
+        status: String::new(),
+        mission_time: None,
+        coalition_time: None,
+        coalition_path_length: None,
+        total_distance: None,
+        member_path_length: None,
+        coalition_count: None,
+        mean_coalition_size: None,
+        compute_ms: None,
+        unserved: 0,
+        version: uav_coalitions::VERSION.into(),
+    };
+    let scenario = match generated {
+        Ok(s) => s,
+        Err(GeneratorError::FilterHopeless { .. } | GeneratorError::FilterExhausted { .. }) => {
+            // The cell's settings cannot give an instance: a row that says so, not an abort.
+            row.status = "no-instance".into();
+            row.unserved = g.locations;
+            return Ok(row);
+        }
+        Err(e) => {
+            return Err(anyhow::Error::new(e).context(format!(
+                "cell {} repetition {}",
+                cell.describe(),
+                unit.rep
+            )))
+        }
+    };
+    if unit.solver == BOUND {
+        let bound = mission_time_lower_bound(&scenario)?;
+        row.status = if bound.mission_time.is_some() {
+            "bound"
+        } else {
+            "no-bound"
+        }
+        .into();
+        row.mission_time = bound.mission_time;
+        row.compute_ms = Some(bound.compute_ms);
+    } else {
+        let solver = solver_by_name(&unit.solver, &options)?;
+        match solver.solve(&scenario, unit.objective) {
+            Ok(report) => {
+                row.status = report.status.as_str().into();
+                row.mission_time = Some(report.mission_time);
+                row.coalition_time = Some(report.total_coalition_time);
+                row.coalition_path_length = Some(report.total_coalition_path_length);
+                row.total_distance = Some(report.total_distance);
+                row.member_path_length = Some(report.total_member_path_length);
+                row.coalition_count = Some(report.coalition_count as f64);
+                row.mean_coalition_size = Some(report.mean_coalition_size);
+                row.compute_ms = Some(report.compute_ms);
+                row.unserved = report.unserved.len();
+            }
+            Err(SolveError::NeedsFullKnowledge { .. }) => {
+                row.status = "needs-full-knowledge".into();
+                row.unserved = scenario.locations.len();
+            }
+            Err(e) => return Err(e.into()),
+        }
+    }
+    if let Some(shared) = shared {
+        shared
+            .memo
+            .lock()
+            .expect("memo lock")
+            .insert(key, row.clone());
+    }
+    Ok(row)
+}
+
+/// Read the rows of a results folder, repairing a torn last line (a run killed mid-write).
+pub fn read_rows(dir: &Path) -> anyhow::Result<Vec<ResultRow>> {
+    let path = dir.join("rows.jsonl");
+    if !path.exists() {
+        return Ok(Vec::new());
+    }
+    let file = std::fs::File::open(&path).with_context(|| format!("reading {}", path.display()))?;
+    let mut rows = Vec::new();
+    let mut good_bytes = 0u64;
+    let mut lines = std::io::BufReader::new(file).split(b'\n').peekable();
+    while let Some(line) = lines.next() {
+        let line = line?;
+        let is_last = lines.peek().is_none();
+        match serde_json::from_slice::<ResultRow>(&line) {
+            Ok(row) => {
+                good_bytes += line.len() as u64 + 1;
+                rows.push(row);
+            }
+            Err(_) if is_last => {
+                // A torn final line: drop it so the unit runs again.
+                let f = std::fs::OpenOptions::new().write(true).open(&path)?;
+                f.set_len(good_bytes)?;
+                break;
+            }
+            Err(e) => anyhow::bail!("{}: a corrupt row in the middle: {e}", path.display()),
+        }
+    }
+    Ok(rows)
+}
+
+/// How to run: threads, shard, resume, progress.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    pub jobs: Option<usize>,
+    /// `(index, count)`: run units with `unit % count == index`.
+    pub shard: Option<(usize, usize)>,
+    pub resume: bool,
+    pub progress: bool,
+}
+
+/// Run (or resume) an experiment's units into `dir`; returns every row of this shard, by unit.
+pub fn run_units(
+    experiment: &Experiment,
+    dir: &Path,
+    options: &RunOptions,
+    shared: Option<&SharedRuns>,
+) -> anyhow::Result<Vec<ResultRow>> {
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let manifest_path = dir.join("manifest.toml");
+    let rows_path = dir.join("rows.jsonl");
+    if manifest_path.exists() {
+        let previous = std::fs::read_to_string(&manifest_path)?;
+        if previous != experiment.source {
+            return crate::bad_input(format!(
+                "{} holds results of a different manifest; choose another --out or remove it",
+                dir.display()
+            ));
+        }
+        if !options.resume && rows_path.exists() {
+            return crate::bad_input(format!(
+                "{} already holds results of this manifest; pass --resume to finish them, or remove it",
+                dir.display()
+            ));
+        }
+    } else {
+        crate::output::write_atomic(&manifest_path, experiment.source.as_bytes())?;
+    }
+    let cells = experiment.cells();
+    let all = units(experiment, &cells);
+    let mine: Vec<&Unit> = all
+        .iter()
+        .filter(|u| options.shard.is_none_or(|(i, n)| u.index % n == i))
+        .collect();
+    let done: BTreeMap<usize, ResultRow> =
+        read_rows(dir)?.into_iter().map(|r| (r.unit, r)).collect();
+    let pending: Vec<&Unit> = mine
+        .iter()
+        .copied()
+        .filter(|u| !done.contains_key(&u.index))
+        .collect();
+    let writer = Mutex::new(
+        std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(&rows_path)
+            .with_context(|| format!("opening {}", rows_path.display()))?,
+    );
+    let progress = if options.progress {
+        indicatif::ProgressBar::new(mine.len() as u64)
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    progress.set_style(
+        indicatif::ProgressStyle::with_template("{msg:24} {bar:40} {pos}/{len} units, ETA {eta}")
+            .expect("valid template"),
+    );
+    progress.set_message(experiment.name.clone());
+    progress.set_position((mine.len() - pending.len()) as u64);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.jobs.unwrap_or(0))
+        .build()?;
+    let results: Vec<anyhow::Result<ResultRow>> = pool.install(|| {
+        use rayon::prelude::*;
+        pending
+            .par_iter()
+            .map(|unit| {
+                let row = run_unit(experiment, &cells[unit.cell], unit, shared)?;
+                let mut line = serde_json::to_vec(&row)?;
+                line.push(b'\n');
+                {
+                    let mut f = writer.lock().expect("writer lock");
+                    f.write_all(&line)?;
+                    f.flush()?;
+                }
+                progress.inc(1);
+                Ok(row)
+            })
+            .collect()
+    });
+    progress.finish_and_clear();
+    let mut rows: BTreeMap<usize, ResultRow> = done;
+    for r in results {
+        let r = r?;
+        rows.insert(r.unit, r);
+    }
+    let mine: std::collections::HashSet<usize> = mine.iter().map(|u| u.index).collect();
+    Ok(rows
+        .into_values()
+        .filter(|r| mine.contains(&r.unit))
+        .collect())
+}
+
+/// The rows of several shard folders, checked to be of one manifest and to cover every unit.
+pub fn merge_rows(experiment: &Experiment, dirs: &[PathBuf]) -> anyhow::Result<Vec<ResultRow>> {
+    let mut rows: BTreeMap<usize, ResultRow> = BTreeMap::new();
+    for dir in dirs {
+        let text = std::fs::read_to_string(dir.join("manifest.toml")).or_else(|e| {
+            crate::bad_input(format!(
+                "{}: no manifest.toml ({e}); not a results folder",
+                dir.display()
+            ))
+        })?;
+        if text != experiment.source {
+            return crate::bad_input(format!(
+                "{} holds results of a different manifest",
+                dir.display()
+            ));
+        }
+        for r in read_rows(dir)? {
+            rows.insert(r.unit, r);
+        }
+    }
+    let expected = units(experiment, &experiment.cells()).len();
+    if rows.len() != expected {
+        return crate::bad_input(format!(
+            "the folders hold {} of the manifest's {expected} units; run the missing shards (or --resume them) first",
+            rows.len()
+        ));
+    }
+    Ok(rows.into_values().collect())
+}

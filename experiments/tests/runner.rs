@@ -1,0 +1,329 @@
+//! End-to-end tests of `uavc run`, `merge` and `paper` on small manifests.
+
+use std::path::Path;
+use std::process::{Command, Output, Stdio};
+
+fn uavc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_uavc"))
+        .args(args)
+        .env_remove("SLURM_ARRAY_TASK_ID")
+        .output()
+        .expect("uavc runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+const MANIFEST: &str = r#"
+name = "small"
+repetitions = 6
+seed = 21
+solvers = ["ptcfa", "ocfa", "pso"]
+objectives = ["mission-time", "coalition-time"]
+
+[generator]
+locations = 4
+sensor_range = 1500.0
+
+[solver.pso]
+iterations = 15
+swarm_size = 12
+
+[sweep]
+uavs = [4, 6]
+
+[[chart]]
+name = "small_mission_time"
+title = "Mission time"
+x = "uavs"
+y = "mission_time"
+series = "solver"
+"#;
+
+fn write_manifest(dir: &Path, text: &str) -> String {
+    let p = dir.join("m.toml");
+    std::fs::write(&p, text).unwrap();
+    p.to_string_lossy().into_owned()
+}
+
+/// The results table without the compute-time column (the only one that may differ).
+fn table_without_compute(dir: &Path) -> Vec<String> {
+    let text = std::fs::read_to_string(dir.join("results.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let skip = header.iter().position(|h| *h == "compute_ms").unwrap();
+    std::iter::once(
+        header
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| *i != skip)
+            .map(|(_, h)| *h)
+            .collect::<Vec<_>>()
+            .join(","),
+    )
+    .chain(lines.map(|l| {
+        l.split(',')
+            .enumerate()
+            .filter(|(i, _)| *i != skip)
+            .map(|(_, c)| c)
+            .collect::<Vec<_>>()
+            .join(",")
+    }))
+    .collect()
+}
+
+fn run(manifest: &str, out: &Path, extra: &[&str]) {
+    let mut args = vec!["run", manifest, "--out", out.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    let o = uavc(&args);
+    assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+}
+
+#[test]
+fn output_is_identical_across_thread_counts_and_summaries_are_complete() {
+    let dir = tempfile::tempdir().unwrap();
+    let m = write_manifest(dir.path(), MANIFEST);
+    let one = dir.path().join("one");
+    let two = dir.path().join("two");
+    run(&m, &one, &["--jobs", "1"]);
+    run(&m, &two, &["--jobs", "2"]);
+    let a = table_without_compute(&one);
+    assert_eq!(
+        a.len(),
+        1 + 2 * 6 * 3 * 2,
+        "one row per cell × rep × solver × objective"
+    );
+    assert_eq!(a, table_without_compute(&two));
+    assert!(one.join("results.parquet").exists());
+    let summary = std::fs::read_to_string(one.join("summary.csv")).unwrap();
+    let header = summary.lines().next().unwrap();
+    for col in [
+        "uavs",
+        "locations",
+        "sensor_range",
+        "resource_types",
+        "solver",
+        "objective",
+        "n",
+        "mission_time_mean",
+        "mission_time_std",
+        "mission_time_ci95",
+        "coalition_time_mean",
+        "coalition_path_length_ci95",
+        "compute_ms_mean",
+    ] {
+        assert!(
+            header.split(',').any(|h| h == col),
+            "summary lacks {col}: {header}"
+        );
+    }
+    assert_eq!(summary.lines().count(), 1 + 2 * 3 * 2);
+    // A second run into the same folder refuses instead of mixing results.
+    let o = uavc(&["run", &m, "--out", one.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--resume"));
+}
+
+#[test]
+fn resume_after_kill_gives_the_uninterrupted_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = MANIFEST
+        .replace("repetitions = 6", "repetitions = 40")
+        .replace("iterations = 15", "iterations = 60");
+    let m = write_manifest(dir.path(), &text);
+    let full = dir.path().join("full");
+    run(&m, &full, &["--jobs", "2"]);
+    let killed = dir.path().join("killed");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_uavc"))
+        .args(["run", &m, "--out", killed.to_str().unwrap(), "--jobs", "2"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    // Wait until some rows are on disk, then kill -9.
+    let rows = killed.join("rows.jsonl");
+    let start = std::time::Instant::now();
+    loop {
+        let n = std::fs::read_to_string(&rows)
+            .map(|t| t.lines().count())
+            .unwrap_or(0);
+        if n >= 20 || start.elapsed().as_secs() > 60 {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    let status = child.wait().unwrap();
+    let written = std::fs::read_to_string(&rows).unwrap().lines().count();
+    assert!(!status.success(), "the run should have been killed mid-way");
+    assert!(
+        written < 2 * 40 * 3 * 2,
+        "killed after all units: nothing to resume"
+    );
+    run(&m, &killed, &["--resume", "--jobs", "1"]);
+    assert_eq!(table_without_compute(&killed), table_without_compute(&full));
+}
+
+#[test]
+fn merged_shards_equal_a_single_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let m = write_manifest(dir.path(), MANIFEST);
+    let single = dir.path().join("single");
+    run(&m, &single, &[]);
+    let mut shards = Vec::new();
+    for i in 0..3 {
+        let out = dir.path().join(format!("shard-{i}"));
+        run(&m, &out, &["--shard", &format!("{i}/3")]);
+        shards.push(out);
+    }
+    // SLURM's variables give the same shard as --shard.
+    let env_out = dir.path().join("env-shard");
+    let o = Command::new(env!("CARGO_BIN_EXE_uavc"))
+        .args(["run", &m, "--out", env_out.to_str().unwrap()])
+        .env("SLURM_ARRAY_TASK_ID", "1")
+        .env("SLURM_ARRAY_TASK_COUNT", "3")
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        table_without_compute(&env_out),
+        table_without_compute(&shards[1])
+    );
+    let merged = dir.path().join("merged");
+    let mut args = vec!["merge"];
+    let names: Vec<String> = shards
+        .iter()
+        .map(|s| s.to_string_lossy().into_owned())
+        .collect();
+    args.extend(names.iter().map(String::as_str));
+    args.extend(["--out", merged.to_str().unwrap()]);
+    let o = uavc(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        table_without_compute(&merged),
+        table_without_compute(&single)
+    );
+    assert!(merged.join("small_mission_time.png").exists());
+    // Missing shards are refused.
+    let o = uavc(&[
+        "merge",
+        &names[0],
+        "--out",
+        dir.path().join("partial").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("units"), "{}", stderr(&o));
+}
+
+fn png_size(path: &Path) -> (u32, u32) {
+    let bytes = std::fs::read(path).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "PNG signature");
+    assert_eq!(&bytes[12..16], b"IHDR");
+    let w = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
+    let h = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
+    (w, h)
+}
+
+#[test]
+fn charts_are_valid_png_and_svg_with_their_series() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = MANIFEST.replace(
+        "series = \"solver\"\n",
+        "series = \"solver\"\n\n[[chart]]\nname = \"small_panels\"\nx = \"uavs\"\ny = \"compute_ms\"\nseries = \"solver\"\npanel = \"objective_dummy\"\n",
+    );
+    // A panel must be a swept parameter: the manifest is refused before anything runs.
+    let m = write_manifest(dir.path(), &text);
+    let out = dir.path().join("bad");
+    let o = uavc(&["run", &m, "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("chart.panel"), "{}", stderr(&o));
+    assert!(!out.exists(), "nothing written for a bad manifest");
+
+    let text = MANIFEST
+        .replace("uavs = [4, 6]", "uavs = [4, 6]\nlocations = [3, 4]")
+        .replace("locations = 4\n", "")
+        + "\n[[chart]]\nname = \"small_panels\"\nx = \"uavs\"\ny = \"compute_ms\"\nseries = \"solver\"\npanel = \"locations\"\nlog_y = true\n";
+    let m = write_manifest(dir.path(), &text);
+    let out = dir.path().join("good");
+    run(&m, &out, &[]);
+    // One panel: 800 × (560 + 48); two panels side by side: 1600 × (560 + 48).
+    assert_eq!(png_size(&out.join("small_mission_time.png")), (800, 608));
+    assert_eq!(png_size(&out.join("small_panels.png")), (1600, 608));
+    for (name, panels) in [("small_mission_time", 1), ("small_panels", 2)] {
+        let svg = std::fs::read_to_string(out.join(format!("{name}.svg"))).unwrap();
+        assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+        for label in ["PTCFA", "OCFA", "PSO"] {
+            // plotters writes each text on its own line between the tags.
+            let n = svg.lines().filter(|l| l.trim() == label).count();
+            assert_eq!(n, panels, "{name}: legend entries for {label}");
+        }
+        assert!(svg.contains("Number of UAVs"), "axis title with units");
+    }
+}
+
+#[test]
+fn manifest_errors_exit_2_naming_file_line_and_key() {
+    let dir = tempfile::tempdir().unwrap();
+    for (edit, key) in [
+        (
+            MANIFEST.replace("seed = 21", "seed = 21\nflavour = 3"),
+            "flavour",
+        ),
+        (MANIFEST.replace("seed = 21", "seed = \"x\""), "seed"),
+        (MANIFEST.replace("\"pso\"]", "\"simplex\"]"), "solvers"),
+        (MANIFEST.replace("uavs = [4, 6]", "uavs = []"), "sweep.uavs"),
+        (
+            MANIFEST.replace("repetitions = 6", "repetitions = 0"),
+            "repetitions",
+        ),
+    ] {
+        let m = write_manifest(dir.path(), &edit);
+        let out = dir.path().join("never");
+        let o = uavc(&["run", &m, "--out", out.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{key}: {}", stderr(&o));
+        let err = stderr(&o);
+        assert!(err.contains("m.toml:") && err.contains(key), "{key}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(!out.exists());
+    }
+    let o = uavc(&["run", "/no/such.toml"]);
+    assert_eq!(o.status.code(), Some(2));
+    let o = uavc(&[
+        "run",
+        &write_manifest(dir.path(), MANIFEST),
+        "--shard",
+        "3/3",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--shard"));
+}
+
+#[test]
+fn paper_smoke_writes_every_artefact() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("reports");
+    let o = uavc(&["paper", "--reps", "1", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for file in [
+        "energy/energy.csv",
+        "energy/energy.md",
+        "table2/table2.csv",
+        "table2/table2.md",
+        "table1/table1.csv",
+        "table1/table1.md",
+        "table1/results.parquet",
+        "fig11_sensor_range/summary.csv",
+        "fig11_sensor_range/fig11_sensor_range_a_coalition_path_length.png",
+        "fig11_sensor_range/fig11_sensor_range_d_compute_time.svg",
+        "fig12_resource_types/fig12_resource_types_c_mission_time.png",
+        "fig13_mission_time/fig13_mission_time.png",
+        "fig14_compute_time/fig14_compute_time.svg",
+        "gap/gap.csv",
+    ] {
+        assert!(out.join(file).exists(), "missing {file}");
+    }
+    let table1 = std::fs::read_to_string(out.join("table1/table1.csv")).unwrap();
+    assert!(table1.lines().next().unwrap().contains("pso_mission_paper"));
+    assert_eq!(table1.lines().count(), 17);
+}
