@@ -33,9 +33,6 @@ pub fn derive_seed(master: u64, path: &[u64]) -> u64 {
     state
 }
 
-/// Requirement draws before the feasibility filter gives up (see `max_retries`).
-pub const REQUIREMENT_ROUNDS: u32 = 100;
-
 /// The generator's parameters; defaults are the paper's (§5).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -56,8 +53,10 @@ pub struct GeneratorSettings {
     pub feasibility_filter: bool,
     /// Capacity redraws per requirement draw. When they run out, or when a type's total
     /// requirement exceeds what any capacity draw can give (N · capacity_max), the requirements
-    /// are drawn again, up to [`REQUIREMENT_ROUNDS`] times; then [`GeneratorError::FilterExhausted`].
+    /// are drawn again, up to `requirement_rounds` times; then [`GeneratorError::FilterExhausted`].
     pub max_retries: u32,
+    /// Requirement draws before the feasibility filter gives up (see `max_retries`).
+    pub requirement_rounds: u32,
 }
 
 impl Default for GeneratorSettings {
@@ -75,6 +74,7 @@ impl Default for GeneratorSettings {
             capacity_max: None,
             feasibility_filter: true,
             max_retries: 10_000,
+            requirement_rounds: 10_000,
         }
     }
 }
@@ -205,7 +205,7 @@ pub fn generate(settings: &GeneratorSettings, seed: u64) -> Result<Scenario, Gen
     let most_capacity = settings.uavs as u64 * capacity_max as u64;
     let mut capacity_draws = 0;
     let (requirements, capacities) = 'rounds: {
-        for _round in 0..REQUIREMENT_ROUNDS {
+        for _round in 0..settings.requirement_rounds.max(1) {
             let requirements: Vec<Vec<u32>> = (0..settings.locations)
                 .map(|_| {
                     (0..types)
@@ -475,6 +475,7 @@ mod tests {
             capacity_max: Some(2),
             resource_types: 2,
             max_retries: 1,
+            requirement_rounds: 1,
             ..GeneratorSettings::new(5, 10).unwrap()
         };
         let pass = 1.0 - exact_failure_probability(&settings);

@@ -13,6 +13,16 @@ use uav_coalitions::coalition::covers;
 use uav_coalitions::engine::{Candidate, CoalitionRule, RuleError};
 use uav_coalitions::{MissionReport, Objective, Scenario, SolveError, Solver};
 
+/// The MILP backend, chosen by cargo feature (see `solvers/Cargo.toml`).
+#[cfg(not(feature = "highs"))]
+const MILP_BACKEND: fn(
+    good_lp::variable::UnsolvedProblem,
+) -> good_lp::solvers::microlp::MicroLpProblem = good_lp::microlp;
+#[cfg(feature = "highs")]
+const MILP_BACKEND: fn(
+    good_lp::variable::UnsolvedProblem,
+) -> good_lp::solvers::highs::HighsProblem = good_lp::highs;
+
 /// The OCFA coalition rule.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct OcfaRule;
@@ -40,7 +50,7 @@ pub fn min_coalition_milp(
         .zip(pool)
         .map(|(&v, c)| (1.0 + c.path_length / (1.0 + total_length)) * v)
         .sum();
-    let mut model = vars.minimise(objective).using(good_lp::microlp);
+    let mut model = vars.minimise(objective).using(MILP_BACKEND);
     model = model.with(constraint!(x[forced] == 1.0));
     for (t, &r) in requirement.iter().enumerate() {
         if r == 0 {
