@@ -205,6 +205,11 @@ where
     Y: AsRangedCoord<Value = f64>,
     Y::CoordDescType: ValueFormatter<f64>,
 {
+    let integer_x = panel
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter())
+        .all(|p| p.0.fract() == 0.0);
     let mut chart = ChartBuilder::on(area)
         .caption(&panel.title, ("sans-serif", 22))
         .margin(14)
@@ -218,7 +223,14 @@ where
         .y_desc(axis_title(&spec.y))
         .axis_desc_style(("sans-serif", 20))
         .label_style(("sans-serif", 16))
-        .x_label_formatter(&|v| format_value(*v))
+        .x_label_formatter(&|v| {
+            // Integer parameters (counts) get integer ticks only.
+            if integer_x && v.fract() != 0.0 {
+                String::new()
+            } else {
+                format_value(*v)
+            }
+        })
         .y_label_formatter(&|v| tick_label(*v))
         .light_line_style(RGBColor(238, 238, 238))
         .draw()

@@ -15,7 +15,7 @@ use uav_coalitions::{generate, Objective};
 use uav_coalitions_solvers::registry::solver_by_name;
 
 /// The paper's manifests, in the order `uavc paper` runs them.
-pub const MANIFESTS: [(&str, &str); 8] = [
+pub const MANIFESTS: [(&str, &str); 9] = [
     ("energy", include_str!("../manifests/energy.toml")),
     ("table2", include_str!("../manifests/table2.toml")),
     (
@@ -36,6 +36,7 @@ pub const MANIFESTS: [(&str, &str); 8] = [
         include_str!("../manifests/fig14_compute_time.toml"),
     ),
     ("gap", include_str!("../manifests/gap.toml")),
+    ("pso_budget", include_str!("../manifests/pso_budget.toml")),
 ];
 
 /// The figures the paper reports (a copy of `experiments/data/paper_numbers.toml`).
@@ -575,7 +576,7 @@ mod tests {
     #[test]
     fn embedded_manifests_and_paper_numbers_parse() {
         let experiments = paper_experiments(None).unwrap();
-        assert_eq!(experiments.len(), 8);
+        assert_eq!(experiments.len(), 9);
         for (e, (name, _)) in experiments.iter().zip(MANIFESTS) {
             assert_eq!(e.name, name, "a manifest's name is its file's");
         }

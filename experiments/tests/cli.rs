@@ -14,6 +14,24 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
+/// `uavc generate … --output DIR/s.json`; the path of the scenario.
+fn generate_file(dir: &Path, uavs: &str, locations: &str, seed: &str) -> std::path::PathBuf {
+    let path = dir.join("s.json");
+    let out = uavc(&[
+        "generate",
+        "--uavs",
+        uavs,
+        "--locations",
+        locations,
+        "--seed",
+        seed,
+        "--output",
+        path.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    path
+}
+
 fn write_scenario(dir: &Path, name: &str, text: &str) -> String {
     let p = dir.join(name);
     std::fs::write(&p, text).unwrap();
@@ -30,19 +48,7 @@ fn generate_is_deterministic_and_solvable() {
     assert_ne!(a.stdout, c.stdout);
 
     let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("s.json");
-    let out = uavc(&[
-        "generate",
-        "--uavs",
-        "6",
-        "--locations",
-        "7",
-        "--seed",
-        "5",
-        "--output",
-        path.to_str().unwrap(),
-    ]);
-    assert!(out.status.success());
+    let path = generate_file(dir.path(), "6", "7", "5");
     assert_eq!(std::fs::read(&path).unwrap(), a.stdout);
     for solver in ["ptcfa", "ocfa"] {
         let out = uavc(&[
@@ -250,19 +256,7 @@ fn energy_reports_monte_carlo_exact_and_paper() {
 #[test]
 fn solve_accepts_the_planners_and_gap_reports_every_solver() {
     let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("s.json");
-    let out = uavc(&[
-        "generate",
-        "--uavs",
-        "3",
-        "--locations",
-        "3",
-        "--seed",
-        "2",
-        "--output",
-        path.to_str().unwrap(),
-    ]);
-    assert!(out.status.success());
+    let path = generate_file(dir.path(), "3", "3", "2");
     let mut oracle_time = None;
     let mut times = Vec::new();
     for solver in ["ptcfa", "ocfa", "pso", "oracle"] {
