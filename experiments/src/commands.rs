@@ -1,9 +1,12 @@
 //! The `uavc` subcommands.
 
-use crate::manifest::{parse, Experiment};
+use crate::manifest::{parse, Experiment, Kind, Value};
 use crate::output::{write_atomic, Table};
-use crate::paper::{execute, finish, paper_experiments};
-use crate::runner::{merge_rows, RunOptions, SharedRuns};
+use crate::paper::{
+    execute, finish, gap_statistics, gap_table_rows, objective_value, oracle_sentence,
+    paper_experiments, rows_by_instance,
+};
+use crate::runner::{execute_units, merge_rows, units, RunOptions, SharedRuns, Unit, BOUND};
 use crate::{bad_input, read_input, BadInput};
 use clap::Args;
 use nalgebra::Point2;
@@ -15,11 +18,10 @@ use uav_coalitions::geometry::{
     stretch_to_length, Pose,
 };
 use uav_coalitions::{
-    derive_seed, generate as generate_scenario, GeneratorSettings, MissionReport, Objective,
-    Scenario, SolveError, Status,
+    generate as generate_scenario, GeneratorSettings, Objective, Scenario, SolveError,
 };
 use uav_coalitions_solvers::registry::{solver_by_name, SolverOptions};
-use uav_coalitions_solvers::{mission_time_lower_bound, Oracle, OracleOptions, PsoOptions};
+use uav_coalitions_solvers::{Oracle, OracleOptions, PsoOptions};
 
 /// The paper's §5.4.3 figures (also in `experiments/data/paper_numbers.toml`).
 const PAPER_ENERGY_DRAWS: usize = 1600;
@@ -536,17 +538,8 @@ pub struct GapArgs {
     planners: PlannerArgs,
 }
 
-struct GapRow {
-    seed: u64,
-    uavs: usize,
-    locations: usize,
-    rep: usize,
-    oracle: Option<MissionReport>,
-    lower_bound: Option<f64>,
-    reports: Vec<MissionReport>,
-}
-
 pub fn gap(args: GapArgs) -> anyhow::Result<()> {
+    check_jobs(args.jobs)?;
     let uav_list = parse_list("--uavs", &args.uavs)?;
     let location_list = parse_list("--locations", &args.locations)?;
     if args.reps == 0 {
@@ -559,7 +552,7 @@ pub fn gap(args: GapArgs) -> anyhow::Result<()> {
         .objective
         .parse()
         .or_else(|e: String| bad_input(format!("--objective: {e}")))?;
-    let options = args.planners.options()?;
+    let solver_options = args.planners.options()?;
     let names: Vec<String> = args
         .solvers
         .split(',')
@@ -571,177 +564,97 @@ pub fn gap(args: GapArgs) -> anyhow::Result<()> {
                 "--solvers: the oracle is the reference of `gap`, not one of the compared solvers",
             );
         }
-        solver_by_name(name, &options).or_else(|e| bad_input(format!("--solvers: {e}")))?;
+        solver_by_name(name, &solver_options).or_else(|e| bad_input(format!("--solvers: {e}")))?;
     }
-    let mut work = Vec::new();
-    for (ui, &n) in uav_list.iter().enumerate() {
-        for (li, &m) in location_list.iter().enumerate() {
-            let cell = (ui * location_list.len() + li) as u64;
-            for rep in 0..args.reps {
-                work.push((n, m, rep, derive_seed(args.seed, &[cell, rep as u64])));
-            }
-        }
+    // The same experiment a `kind = "gap"` manifest describes, run in memory.
+    let values = |list: &[usize]| list.iter().map(|&v| Value::Int(v as i64)).collect();
+    let experiment = Experiment {
+        name: "gap".into(),
+        kind: Kind::Gap,
+        description: String::new(),
+        notes: Vec::new(),
+        repetitions: args.reps,
+        seed: args.seed,
+        solvers: names.clone(),
+        objectives: vec![objective],
+        generator: GeneratorSettings {
+            resource_types: args.types,
+            ..GeneratorSettings::default()
+        },
+        solver_options,
+        sweep: vec![
+            ("locations".into(), values(&location_list)),
+            ("uavs".into(), values(&uav_list)),
+        ],
+        charts: Vec::new(),
+        oracle_max_uavs: args.oracle_max_uavs,
+        paper_table: None,
+        source: String::new(),
+    };
+    let cells = experiment.cells();
+    let all = units(&experiment, &cells);
+    let pending: Vec<&Unit> = all.iter().collect();
+    let options = RunOptions {
+        jobs: args.jobs,
+        shard: None,
+        resume: false,
+        progress: true,
+    };
+    let rows = execute_units(
+        &experiment,
+        &cells,
+        &pending,
+        &options,
+        0,
+        None,
+        &|_| Ok(()),
+    )?;
+    if let Some(r) = rows.iter().find(|r| r.status == "no-instance") {
+        return bad_input(format!(
+            "--uavs {} --locations {} --types {}: the generator's feasibility filter cannot be met",
+            r.uavs, r.locations, r.resource_types
+        ));
     }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.jobs.unwrap_or(0))
-        .build()?;
-    let progress = indicatif::ProgressBar::new(work.len() as u64);
-    progress.set_style(
-        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} instances, ETA {eta}")
-            .expect("valid template"),
-    );
-    let types = args.types;
-    let oracle_max = args.oracle_max_uavs;
-    let rows: Vec<anyhow::Result<GapRow>> = pool.install(|| {
-        use rayon::prelude::*;
-        work.par_iter()
-            .map(|&(n, m, rep, seed)| {
-                let settings = GeneratorSettings {
-                    resource_types: types,
-                    ..GeneratorSettings::new(n, m).map_err(generator_error)?
-                };
-                let scenario = generate_scenario(&settings, seed).map_err(generator_error)?;
-                let mut instance_options = options.clone();
-                instance_options.pso.seed = seed;
-                let mut reports = Vec::new();
-                for name in &names {
-                    let solver = solver_by_name(name, &instance_options)?;
-                    reports.push(solver.solve(&scenario, objective)?);
-                }
-                let oracle = if n <= oracle_max {
-                    Some(solver_by_name("oracle", &instance_options)?.solve(&scenario, objective)?)
-                } else {
-                    None
-                };
-                let lower_bound = if objective == Objective::MissionTime {
-                    mission_time_lower_bound(&scenario)?.mission_time
-                } else {
-                    None
-                };
-                progress.inc(1);
-                Ok(GapRow {
-                    seed,
-                    uavs: n,
-                    locations: m,
-                    rep,
-                    oracle,
-                    lower_bound,
-                    reports,
-                })
-            })
-            .collect()
-    });
-    progress.finish_and_clear();
-    let rows: Vec<GapRow> = rows.into_iter().collect::<anyhow::Result<_>>()?;
     if args.json {
-        for r in &rows {
+        for instance in rows_by_instance(&rows).values() {
+            let first = instance[0];
+            let oracle = instance.iter().find(|r| r.solver == "oracle");
+            let bound = instance.iter().find(|r| r.solver == BOUND);
             let mut v = json!({
-                "seed": r.seed,
-                "uavs": r.uavs,
-                "locations": r.locations,
-                "rep": r.rep,
+                "seed": first.seed,
+                "uavs": first.uavs,
+                "locations": first.locations,
+                "rep": first.rep,
                 "objective": objective.as_str(),
-                "oracle_mission_time": r.oracle.as_ref().map(|o| o.mission_time),
-                "oracle_objective": r.oracle.as_ref().map(|o| objective.value(o)),
-                "oracle_status": r.oracle.as_ref().map_or("skipped", |o| o.status.as_str()),
-                "oracle_compute_ms": r.oracle.as_ref().map(|o| o.compute_ms),
-                "lower_bound": r.lower_bound,
+                "oracle_mission_time": oracle.and_then(|o| o.mission_time),
+                "oracle_objective": oracle.and_then(|o| objective_value(objective, o)),
+                "oracle_status": oracle.map_or("skipped", |o| o.status.as_str()),
+                "oracle_compute_ms": oracle.and_then(|o| o.compute_ms),
+                "lower_bound": bound.and_then(|b| b.mission_time),
             });
-            for rep in &r.reports {
-                v[format!("{}_mission_time", rep.solver)] = json!(rep.mission_time);
-                v[format!("{}_objective", rep.solver)] = json!(objective.value(rep));
-                v[format!("{}_status", rep.solver)] = json!(rep.status.as_str());
-                v[format!("{}_compute_ms", rep.solver)] = json!(rep.compute_ms);
+            for r in instance.iter().filter(|r| names.contains(&r.solver)) {
+                v[format!("{}_mission_time", r.solver)] = json!(r.mission_time);
+                v[format!("{}_objective", r.solver)] = json!(objective_value(objective, r));
+                v[format!("{}_status", r.solver)] = json!(r.status);
+                v[format!("{}_compute_ms", r.solver)] = json!(r.compute_ms);
             }
             println!("{}", serde_json::to_string(&v)?);
         }
         return Ok(());
     }
-    let mut table = Table::new(&[
-        "uavs",
-        "locations",
-        "solver",
-        "reference",
-        "n",
-        "mean gap %",
-        "median gap %",
-        "max gap %",
-    ]);
-    for &n in &uav_list {
-        for &m in &location_list {
-            let cell: Vec<&GapRow> = rows
-                .iter()
-                .filter(|r| r.uavs == n && r.locations == m)
-                .collect();
-            for (si, name) in names.iter().enumerate() {
-                let mut gaps = Vec::new();
-                let mut references = std::collections::BTreeSet::new();
-                for r in &cell {
-                    let oracle_value = r
-                        .oracle
-                        .as_ref()
-                        .filter(|o| o.status == Status::Optimal)
-                        .map(|o| objective.value(o));
-                    let (reference, kind) = match (oracle_value, r.lower_bound) {
-                        (Some(v), _) => (v, "oracle"),
-                        (None, Some(b)) => (b, "bound"),
-                        (None, None) => continue,
-                    };
-                    let report = &r.reports[si];
-                    if report.status != Status::Heuristic && report.status != Status::Optimal {
-                        continue;
-                    }
-                    if reference > 0.0 {
-                        gaps.push(100.0 * (objective.value(report) - reference) / reference);
-                        references.insert(kind);
-                    }
-                }
-                if gaps.is_empty() {
-                    table.row(vec![
-                        n.to_string(),
-                        m.to_string(),
-                        name.clone(),
-                        "-".into(),
-                        "0".into(),
-                        "-".into(),
-                        "-".into(),
-                        "-".into(),
-                    ]);
-                    continue;
-                }
-                gaps.sort_by(f64::total_cmp);
-                let mean = gaps.iter().sum::<f64>() / gaps.len() as f64;
-                let median = if gaps.len() % 2 == 1 {
-                    gaps[gaps.len() / 2]
-                } else {
-                    (gaps[gaps.len() / 2 - 1] + gaps[gaps.len() / 2]) / 2.0
-                };
-                table.row(vec![
-                    n.to_string(),
-                    m.to_string(),
-                    name.clone(),
-                    references.into_iter().collect::<Vec<_>>().join("+"),
-                    gaps.len().to_string(),
-                    format!("{mean:.2}"),
-                    format!("{median:.2}"),
-                    format!("{:.2}", gaps[gaps.len() - 1]),
-                ]);
-            }
-        }
+    let (header, table_rows) = gap_table_rows(&gap_statistics(objective, &rows));
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
+    let mut table = Table::new(&header);
+    for r in table_rows {
+        table.row(r);
     }
-    println!("Gap of each solver's {objective} to the oracle's proven optimum, or to the LP lower bound where the oracle did not run or finish:");
+    println!(
+        "Gap (%) of each solver's {objective} to the oracle's proven optimum (instances with at most \
+         {} UAVs) and to the LP lower bound. {}",
+        args.oracle_max_uavs,
+        oracle_sentence(&rows)
+    );
     print!("{}", table.render());
-    let oracle_runs: Vec<&MissionReport> = rows.iter().filter_map(|r| r.oracle.as_ref()).collect();
-    if !oracle_runs.is_empty() {
-        let optimal = oracle_runs
-            .iter()
-            .filter(|o| o.status == Status::Optimal)
-            .count();
-        println!(
-            "oracle: {optimal} of {} instances proven optimal",
-            oracle_runs.len()
-        );
-    }
     Ok(())
 }
 

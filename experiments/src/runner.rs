@@ -322,6 +322,47 @@ pub struct RunOptions {
     pub progress: bool,
 }
 
+/// Run `units` on a rayon pool with a progress bar (`already` of the total done before), calling
+/// `on_row` as each finishes; the rows come back in the order of `units`.
+pub fn execute_units(
+    experiment: &Experiment,
+    cells: &[Cell],
+    units: &[&Unit],
+    options: &RunOptions,
+    already: usize,
+    shared: Option<&SharedRuns>,
+    on_row: &(dyn Fn(&ResultRow) -> anyhow::Result<()> + Sync),
+) -> anyhow::Result<Vec<ResultRow>> {
+    let progress = if options.progress {
+        indicatif::ProgressBar::new((units.len() + already) as u64)
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    progress.set_style(
+        indicatif::ProgressStyle::with_template("{msg:24} {bar:40} {pos}/{len} units, ETA {eta}")
+            .expect("valid template"),
+    );
+    progress.set_message(experiment.name.clone());
+    progress.set_position(already as u64);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.jobs.unwrap_or(0))
+        .build()?;
+    let results: Vec<anyhow::Result<ResultRow>> = pool.install(|| {
+        use rayon::prelude::*;
+        units
+            .par_iter()
+            .map(|unit| {
+                let row = run_unit(experiment, &cells[unit.cell], unit, shared)?;
+                on_row(&row)?;
+                progress.inc(1);
+                Ok(row)
+            })
+            .collect()
+    });
+    progress.finish_and_clear();
+    results.into_iter().collect()
+}
+
 /// Run (or resume) an experiment's units into `dir`; returns every row of this shard, by unit.
 pub fn run_units(
     experiment: &Experiment,
@@ -369,42 +410,24 @@ pub fn run_units(
             .open(&rows_path)
             .with_context(|| format!("opening {}", rows_path.display()))?,
     );
-    let progress = if options.progress {
-        indicatif::ProgressBar::new(mine.len() as u64)
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
-    progress.set_style(
-        indicatif::ProgressStyle::with_template("{msg:24} {bar:40} {pos}/{len} units, ETA {eta}")
-            .expect("valid template"),
-    );
-    progress.set_message(experiment.name.clone());
-    progress.set_position((mine.len() - pending.len()) as u64);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(options.jobs.unwrap_or(0))
-        .build()?;
-    let results: Vec<anyhow::Result<ResultRow>> = pool.install(|| {
-        use rayon::prelude::*;
-        pending
-            .par_iter()
-            .map(|unit| {
-                let row = run_unit(experiment, &cells[unit.cell], unit, shared)?;
-                let mut line = serde_json::to_vec(&row)?;
-                line.push(b'\n');
-                {
-                    let mut f = writer.lock().expect("writer lock");
-                    f.write_all(&line)?;
-                    f.flush()?;
-                }
-                progress.inc(1);
-                Ok(row)
-            })
-            .collect()
-    });
-    progress.finish_and_clear();
+    let results = execute_units(
+        experiment,
+        &cells,
+        &pending,
+        options,
+        mine.len() - pending.len(),
+        shared,
+        &|row| {
+            let mut line = serde_json::to_vec(row)?;
+            line.push(b'\n');
+            let mut f = writer.lock().expect("writer lock");
+            f.write_all(&line)?;
+            f.flush()?;
+            Ok(())
+        },
+    )?;
     let mut rows: BTreeMap<usize, ResultRow> = done;
     for r in results {
-        let r = r?;
         rows.insert(r.unit, r);
     }
     let mine: std::collections::HashSet<usize> = mine.iter().map(|u| u.index).collect();
