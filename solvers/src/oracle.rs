@@ -306,7 +306,7 @@ mod tests {
     #[test]
     fn pruned_search_finds_the_plain_enumeration_optimum() {
         let mut compared = 0;
-        for seed in 0..120u64 {
+        for seed in 0..200u64 {
             let (n, m) = [(2, 2), (3, 2), (2, 3), (3, 3)][(seed % 4) as usize];
             let settings = GeneratorSettings {
                 capacity_max: Some(2),
@@ -335,7 +335,7 @@ mod tests {
                 compared += 1;
             }
         }
-        assert!(compared >= 200);
+        assert!(compared >= 400); // 200 instances × 2 objectives
     }
 
     #[test]
