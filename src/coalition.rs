@@ -1,4 +1,4 @@
-//! Forming one coalition (DESIGN §4 "Radius stretching", §5 "Flight" and "Resources"): each
+//! Forming one coalition (radius stretching, the flight to the location, the resources): each
 //! member's DLP, the common length D*, the stretched radii, the arrival instant and the resource
 //! hand-over. Shared by the event engine and the full-knowledge plan simulator, so every solver
 //! is measured by the same code.

@@ -1,4 +1,4 @@
-//! The discrete-event mission engine (DESIGN §5): continuous time, exact event instants.
+//! The discrete-event mission engine: continuous time, exact event instants.
 //!
 //! Events are piece ends (search-flight turns, the end of a coalition's arc, arrivals) and
 //! detections (a UAV's sensor circle first reaching an undetected location, solved exactly on

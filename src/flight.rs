@@ -1,5 +1,5 @@
 //! Trajectory pieces: straight lines and circular arcs flown at constant speed, the search-flight
-//! rule (DESIGN §5), and exact detection instants (circle–segment and circle–arc intersections).
+//! rule, and exact detection instants (circle–segment and circle–arc intersections).
 
 use crate::geometry::{angle_of, normalize_angle, Pose, Turn, TwoSegmentPath};
 use nalgebra::{Point2, Vector2};
@@ -179,7 +179,8 @@ pub fn path_pieces(path: &TwoSegmentPath, start_time: f64, arrival: f64, speed: 
     pieces
 }
 
-/// The search-flight rule of DESIGN §5 for a square fly zone `[low, high]²`.
+/// The search-flight rule for a square fly zone `[low, high]²`: straight while inside,
+/// a counter-clockwise minimum-radius turn while outside.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SearchRule {
     pub low: f64,

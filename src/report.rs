@@ -106,7 +106,7 @@ pub struct CoalitionRecord {
     pub coalition_time: f64,
 }
 
-/// The result of one mission, whatever solver produced it (DESIGN §7 "Report JSON").
+/// The result of one mission, whatever solver produced it (`uavc solve --json` prints it).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MissionReport {
     pub solver: String,
@@ -169,7 +169,7 @@ impl MissionReport {
         }
     }
 
-    /// The report as one JSON object (DESIGN §7).
+    /// The report as one JSON object.
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("reports always serialise")
     }

@@ -1,4 +1,4 @@
-//! The scenario model (DESIGN §3) and its JSON form (DESIGN §7).
+//! The scenario model (paper §5's setting) and its JSON form.
 //!
 //! A [`Scenario`] is a square search area, N UAVs with poses and capacities, and M locations with
 //! requirements. Inside the code headings are radians; the JSON form shows `heading_deg`.
@@ -265,7 +265,7 @@ impl Scenario {
     }
 }
 
-/// The JSON form of a scenario (DESIGN §7). Amounts are read as signed integers so a negative
+/// The JSON form of a scenario (`uavc generate` writes it, `uavc solve` reads it). Amounts are read as signed integers so a negative
 /// one is reported with its field instead of as a parse error.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

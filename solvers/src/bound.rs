@@ -1,4 +1,4 @@
-//! The LP lower bound on mission time (DESIGN §6), for instances too large for the oracle.
+//! The LP lower bound on mission time, for instances too large for the oracle.
 //!
 //! UAV k can serve location j by time T only if d_kj / v ≤ T, where d_kj is the free-heading
 //! shortest distance from k's start pose to j (a lower bound on any flight there). For a given
