@@ -1,10 +1,10 @@
 //! The `uavc` subcommands.
 
-use crate::manifest::{parse, Experiment, Kind, Value};
+use crate::manifest::{parse, parse_stored, Experiment, Kind, Value};
 use crate::output::{write_atomic, Table};
 use crate::paper::{
-    execute, finish, gap_statistics, gap_table_rows, objective_value, oracle_sentence,
-    paper_experiments, rows_by_instance,
+    energy_comparison, execute, finish, gap_statistics, gap_table_rows, objective_value,
+    oracle_sentence, paper_experiments, rows_by_instance,
 };
 use crate::runner::{execute_units, merge_rows, units, RunOptions, SharedRuns, Unit, BOUND};
 use crate::{bad_input, read_input, BadInput};
@@ -22,10 +22,6 @@ use uav_coalitions::{
 };
 use uav_coalitions_solvers::registry::{solver_by_name, SolverOptions};
 use uav_coalitions_solvers::{Oracle, OracleOptions, PsoOptions};
-
-/// The paper's §5.4.3 figures (also in `experiments/data/paper_numbers.toml`).
-const PAPER_ENERGY_DRAWS: usize = 1600;
-const PAPER_ENERGY_INFEASIBLE: usize = 457;
 
 fn check_finite(flag: &str, value: f64) -> anyhow::Result<()> {
     if value.is_finite() {
@@ -264,29 +260,8 @@ pub fn energy(args: EnergyArgs) -> anyhow::Result<()> {
         args.seed,
     )
     .map_err(generator_error)?;
-    let paper_share = PAPER_ENERGY_INFEASIBLE as f64 / PAPER_ENERGY_DRAWS as f64;
-    // The paper's 1600 draws (100 per cell) under our model: its standard error.
-    let paper_variance: f64 = stat
-        .cells
-        .iter()
-        .map(|c| 100.0 * c.exact_share * (1.0 - c.exact_share))
-        .sum();
-    let paper_se = paper_variance.sqrt() / PAPER_ENERGY_DRAWS as f64;
-    let paper_z = (paper_share - stat.exact_share) / paper_se;
+    let (summary, value) = energy_comparison(&stat, args.seed);
     if args.json {
-        let value = json!({
-            "share": stat.share,
-            "exact_share": stat.exact_share,
-            "standard_error": stat.standard_error,
-            "draws": stat.draws,
-            "infeasible": stat.infeasible,
-            "paper_share": paper_share,
-            "paper_draws": PAPER_ENERGY_DRAWS,
-            "paper_infeasible": PAPER_ENERGY_INFEASIBLE,
-            "paper_z": paper_z,
-            "seed": args.seed,
-            "cells": stat.cells,
-        });
         println!("{}", serde_json::to_string_pretty(&value)?);
         return Ok(());
     }
@@ -303,33 +278,7 @@ pub fn energy(args: EnergyArgs) -> anyhow::Result<()> {
     }
     print!("{}", table.render());
     println!();
-    println!(
-        "Monte-Carlo: {} of {} unfiltered draws fail the storage check: {:.1} % (± {:.1} % s.e.)",
-        stat.infeasible,
-        stat.draws,
-        100.0 * stat.share,
-        100.0 * stat.standard_error
-    );
-    println!(
-        "Exact probability (convolution): {:.1} %",
-        100.0 * stat.exact_share
-    );
-    println!(
-        "Paper (§5.4.3): {} of {} = {:.1} %; energy savings {:.1} %",
-        PAPER_ENERGY_INFEASIBLE,
-        PAPER_ENERGY_DRAWS,
-        100.0 * paper_share,
-        100.0 * (1.0 - paper_share)
-    );
-    println!(
-        "The paper's share is {:+.1} standard errors (of 1600 draws under this model) from the exact value{}",
-        paper_z,
-        if paper_z.abs() > 3.0 {
-            ": the model as specified does not reproduce it."
-        } else {
-            "."
-        }
-    );
+    println!("{summary}");
     Ok(())
 }
 
@@ -700,8 +649,7 @@ fn load_manifest(path: &PathBuf, reps: Option<usize>) -> anyhow::Result<Experime
         if r == 0 {
             return bad_input("--reps must be at least 1");
         }
-        experiment.repetitions = r;
-        experiment.source = format!("{text}\n# repetitions overridden on the command line: {r}\n");
+        experiment.override_repetitions(r);
     }
     Ok(experiment)
 }
@@ -766,18 +714,7 @@ pub fn merge(args: MergeArgs) -> anyhow::Result<()> {
     let first = args.dirs[0].join("manifest.toml");
     let text = read_input(&first)?;
     let experiment =
-        parse(&first.display().to_string(), &text).or_else(|e| bad_input(e.to_string()))?;
-    // A --reps override is recorded in the stored manifest's last line.
-    let mut experiment = experiment;
-    if let Some(r) = text
-        .lines()
-        .last()
-        .and_then(|l| l.strip_prefix("# repetitions overridden on the command line: "))
-        .and_then(|r| r.trim().parse().ok())
-    {
-        experiment.repetitions = r;
-    }
-    experiment.source = text;
+        parse_stored(&first.display().to_string(), &text).or_else(|e| bad_input(e.to_string()))?;
     let rows = merge_rows(&experiment, &args.dirs)?;
     let out = args
         .out

@@ -287,15 +287,20 @@ pub fn write_parquet(path: &Path, df: &mut DataFrame) -> anyhow::Result<()> {
     write_atomic(path, &buffer)
 }
 
+/// Write `results.parquet` and `results.csv` into `dir`.
+pub fn write_results(rows: &[ResultRow], dir: &Path) -> anyhow::Result<()> {
+    let mut results = results_frame(rows)?;
+    write_parquet(&dir.join("results.parquet"), &mut results)?;
+    write_csv(&dir.join("results.csv"), &mut results)
+}
+
 /// Write `results.parquet`, `results.csv` and `summary.csv` into `dir`.
 pub fn write_tables(
     experiment: &Experiment,
     rows: &[ResultRow],
     dir: &Path,
 ) -> anyhow::Result<Vec<SummaryRow>> {
-    let mut results = results_frame(rows)?;
-    write_parquet(&dir.join("results.parquet"), &mut results)?;
-    write_csv(&dir.join("results.csv"), &mut results)?;
+    write_results(rows, dir)?;
     let summary = summarise(experiment, rows);
     write_csv(&dir.join("summary.csv"), &mut summary_frame(&summary)?)?;
     Ok(summary)

@@ -575,7 +575,31 @@ pub fn parse(file: &str, text: &str) -> Result<Experiment, ManifestError> {
     Ok(experiment)
 }
 
+/// The line a repetition override appends to the stored manifest.
+const REPETITIONS_OVERRIDE: &str = "# repetitions overridden on the command line: ";
+
+/// Parse a manifest stored beside its results, with the repetition override it may record.
+pub fn parse_stored(file: &str, text: &str) -> Result<Experiment, ManifestError> {
+    let mut experiment = parse(file, text)?;
+    if let Some(r) = text
+        .lines()
+        .last()
+        .and_then(|l| l.strip_prefix(REPETITIONS_OVERRIDE))
+        .and_then(|r| r.trim().parse().ok())
+    {
+        experiment.repetitions = r;
+    }
+    Ok(experiment)
+}
+
 impl Experiment {
+    /// Run `reps` repetitions instead of the manifest's; the stored manifest records it, so
+    /// resumed and merged runs see the same units.
+    pub fn override_repetitions(&mut self, reps: usize) {
+        self.repetitions = reps;
+        self.source = format!("{}\n{REPETITIONS_OVERRIDE}{reps}\n", self.source);
+    }
+
     /// Every cell of the sweep, in sweep order (the first key varies slowest).
     pub fn cells(&self) -> Vec<Cell> {
         let mut assignments: Vec<Vec<(String, Value)>> = vec![Vec::new()];

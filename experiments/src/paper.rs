@@ -10,7 +10,7 @@ use polars::prelude::{Column, DataFrame};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::Path;
-use uav_coalitions::generator::energy_statistic;
+use uav_coalitions::generator::{energy_statistic, EnergyStatistic};
 use uav_coalitions::{generate, Objective};
 use uav_coalitions_solvers::registry::solver_by_name;
 
@@ -145,10 +145,7 @@ pub fn execute(
         Kind::Sweep | Kind::Gap => {
             let rows = run_units(experiment, dir, options, shared)?;
             if options.shard.is_some() {
-                let mut frame = crate::frames::results_frame(&rows)?;
-                crate::frames::write_parquet(&dir.join("results.parquet"), &mut frame)?;
-                write_csv(&dir.join("results.csv"), &mut frame)?;
-                Ok(())
+                crate::frames::write_results(&rows, dir)
             } else {
                 finish(experiment, &rows, dir)
             }
@@ -356,6 +353,58 @@ fn gap_table(experiment: &Experiment, rows: &[ResultRow], dir: &Path) -> anyhow:
     write_string_table(dir, "gap", &header, &table, &preamble)
 }
 
+/// Our energy statistic beside the paper's §5.4.3 figure: a summary paragraph and the JSON
+/// record (`uavc energy --json` and `energy/energy.json`). The paper's share is placed against
+/// the standard error its own draws (spread evenly over the cells) would have under our model.
+pub fn energy_comparison(stat: &EnergyStatistic, seed: u64) -> (String, serde_json::Value) {
+    let paper = paper_numbers().energy_savings;
+    let paper_share = paper.infeasible as f64 / paper.draws as f64;
+    let per_cell = paper.draws as f64 / stat.cells.len().max(1) as f64;
+    let paper_se = stat
+        .cells
+        .iter()
+        .map(|c| per_cell * c.exact_share * (1.0 - c.exact_share))
+        .sum::<f64>()
+        .sqrt()
+        / paper.draws as f64;
+    let z = (paper_share - stat.exact_share) / paper_se;
+    let summary = format!(
+        "Ours: {} of {} draws = {:.1} % (Monte-Carlo, ± {:.1} % s.e.); exact probability {:.1} %. \
+         Paper: {} of {} = {:.1} % (energy savings {:.1} %). The paper's share is {:+.1} standard errors \
+         (of {} draws under this model) from the exact value{}",
+        stat.infeasible,
+        stat.draws,
+        100.0 * stat.share,
+        100.0 * stat.standard_error,
+        100.0 * stat.exact_share,
+        paper.infeasible,
+        paper.draws,
+        100.0 * paper_share,
+        100.0 * (1.0 - paper_share),
+        z,
+        paper.draws,
+        if z.abs() > 3.0 {
+            ": the model as specified does not reproduce it."
+        } else {
+            "."
+        }
+    );
+    let json = serde_json::json!({
+        "share": stat.share,
+        "exact_share": stat.exact_share,
+        "standard_error": stat.standard_error,
+        "draws": stat.draws,
+        "infeasible": stat.infeasible,
+        "paper_share": paper_share,
+        "paper_draws": paper.draws,
+        "paper_infeasible": paper.infeasible,
+        "paper_z": z,
+        "seed": seed,
+        "cells": stat.cells,
+    });
+    (summary, json)
+}
+
 fn energy(experiment: &Experiment, dir: &Path) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir)?;
     let grid = |key: &str| -> Vec<usize> {
@@ -373,16 +422,8 @@ fn energy(experiment: &Experiment, dir: &Path) -> anyhow::Result<()> {
         experiment.repetitions,
         experiment.seed,
     )?;
+    let (summary, json) = energy_comparison(&stat, experiment.seed);
     let paper = paper_numbers().energy_savings;
-    let paper_share = paper.infeasible as f64 / paper.draws as f64;
-    let paper_se = (stat
-        .cells
-        .iter()
-        .map(|c| 100.0 * c.exact_share * (1.0 - c.exact_share))
-        .sum::<f64>())
-    .sqrt()
-        / paper.draws as f64;
-    let z = (paper_share - stat.exact_share) / paper_se;
     let header: Vec<String> = [
         "locations",
         "uavs",
@@ -425,29 +466,9 @@ fn energy(experiment: &Experiment, dir: &Path) -> anyhow::Result<()> {
         "–".into(),
     ]);
     let preamble = format!(
-        "Share of unfiltered draws whose total capacity cannot store every location's data (paper §5.4.3).\n\n\
-         Ours: {} of {} draws = {:.1} % (Monte-Carlo, ± {:.1} % s.e.); exact probability {:.1} %. \
-         Paper: {} of {} = {:.1} % (energy savings {:.1} %). The paper's share is {:+.1} standard errors \
-         (of {} draws under this model) from the exact value{}\n\n",
-        stat.infeasible,
-        stat.draws,
-        100.0 * stat.share,
-        100.0 * stat.standard_error,
-        100.0 * stat.exact_share,
-        paper.infeasible,
-        paper.draws,
-        100.0 * paper_share,
-        100.0 * (1.0 - paper_share),
-        z,
-        paper.draws,
-        if z.abs() > 3.0 { ": the model as specified does not reproduce it." } else { "." }
+        "Share of unfiltered draws whose total capacity cannot store every location's data (paper §5.4.3).\n\n{summary}\n\n"
     );
     write_string_table(dir, "energy", &header, &rows, &preamble)?;
-    let json = serde_json::json!({
-        "share": stat.share, "exact_share": stat.exact_share, "standard_error": stat.standard_error,
-        "draws": stat.draws, "infeasible": stat.infeasible, "paper_share": paper_share,
-        "paper_z": z, "seed": experiment.seed, "cells": stat.cells,
-    });
     write_atomic(
         &dir.join("energy.json"),
         serde_json::to_string_pretty(&json)?.as_bytes(),
@@ -580,9 +601,7 @@ pub fn paper_experiments(reps: Option<usize>) -> anyhow::Result<Vec<Experiment>>
             let mut e = parse(&format!("experiments/manifests/{name}.toml"), text)?;
             if let Some(r) = reps {
                 if e.kind != Kind::Trace {
-                    e.repetitions = r;
-                    e.source =
-                        format!("{text}\n# repetitions overridden on the command line: {r}\n");
+                    e.override_repetitions(r);
                 }
             }
             Ok(e)

@@ -100,7 +100,7 @@ impl ResultRow {
 
     /// Whether the mission served every location (its metrics describe a whole mission).
     pub fn is_complete(&self) -> bool {
-        self.unserved == 0 && self.mission_time.is_some() && self.status != "no-bound"
+        self.unserved == 0 && self.mission_time.is_some()
     }
 }
 

@@ -254,10 +254,13 @@ mod tests {
         r1.compute_ms = 0.0;
         r2.compute_ms = 0.0;
         assert_eq!(r1, r2);
-        if r1.status == Status::Heuristic {
-            // The engine's execution of the plan gives the fitness the swarm saw.
-            assert!((r1.mission_time - a.1).abs() < 1e-9);
-        }
+        assert_eq!(
+            r1.status,
+            Status::Heuristic,
+            "the swarm found a complete plan"
+        );
+        // The engine's execution of the plan gives the fitness the swarm saw.
+        assert!((r1.mission_time - a.1).abs() < 1e-9);
     }
 
     #[test]
