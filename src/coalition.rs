@@ -8,6 +8,25 @@ use crate::geometry::{
     STRETCH_TOLERANCE,
 };
 use crate::scenario::Scenario;
+use nalgebra::Point2;
+use serde::{Deserialize, Serialize};
+
+/// One coalition of a mission (the paper's Table 2 row). Indices are 0-based.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CoalitionRecord {
+    pub location: usize,
+    /// Members in ascending index order.
+    pub members: Vec<usize>,
+    /// The UAV that detected the location.
+    pub leader: usize,
+    pub detected_at: f64,
+    pub formed_at: f64,
+    pub arrival: f64,
+    /// The common length D*, metres.
+    pub path_length: f64,
+    /// D*/v, seconds.
+    pub coalition_time: f64,
+}
 
 /// One member entering a coalition: its index, its pose at the formation instant and its
 /// remaining resources.
@@ -35,6 +54,59 @@ pub struct Formation {
     pub arrival: f64,
     /// Units of each type each member gives (same order).
     pub given: Vec<Vec<u32>>,
+}
+
+/// What one member of a formation leaves the coalition with: what it gives and where it is
+/// released (at the location, with its own path's incoming heading).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Release<'f> {
+    pub uav: usize,
+    pub path: &'f StretchedPath,
+    pub given: &'f [u32],
+    pub pose: Pose,
+}
+
+impl Formation {
+    /// Each member's release, in hand-over order. The engine and the plan simulator both apply
+    /// a formation through this, so their states stay bit-identical.
+    pub fn releases(&self, target: Point2<f64>) -> impl Iterator<Item = Release<'_>> {
+        self.members
+            .iter()
+            .zip(&self.paths)
+            .zip(&self.given)
+            .map(move |((&uav, path), given)| Release {
+                uav,
+                path,
+                given,
+                pose: Pose {
+                    position: target,
+                    heading: path.path.incoming_heading,
+                },
+            })
+    }
+
+    /// The trace row of this formation.
+    pub fn record(&self, detected_at: f64, leader: usize, speed: f64) -> CoalitionRecord {
+        let mut members = self.members.clone();
+        members.sort_unstable();
+        CoalitionRecord {
+            location: self.location,
+            members,
+            leader,
+            detected_at,
+            formed_at: self.formed_at,
+            arrival: self.arrival,
+            path_length: self.common_length,
+            coalition_time: self.common_length / speed,
+        }
+    }
+}
+
+/// The resource hand-over of one member: its remaining resources lose what it gives.
+pub fn hand_over(remaining: &mut [u32], given: &[u32]) {
+    for (have, &g) in remaining.iter_mut().zip(given) {
+        *have -= g;
+    }
 }
 
 /// Why a coalition could not be formed.

@@ -6,11 +6,12 @@
 //! online by a [`CoalitionRule`] (PTCFA, OCFA), or by executing a [`Plan`] with per-UAV queues
 //! (PSO, the oracle). The same code runs both, so every solver is measured the same way.
 
-use crate::coalition::{covers, form_coalition, Formation, FormationError, Joining};
+use crate::coalition::{
+    covers, form_coalition, hand_over, CoalitionRecord, Formation, FormationError, Joining,
+};
 use crate::flight::{path_pieces, Piece, SearchRule};
 use crate::geometry::{dubins_longest_path, GeometryError, Pose};
 use crate::plan::Plan;
-use crate::report::CoalitionRecord;
 use crate::scenario::{Scenario, ScenarioError};
 use std::collections::VecDeque;
 
@@ -274,18 +275,8 @@ fn run(
 
 impl Mission<'_> {
     fn initial_detections(&mut self) {
-        let range = self.scenario.sensor_range;
-        for (j, l) in self.scenario.locations.iter().enumerate() {
-            let mut best: Option<(f64, usize)> = None;
-            for (k, u) in self.scenario.uavs.iter().enumerate() {
-                let d = (u.pose.position - l.position).norm();
-                if d <= range && best.is_none_or(|(bd, _)| d < bd) {
-                    best = Some((d, k));
-                }
-            }
-            if let Some((_, k)) = best {
-                self.detections[j] = Some((0.0, k));
-            }
+        for j in 0..self.scenario.locations.len() {
+            self.detections[j] = self.scenario.initial_leader(j).map(|k| (0.0, k));
         }
     }
 
@@ -538,25 +529,17 @@ impl Mission<'_> {
         let formation = form_coalition(self.scenario, location, &joining, t)?;
         let index = self.formations.len();
         let speed = self.scenario.speed;
-        for ((&k, path), given) in formation
-            .members
-            .iter()
-            .zip(&formation.paths)
-            .zip(&formation.given)
-        {
+        let target = self.scenario.locations[location].position;
+        for release in formation.releases(target) {
+            let k = release.uav;
             let u = &mut self.uavs[k];
-            for (have, &g) in u.remaining.iter_mut().zip(given) {
-                *have -= g;
-            }
+            hand_over(&mut u.remaining, release.given);
             let mut pieces: VecDeque<Piece> =
-                path_pieces(&path.path, t, formation.arrival, speed).into();
+                path_pieces(&release.path.path, t, formation.arrival, speed).into();
             u.piece = pieces.pop_front().expect("a path has at least one piece");
             u.upcoming = pieces;
             u.coalition = Some(index);
-            u.release_pose = Some(Pose {
-                position: self.scenario.locations[location].position,
-                heading: path.path.incoming_heading,
-            });
+            u.release_pose = Some(release.pose);
             if self.options.record_trajectories {
                 let cut = &mut self.trajectories[k].last_mut().expect("recorded").0;
                 cut.end_time = t.max(cut.start_time);
@@ -581,7 +564,7 @@ impl Mission<'_> {
                 continue;
             }
             let (detected_at, leader) = self.detections[f.location].expect("served ⇒ detected");
-            coalitions.push(record_of(&f, detected_at, leader, speed));
+            coalitions.push(f.record(detected_at, leader, speed));
             formations.push(f);
         }
         let unserved = (0..self.served.len())
@@ -608,26 +591,5 @@ impl Mission<'_> {
             trajectories,
             events,
         }
-    }
-}
-
-/// The trace row of a formation.
-pub(crate) fn record_of(
-    f: &Formation,
-    detected_at: f64,
-    leader: usize,
-    speed: f64,
-) -> CoalitionRecord {
-    let mut members = f.members.clone();
-    members.sort_unstable();
-    CoalitionRecord {
-        location: f.location,
-        members,
-        leader,
-        detected_at,
-        formed_at: f.formed_at,
-        arrival: f.arrival,
-        path_length: f.common_length,
-        coalition_time: f.common_length / speed,
     }
 }

@@ -14,7 +14,8 @@
 //! - [`engine`]: the discrete-event mission engine, online ([`engine::CoalitionRule`]) or
 //!   executing a [`Plan`].
 //! - [`plan`]: plans and the full-knowledge [`plan::PlanSimulator`].
-//! - [`report`]: [`MissionReport`], [`Objective`], [`Status`] and the [`Solver`] trait.
+//! - [`report`]: [`MissionReport`], [`Objective`], [`Status`].
+//! - [`solver`]: the [`Solver`] trait, the [`SolveContext`] of each call, [`SolveError`].
 //!
 //! ```
 //! use uav_coalitions::{generate, GeneratorSettings};
@@ -34,11 +35,14 @@ pub mod geometry;
 pub mod plan;
 pub mod report;
 pub mod scenario;
+pub mod solver;
 
+pub use coalition::CoalitionRecord;
 pub use generator::{derive_seed, generate, GeneratorSettings};
 pub use plan::{Plan, PlannedCoalition};
-pub use report::{CoalitionRecord, MissionReport, Objective, SolveError, Solver, Status};
+pub use report::{MissionReport, Objective, Status};
 pub use scenario::{Location, Scenario, Uav};
+pub use solver::{SolveContext, SolveError, Solver};
 
 /// The toolkit's version, written into every results table.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

@@ -6,11 +6,11 @@
 //! time, so planners (PSO, the oracle) can grow and score plans cheaply; their final plans are
 //! still executed by the engine.
 
-use crate::coalition::{form_coalition, Formation, FormationError, Joining};
-use crate::engine::record_of;
+use crate::coalition::{
+    form_coalition, hand_over, CoalitionRecord, Formation, FormationError, Joining,
+};
 use crate::flight::SearchRule;
 use crate::geometry::Pose;
-use crate::report::CoalitionRecord;
 use crate::scenario::Scenario;
 use serde::{Deserialize, Serialize};
 
@@ -94,19 +94,9 @@ impl<'s> PlanSimulator<'s> {
             return None;
         }
         let (low, high) = scenario.fly_zone();
-        let leaders = scenario
-            .locations
-            .iter()
-            .map(|l| {
-                let mut best = (f64::INFINITY, 0);
-                for (k, u) in scenario.uavs.iter().enumerate() {
-                    let d = (u.pose.position - l.position).norm();
-                    if d < best.0 {
-                        best = (d, k);
-                    }
-                }
-                best.1
-            })
+        // Full knowledge: every location has a leader at t = 0.
+        let leaders = (0..scenario.locations.len())
+            .map(|j| scenario.initial_leader(j).unwrap_or(0))
             .collect();
         Some(PlanSimulator {
             scenario,
@@ -225,26 +215,16 @@ impl<'s> PlanSimulator<'s> {
     pub fn commit(&mut self, formation: Formation) {
         let location = formation.location;
         let target = self.scenario.locations[location].position;
-        for ((&k, path), given) in formation
-            .members
-            .iter()
-            .zip(&formation.paths)
-            .zip(&formation.given)
-        {
-            let u = &mut self.uavs[k];
-            for (have, &g) in u.remaining.iter_mut().zip(given) {
-                *have -= g;
-            }
+        for release in formation.releases(target) {
+            let u = &mut self.uavs[release.uav];
+            hand_over(&mut u.remaining, release.given);
             u.free_at = formation.arrival;
-            u.pose = Pose {
-                position: target,
-                heading: path.path.incoming_heading,
-            };
+            u.pose = release.pose;
         }
         self.served[location] = true;
         self.mission_time = self.mission_time.max(formation.arrival);
         self.total_coalition_time += formation.common_length / self.scenario.speed;
-        let record = record_of(&formation, 0.0, self.leaders[location], self.scenario.speed);
+        let record = formation.record(0.0, self.leaders[location], self.scenario.speed);
         self.records.push(record);
     }
 }

@@ -1,7 +1,8 @@
-//! Mission reports, objectives, statuses and the [`Solver`] trait every solver implements.
+//! Mission reports, objectives and statuses: what every solver returns.
 
-use crate::engine::{EngineError, MissionOutcome};
-use crate::scenario::{Scenario, ScenarioError};
+use crate::coalition::CoalitionRecord;
+use crate::engine::MissionOutcome;
+use crate::scenario::Scenario;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::str::FromStr;
@@ -89,23 +90,6 @@ impl fmt::Display for Status {
     }
 }
 
-/// One coalition of a mission (the paper's Table 2 row). Indices are 0-based.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct CoalitionRecord {
-    pub location: usize,
-    /// Members in ascending index order.
-    pub members: Vec<usize>,
-    /// The UAV that detected the location.
-    pub leader: usize,
-    pub detected_at: f64,
-    pub formed_at: f64,
-    pub arrival: f64,
-    /// The common length D*, metres.
-    pub path_length: f64,
-    /// D*/v, seconds.
-    pub coalition_time: f64,
-}
-
 /// The result of one mission, whatever solver produced it (`uavc solve --json` prints it).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MissionReport {
@@ -173,32 +157,4 @@ impl MissionReport {
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("reports always serialise")
     }
-}
-
-/// Why a solver could not produce a report at all (as opposed to a report with a bad status).
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum SolveError {
-    #[error("invalid scenario: {0}")]
-    InvalidScenario(#[from] ScenarioError),
-    #[error("{solver} needs full knowledge: every location within sensor range of some UAV at t = 0 (raise sensor_range)")]
-    NeedsFullKnowledge { solver: String },
-    #[error("invalid parameter {parameter}: {reason}")]
-    InvalidParameter { parameter: String, reason: String },
-    #[error("engine: {0}")]
-    Engine(#[from] EngineError),
-    #[error("{solver}: {reason}")]
-    Backend { solver: String, reason: String },
-}
-
-/// A coalition-formation solver: turns a scenario into a mission report with a status.
-///
-/// Every implementation measures its mission with the one engine ([`crate::engine`]), so
-/// reports of different solvers are comparable.
-pub trait Solver: Send + Sync {
-    /// The registry name (`ptcfa`, `ocfa`, `pso`, `oracle`, …).
-    fn name(&self) -> &str;
-
-    /// Solve one mission. Infeasibility and unfinished searches are statuses, not errors.
-    fn solve(&self, scenario: &Scenario, objective: Objective)
-        -> Result<MissionReport, SolveError>;
 }

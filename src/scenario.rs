@@ -242,6 +242,20 @@ impl Scenario {
     }
 
     /// Whether every location is within sensor range of some UAV at t = 0.
+    /// The UAV that detects `location` at t = 0 and leads its coalition: the nearest within
+    /// sensor range, then the lowest index; `None` when none is within range.
+    pub fn initial_leader(&self, location: usize) -> Option<usize> {
+        let target = self.locations[location].position;
+        let mut best: Option<(f64, usize)> = None;
+        for (k, u) in self.uavs.iter().enumerate() {
+            let d = (u.pose.position - target).norm();
+            if d <= self.sensor_range && best.is_none_or(|(bd, _)| d < bd) {
+                best = Some((d, k));
+            }
+        }
+        best.map(|(_, k)| k)
+    }
+
     pub fn is_full_knowledge(&self) -> bool {
         self.locations.iter().all(|l| {
             self.uavs

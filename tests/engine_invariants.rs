@@ -7,7 +7,9 @@ use uav_coalitions::engine::{
     run_online, Candidate, CoalitionRule, EngineOptions, FlightKind, MissionOutcome,
 };
 use uav_coalitions::geometry::Pose;
-use uav_coalitions::{generate, GeneratorSettings, Location, Objective, Scenario, Solver, Uav};
+use uav_coalitions::{
+    generate, GeneratorSettings, Location, Objective, Scenario, SolveContext, Solver, Uav,
+};
 use uav_coalitions_solvers::{Ocfa, OcfaRule, Ptcfa, PtcfaRule};
 
 fn recorded() -> EngineOptions {
@@ -225,7 +227,9 @@ fn one_uav_one_location_flies_straight() {
         vec![(500.0, 500.0, vec![1])],
     );
     for solver in [&Ptcfa as &dyn Solver, &Ocfa] {
-        let r = solver.solve(&s, Objective::MissionTime).unwrap();
+        let r = solver
+            .solve(&s, &SolveContext::new(Objective::MissionTime))
+            .unwrap();
         assert_eq!(r.coalitions.len(), 1);
         assert!((r.mission_time - 30.0).abs() < 1e-9);
         assert!((r.total_coalition_path_length - 300.0).abs() < 1e-9);
@@ -244,7 +248,9 @@ fn two_uavs_needed_and_the_straight_member_loops() {
         ],
         vec![(500.0, 500.0, vec![2])],
     );
-    let r = Ptcfa.solve(&s, Objective::MissionTime).unwrap();
+    let r = Ptcfa
+        .solve(&s, &SolveContext::new(Objective::MissionTime))
+        .unwrap();
     assert_eq!(r.coalitions[0].members, vec![0, 1]);
     let expected = 300.0 + 100.0 * PI;
     assert!((r.coalitions[0].path_length - expected).abs() < 1e-6);
@@ -259,7 +265,9 @@ fn a_location_waits_for_a_release() {
         vec![(200.0, 500.0, 0.0, vec![2])],
         vec![(500.0, 500.0, vec![1]), (800.0, 500.0, vec![1])],
     );
-    let r = Ptcfa.solve(&s, Objective::MissionTime).unwrap();
+    let r = Ptcfa
+        .solve(&s, &SolveContext::new(Objective::MissionTime))
+        .unwrap();
     assert_eq!(r.coalitions.len(), 2);
     assert_eq!(r.coalitions[1].location, 1);
     assert!((r.coalitions[1].formed_at - 30.0).abs() < 1e-9);
@@ -273,7 +281,9 @@ fn a_location_no_uav_can_cover_is_incomplete() {
         vec![(500.0, 500.0, vec![1]), (600.0, 600.0, vec![5])],
     );
     for solver in [&Ptcfa as &dyn Solver, &Ocfa] {
-        let r = solver.solve(&s, Objective::MissionTime).unwrap();
+        let r = solver
+            .solve(&s, &SolveContext::new(Objective::MissionTime))
+            .unwrap();
         assert_eq!(r.status.as_str(), "incomplete");
         assert_eq!(r.unserved, vec![1]);
         assert_eq!(r.coalitions.len(), 1);
@@ -288,8 +298,12 @@ fn same_seed_gives_an_identical_report() {
     };
     let s = generate(&settings, 99).unwrap();
     for solver in [&Ptcfa as &dyn Solver, &Ocfa] {
-        let mut a = solver.solve(&s, Objective::MissionTime).unwrap();
-        let mut b = solver.solve(&s, Objective::MissionTime).unwrap();
+        let mut a = solver
+            .solve(&s, &SolveContext::new(Objective::MissionTime))
+            .unwrap();
+        let mut b = solver
+            .solve(&s, &SolveContext::new(Objective::MissionTime))
+            .unwrap();
         a.compute_ms = 0.0;
         b.compute_ms = 0.0;
         assert_eq!(a.to_json(), b.to_json());

@@ -1,41 +1,18 @@
 //! Tables with polars: the long-format results (Parquet and CSV) and the per-cell summary.
 
-use crate::manifest::Experiment;
-use crate::output::write_atomic;
+use crate::manifest::{Experiment, ParameterColumn, METRICS};
+use crate::output::{markdown, write_atomic};
 use crate::runner::ResultRow;
 use polars::prelude::*;
+use statrs::distribution::{ContinuousCDF, StudentsT};
 use std::path::Path;
+use uav_coalitions_solvers::options::ParameterType;
 
-/// Metrics summarised per cell.
-pub const SUMMARY_METRICS: [&str; 8] = [
-    "mission_time",
-    "coalition_time",
-    "coalition_path_length",
-    "compute_ms",
-    "total_distance",
-    "member_path_length",
-    "coalition_count",
-    "mean_coalition_size",
-];
-
-/// Two-sided 95 % Student-t quantile t(0.975, df). Exact table to df = 30, then the
-/// Cornish–Fisher expansion around the normal quantile (error < 1e-4), written here rather than
-/// pulling in a statistics crate for one function.
+/// Two-sided 95 % Student-t quantile t(0.975, df) (statrs); NaN for df = 0.
 pub fn t_quantile_975(df: usize) -> f64 {
-    const TABLE: [f64; 30] = [
-        12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160,
-        2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056,
-        2.052, 2.048, 2.045, 2.042,
-    ];
-    match df {
-        0 => f64::NAN,
-        1..=30 => TABLE[df - 1],
-        _ => {
-            let z: f64 = 1.959_963_984_540_054;
-            let n = df as f64;
-            z + (z.powi(3) + z) / (4.0 * n)
-                + (5.0 * z.powi(5) + 16.0 * z.powi(3) + 3.0 * z) / (96.0 * n * n)
-        }
+    match StudentsT::new(0.0, 1.0, df as f64) {
+        Ok(t) if df > 0 => t.inverse_cdf(0.975),
+        _ => f64::NAN,
     }
 }
 
@@ -61,15 +38,40 @@ fn column_f64(name: &str, rows: &[ResultRow], f: impl Fn(&ResultRow) -> Option<f
     )
 }
 
-/// The long-format results table: one row per unit.
-pub fn results_frame(rows: &[ResultRow]) -> PolarsResult<DataFrame> {
+/// The column of one solver parameter, typed by its declaration.
+fn parameter_column(column: &ParameterColumn, rows: &[ResultRow]) -> Column {
+    let values = rows.iter().map(|r| {
+        r.parameters
+            .get(&column.column)
+            .unwrap_or(&serde_json::Value::Null)
+    });
+    let name = column.column.as_str().into();
+    match column.parameter.ty {
+        ParameterType::Count | ParameterType::OptionalCount => Column::new(
+            name,
+            values.map(|v| v.as_u64()).collect::<Vec<Option<u64>>>(),
+        ),
+        ParameterType::Number | ParameterType::OptionalNumber => Column::new(
+            name,
+            values.map(|v| v.as_f64()).collect::<Vec<Option<f64>>>(),
+        ),
+        ParameterType::Flag => Column::new(
+            name,
+            values.map(|v| v.as_bool()).collect::<Vec<Option<bool>>>(),
+        ),
+    }
+}
+
+/// The long-format results table: one row per unit, with a column for every parameter of
+/// every solver in the experiment.
+pub fn results_frame(experiment: &Experiment, rows: &[ResultRow]) -> PolarsResult<DataFrame> {
     let s = |name: &str, f: &dyn Fn(&ResultRow) -> String| {
         Column::new(name.into(), rows.iter().map(f).collect::<Vec<String>>())
     };
     let u = |name: &str, f: &dyn Fn(&ResultRow) -> u64| {
         Column::new(name.into(), rows.iter().map(f).collect::<Vec<u64>>())
     };
-    let columns = vec![
+    let mut columns = vec![
         s("experiment", &|r| r.experiment.clone()),
         u("unit", &|r| r.unit as u64),
         u("cell", &|r| r.cell as u64),
@@ -93,17 +95,14 @@ pub fn results_frame(rows: &[ResultRow]) -> PolarsResult<DataFrame> {
                 .map(|r| r.feasibility_filter)
                 .collect::<Vec<bool>>(),
         ),
-        u("pso_swarm_size", &|r| r.pso_swarm_size as u64),
-        u("pso_iterations", &|r| r.pso_iterations),
-        column_f64("pso_inertia", rows, |r| Some(r.pso_inertia)),
-        column_f64("pso_cognitive", rows, |r| Some(r.pso_cognitive)),
-        column_f64("pso_social", rows, |r| Some(r.pso_social)),
-        Column::new(
-            "oracle_max_plans".into(),
-            rows.iter()
-                .map(|r| r.oracle_max_plans)
-                .collect::<Vec<Option<u64>>>(),
-        ),
+    ];
+    columns.extend(
+        experiment
+            .parameter_columns()
+            .iter()
+            .map(|c| parameter_column(c, rows)),
+    );
+    columns.extend([
         s("status", &|r| r.status.clone()),
         column_f64("mission_time", rows, |r| r.mission_time),
         column_f64("coalition_time", rows, |r| r.coalition_time),
@@ -115,7 +114,7 @@ pub fn results_frame(rows: &[ResultRow]) -> PolarsResult<DataFrame> {
         column_f64("compute_ms", rows, |r| r.compute_ms),
         u("unserved", &|r| r.unserved as u64),
         s("version", &|r| r.version.clone()),
-    ];
+    ]);
     DataFrame::new_infer_height(columns)
 }
 
@@ -195,7 +194,7 @@ pub fn summarise(experiment: &Experiment, rows: &[ResultRow]) -> Vec<SummaryRow>
                 objective,
                 n: complete.len(),
                 incomplete: group.len() - complete.len(),
-                metrics: SUMMARY_METRICS
+                metrics: METRICS
                     .iter()
                     .map(|m| {
                         let values: Vec<f64> =
@@ -250,7 +249,7 @@ pub fn summary_frame(summary: &[SummaryRow]) -> PolarsResult<DataFrame> {
             .map(|s| s.incomplete as u64)
             .collect::<Vec<u64>>(),
     ));
-    for (m, metric) in SUMMARY_METRICS.iter().enumerate() {
+    for (m, metric) in METRICS.iter().enumerate() {
         for (suffix, pick) in [("mean", 0usize), ("std", 1), ("ci95", 2)] {
             let values: Vec<Option<f64>> = summary
                 .iter()
@@ -287,9 +286,41 @@ pub fn write_parquet(path: &Path, df: &mut DataFrame) -> anyhow::Result<()> {
     write_atomic(path, &buffer)
 }
 
+/// Write a table of strings as CSV (through polars) and as Markdown after `preamble`.
+pub fn write_string_table(
+    dir: &Path,
+    stem: &str,
+    header: &[String],
+    rows: &[Vec<String>],
+    preamble: &str,
+) -> anyhow::Result<()> {
+    let columns: Vec<Column> = header
+        .iter()
+        .enumerate()
+        .map(|(i, h)| {
+            Column::new(
+                h.as_str().into(),
+                rows.iter().map(|r| r[i].clone()).collect::<Vec<String>>(),
+            )
+        })
+        .collect();
+    write_csv(
+        &dir.join(format!("{stem}.csv")),
+        &mut DataFrame::new_infer_height(columns)?,
+    )?;
+    write_atomic(
+        &dir.join(format!("{stem}.md")),
+        format!("{preamble}{}", markdown(header, rows)).as_bytes(),
+    )
+}
+
 /// Write `results.parquet` and `results.csv` into `dir`.
-pub fn write_results(rows: &[ResultRow], dir: &Path) -> anyhow::Result<()> {
-    let mut results = results_frame(rows)?;
+pub fn write_results(
+    experiment: &Experiment,
+    rows: &[ResultRow],
+    dir: &Path,
+) -> anyhow::Result<()> {
+    let mut results = results_frame(experiment, rows)?;
     write_parquet(&dir.join("results.parquet"), &mut results)?;
     write_csv(&dir.join("results.csv"), &mut results)
 }
@@ -300,7 +331,7 @@ pub fn write_tables(
     rows: &[ResultRow],
     dir: &Path,
 ) -> anyhow::Result<Vec<SummaryRow>> {
-    write_results(rows, dir)?;
+    write_results(experiment, rows, dir)?;
     let summary = summarise(experiment, rows);
     write_csv(&dir.join("summary.csv"), &mut summary_frame(&summary)?)?;
     Ok(summary)
@@ -311,11 +342,13 @@ mod tests {
     use super::*;
 
     #[test]
-    fn t_quantiles_are_continuous_at_the_table_edge() {
-        assert!((t_quantile_975(30) - 2.042).abs() < 1e-9);
-        assert!((t_quantile_975(31) - 2.040).abs() < 2e-3);
-        assert!((t_quantile_975(99) - 1.984).abs() < 2e-3);
+    fn t_quantiles_match_published_tables() {
+        // Two-sided 95 % critical values of Student's t (standard tables, 4 decimals).
+        for (df, t) in [(1, 12.7062), (3, 3.1824), (30, 2.0423), (99, 1.9842)] {
+            assert!((t_quantile_975(df) - t).abs() < 1e-4, "df {df}");
+        }
         assert!((t_quantile_975(100_000) - 1.96).abs() < 1e-3);
+        assert!(t_quantile_975(0).is_nan());
     }
 
     #[test]
@@ -323,6 +356,6 @@ mod tests {
         let (m, s, c) = mean_std_ci(&[1.0, 2.0, 3.0, 4.0]);
         assert!((m - 2.5).abs() < 1e-12);
         assert!((s - 1.290_994_448_735_805_6).abs() < 1e-12);
-        assert!((c - 3.182 * s / 2.0).abs() < 1e-12);
+        assert!((c - t_quantile_975(3) * s / 2.0).abs() < 1e-12);
     }
 }

@@ -18,8 +18,8 @@
 //! sensor_range = [100, 300, 500]
 //! uavs = [5, 10]
 //!
-//! [solver.pso]                   # solver parameters (also sweepable as pso_iterations, …)
-//! iterations = 100
+//! [solver.pso]                   # a solver's parameters (`uavc solvers` lists them)
+//! iterations = 100               # sweepable as `pso.iterations` (or `pso_iterations`)
 //!
 //! [[chart]]
 //! name = "fig11_sensor_range_a"
@@ -30,12 +30,14 @@
 
 use serde::Deserialize;
 use std::collections::BTreeMap;
+use std::sync::Arc;
 use toml::Spanned;
 use uav_coalitions::{GeneratorSettings, Objective};
-use uav_coalitions_solvers::registry::{solver_by_name, SolverOptions, SOLVER_NAMES};
+use uav_coalitions_solvers::registry::{ParameterValues, Registry, RegistryError};
 
 /// A manifest error: where, which key, what.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{file}:{line}:{column}: key '{key}': {message}")]
 pub struct ManifestError {
     pub file: String,
     pub line: usize,
@@ -43,18 +45,6 @@ pub struct ManifestError {
     pub key: String,
     pub message: String,
 }
-
-impl std::fmt::Display for ManifestError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "{}:{}:{}: key '{}': {}",
-            self.file, self.line, self.column, self.key, self.message
-        )
-    }
-}
-
-impl std::error::Error for ManifestError {}
 
 /// What an experiment produces.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -121,6 +111,21 @@ impl std::fmt::Display for Value {
     }
 }
 
+/// The metrics of a mission, as results columns: rows, summaries and charts read this list.
+pub const METRICS: [&str; 8] = [
+    "mission_time",
+    "coalition_time",
+    "coalition_path_length",
+    "compute_ms",
+    "total_distance",
+    "member_path_length",
+    "coalition_count",
+    "mean_coalition_size",
+];
+
+/// Resolved parameters of every solver of a run, by solver name.
+pub type SolverParameters = BTreeMap<String, ParameterValues>;
+
 /// A checked experiment.
 #[derive(Debug, Clone)]
 pub struct Experiment {
@@ -133,8 +138,10 @@ pub struct Experiment {
     pub solvers: Vec<String>,
     pub objectives: Vec<Objective>,
     pub generator: GeneratorSettings,
-    pub solver_options: SolverOptions,
-    /// Swept parameters in sweep order (keys sorted), each with its values.
+    /// The solvers the manifest may name, and how to build them.
+    pub registry: Arc<Registry>,
+    /// Swept parameters in sweep order (keys as written, sorted), each with its values; keys
+    /// are stored as their column names (`uavs`, `pso_iterations`).
     pub sweep: Vec<(String, Vec<Value>)>,
     pub charts: Vec<ChartSpec>,
     /// Run the oracle (gap experiments) only up to this many UAVs.
@@ -143,15 +150,18 @@ pub struct Experiment {
     pub paper_table: Option<String>,
     /// The manifest's text, stored beside its results.
     pub source: String,
+    /// Every cell of the sweep, checked at parse time.
+    cells: Vec<Cell>,
 }
 
-/// One cell of the sweep: its parameter values, the generator settings and solver options.
+/// One cell of the sweep: its parameter values, the generator settings and the parameters of
+/// every solver in the run.
 #[derive(Debug, Clone)]
 pub struct Cell {
     pub index: usize,
     pub values: Vec<(String, Value)>,
     pub generator: GeneratorSettings,
-    pub solver_options: SolverOptions,
+    pub parameters: SolverParameters,
 }
 
 #[derive(Deserialize)]
@@ -174,9 +184,9 @@ struct RawManifest {
     #[serde(default)]
     generator: Option<Spanned<GeneratorSettings>>,
     #[serde(default)]
-    sweep: BTreeMap<Spanned<String>, Spanned<Vec<toml::Value>>>,
+    sweep: BTreeMap<Spanned<String>, Spanned<toml::Value>>,
     #[serde(default)]
-    solver: RawSolverSection,
+    solver: BTreeMap<Spanned<String>, Spanned<RawSolverTable>>,
     #[serde(default)]
     chart: Vec<Spanned<ChartSpec>>,
     #[serde(default)]
@@ -185,33 +195,11 @@ struct RawManifest {
     paper_table: Option<Spanned<String>>,
 }
 
-#[derive(Deserialize, Default)]
-#[serde(deny_unknown_fields)]
-struct RawSolverSection {
-    #[serde(default)]
-    pso: Option<Spanned<RawPso>>,
-    #[serde(default)]
-    oracle: Option<Spanned<RawOracle>>,
-}
+/// A `[solver.NAME]` table: keys with their spans, checked against the solver's parameters.
+type RawSolverTable = BTreeMap<Spanned<String>, Spanned<toml::Value>>;
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawPso {
-    swarm_size: Option<usize>,
-    iterations: Option<u64>,
-    inertia: Option<f64>,
-    cognitive: Option<f64>,
-    social: Option<f64>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawOracle {
-    max_plans: Option<u64>,
-}
-
-/// Parameters a sweep may list: the generator's and the solvers'.
-pub const SWEEP_KEYS: [&str; 17] = [
+/// Generator settings a sweep may list.
+pub const GENERATOR_KEYS: [&str; 11] = [
     "uavs",
     "locations",
     "resource_types",
@@ -223,13 +211,73 @@ pub const SWEEP_KEYS: [&str; 17] = [
     "requirement_max",
     "capacity_max",
     "feasibility_filter",
-    "pso_swarm_size",
-    "pso_iterations",
-    "pso_inertia",
-    "pso_cognitive",
-    "pso_social",
-    "oracle_max_plans",
 ];
+
+/// What a sweep key sets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SweepKey {
+    Generator(&'static str),
+    Solver {
+        solver: &'static str,
+        parameter: &'static str,
+    },
+}
+
+impl SweepKey {
+    /// `uavs`, or `NAME.PARAM` / `NAME_PARAM` of a registered solver.
+    pub fn parse(registry: &Registry, key: &str) -> Option<SweepKey> {
+        if let Some(&g) = GENERATOR_KEYS.iter().find(|&&g| g == key) {
+            return Some(SweepKey::Generator(g));
+        }
+        registry.iter().find_map(|d| {
+            let rest = key.strip_prefix(d.name())?;
+            let name = rest.strip_prefix('.').or_else(|| rest.strip_prefix('_'))?;
+            let parameter = d.parameter(name)?;
+            Some(SweepKey::Solver {
+                solver: d.name(),
+                parameter: parameter.name,
+            })
+        })
+    }
+
+    /// The results column this key fills.
+    pub fn column(self) -> String {
+        match self {
+            SweepKey::Generator(g) => g.to_string(),
+            SweepKey::Solver { solver, parameter } => format!("{solver}_{parameter}"),
+        }
+    }
+
+    /// Every key a sweep accepts, for messages.
+    pub fn known(registry: &Registry) -> String {
+        let mut keys: Vec<String> = GENERATOR_KEYS.iter().map(|s| s.to_string()).collect();
+        for d in registry.iter() {
+            keys.extend(
+                d.parameters
+                    .iter()
+                    .map(|p| format!("{}.{}", d.name(), p.name)),
+            );
+        }
+        keys.join(", ")
+    }
+}
+
+/// One swept key as written, with where it and its values stand in the file.
+struct SweepEntry {
+    key_span: std::ops::Range<usize>,
+    key: String,
+    values_span: std::ops::Range<usize>,
+    values: Vec<toml::Value>,
+}
+
+/// A results column of a solver parameter.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParameterColumn {
+    pub solver: &'static str,
+    pub parameter: &'static uav_coalitions_solvers::options::Parameter,
+    /// `NAME_PARAM`.
+    pub column: String,
+}
 
 fn line_column(text: &str, offset: usize) -> (usize, usize) {
     let before = &text[..offset.min(text.len())];
@@ -261,12 +309,11 @@ impl Context<'_> {
     }
 }
 
-/// Apply one swept value to the generator settings or solver options.
-pub fn apply(
+/// Apply one swept value to the generator settings.
+pub fn apply_generator(
     key: &str,
     value: Value,
     generator: &mut GeneratorSettings,
-    options: &mut SolverOptions,
 ) -> Result<(), String> {
     let as_count = |v: Value| -> Result<usize, String> {
         match v {
@@ -299,36 +346,27 @@ pub fn apply(
             Value::Bool(b) => generator.feasibility_filter = b,
             other => return Err(format!("expected true or false, got {other}")),
         },
-        "pso_swarm_size" => options.pso.swarm_size = as_count(value)?,
-        "pso_iterations" => options.pso.iterations = as_count(value)? as u64,
-        "pso_inertia" => options.pso.inertia = as_number(value)?,
-        "pso_cognitive" => options.pso.cognitive = as_number(value)?,
-        "pso_social" => options.pso.social = as_number(value)?,
-        "oracle_max_plans" => options.oracle.max_plans = Some(as_count(value)? as u64),
-        other => {
-            return Err(format!(
-                "unknown sweep parameter '{other}' (known: {})",
-                SWEEP_KEYS.join(", ")
-            ))
-        }
+        other => return Err(format!("'{other}' is not a generator setting")),
     }
     Ok(())
 }
 
-/// Metrics a chart may show (columns of the results table).
-pub const METRICS: [&str; 8] = [
-    "mission_time",
-    "coalition_time",
-    "coalition_path_length",
-    "compute_ms",
-    "total_distance",
-    "coalition_count",
-    "mean_coalition_size",
-    "member_path_length",
-];
+impl Value {
+    fn to_json(self) -> serde_json::Value {
+        match self {
+            Value::Int(i) => i.into(),
+            Value::Float(f) => f.into(),
+            Value::Bool(b) => b.into(),
+        }
+    }
+}
 
 /// Parse and check a manifest; `file` is how errors name it.
-pub fn parse(file: &str, text: &str) -> Result<Experiment, ManifestError> {
+pub fn parse(
+    file: &str,
+    text: &str,
+    registry: &Arc<Registry>,
+) -> Result<Experiment, ManifestError> {
     let cx = Context { file, text };
     let raw: RawManifest = toml::from_str(text).map_err(|e| {
         let span = e.span().unwrap_or(0..0);
@@ -381,30 +419,13 @@ pub fn parse(file: &str, text: &str) -> Result<Experiment, ManifestError> {
             format!("must be at least 1, got {reps}"),
         ));
     }
-    let mut solver_options = SolverOptions::default();
-    if let Some(pso) = &raw.solver.pso {
-        let p = pso.get_ref();
-        let o = &mut solver_options.pso;
-        o.swarm_size = p.swarm_size.unwrap_or(o.swarm_size);
-        o.iterations = p.iterations.unwrap_or(o.iterations);
-        o.inertia = p.inertia.unwrap_or(o.inertia);
-        o.cognitive = p.cognitive.unwrap_or(o.cognitive);
-        o.social = p.social.unwrap_or(o.social);
-        o.validate()
-            .map_err(|e| cx.error(pso.span(), "solver.pso", e.to_string()))?;
-    }
-    if let Some(oracle) = &raw.solver.oracle {
-        if let Some(m) = oracle.get_ref().max_plans {
-            solver_options.oracle.max_plans = Some(m);
-        }
-    }
     let solvers: Vec<String> = match &raw.solvers {
         Some(list) => {
             if list.get_ref().is_empty() && matches!(kind, Kind::Sweep | Kind::Gap | Kind::Trace) {
                 return Err(cx.error(list.span(), "solvers", "lists no solver"));
             }
             for s in list.get_ref() {
-                if let Err(e) = solver_by_name(s.get_ref(), &solver_options) {
+                if let Err(e) = registry.get(s.get_ref()) {
                     return Err(cx.error(s.span(), "solvers", e.to_string()));
                 }
             }
@@ -415,10 +436,59 @@ pub fn parse(file: &str, text: &str) -> Result<Experiment, ManifestError> {
             return Err(cx.error(
                 0..0,
                 "solvers",
-                format!("is missing (known: {})", SOLVER_NAMES.join(", ")),
+                format!("is missing (known: {})", registry.names().join(", ")),
             ))
         }
     };
+    // The solvers whose parameters the run records: the listed ones, and the oracle of a gap.
+    let mut run_solvers = solvers.clone();
+    if kind == Kind::Gap && !run_solvers.iter().any(|s| s == ORACLE) {
+        registry.get(ORACLE).map_err(|e| {
+            cx.error(
+                0..0,
+                "kind",
+                format!("a gap experiment needs the oracle: {e}"),
+            )
+        })?;
+        run_solvers.push(ORACLE.to_string());
+    }
+    let mut overrides: SolverParameters = run_solvers
+        .iter()
+        .map(|s| (s.clone(), ParameterValues::new()))
+        .collect();
+    for (name, table) in &raw.solver {
+        let key = format!("solver.{}", name.get_ref());
+        let descriptor = registry
+            .get(name.get_ref())
+            .map_err(|e| cx.error(name.span(), &key, e.to_string()))?;
+        let Some(values) = overrides.get_mut(name.get_ref()) else {
+            return Err(cx.error(
+                name.span(),
+                &key,
+                format!(
+                    "{} is not among the solvers of this experiment",
+                    name.get_ref()
+                ),
+            ));
+        };
+        for (parameter, value) in table.get_ref() {
+            let json = serde_json::to_value(value.get_ref()).map_err(|e| {
+                cx.error(
+                    value.span(),
+                    &format!("{key}.{}", parameter.get_ref()),
+                    e.to_string(),
+                )
+            })?;
+            values.insert(parameter.get_ref().clone(), json);
+        }
+        descriptor.resolve(values).map_err(|e| {
+            let span = registry_error_parameter(&e)
+                .and_then(|p| table.get_ref().iter().find(|(k, _)| k.get_ref() == p))
+                .map_or(table.span(), |(k, _)| k.span());
+            let named = registry_error_parameter(&e).map_or(key.clone(), |p| format!("{key}.{p}"));
+            cx.error(span, &named, e.to_string())
+        })?;
+    }
     let objectives: Vec<Objective> = match &raw.objectives {
         Some(list) => {
             if list.get_ref().is_empty() {
@@ -439,46 +509,101 @@ pub fn parse(file: &str, text: &str) -> Result<Experiment, ManifestError> {
         Some(g) => (g.get_ref().clone(), g.span()),
         None => (GeneratorSettings::default(), 0..0),
     };
-    let mut sweep = Vec::new();
-    for (key, values) in &raw.sweep {
-        let k = key.get_ref();
-        if !SWEEP_KEYS.contains(&k.as_str()) {
-            return Err(cx.error(
-                key.span(),
-                &format!("sweep.{k}"),
-                format!("unknown sweep parameter (known: {})", SWEEP_KEYS.join(", ")),
-            ));
+    // `pso.iterations = [..]` is a dotted key, a table under `pso`; `"pso.iterations"` and
+    // `pso_iterations` are plain keys. All three name the same parameter.
+    let mut entries: Vec<SweepEntry> = Vec::new();
+    for (key, value) in &raw.sweep {
+        match value.get_ref() {
+            toml::Value::Array(values) => entries.push(SweepEntry {
+                key_span: key.span(),
+                key: key.get_ref().clone(),
+                values_span: value.span(),
+                values: values.clone(),
+            }),
+            toml::Value::Table(table) => {
+                for (inner, values) in table {
+                    let name = format!("{}.{inner}", key.get_ref());
+                    let toml::Value::Array(values) = values else {
+                        return Err(cx.error(
+                            key.span(),
+                            &format!("sweep.{name}"),
+                            "expected a list of values",
+                        ));
+                    };
+                    entries.push(SweepEntry {
+                        key_span: key.span(),
+                        key: name,
+                        values_span: value.span(),
+                        values: values.clone(),
+                    });
+                }
+            }
+            _ => {
+                return Err(cx.error(
+                    value.span(),
+                    &format!("sweep.{}", key.get_ref()),
+                    "expected a list of values",
+                ))
+            }
         }
-        if values.get_ref().is_empty() {
+    }
+    let mut sweep = Vec::new();
+    for SweepEntry {
+        key_span,
+        key: k,
+        values_span,
+        values,
+    } in &entries
+    {
+        let named = format!("sweep.{k}");
+        let Some(parsed) = SweepKey::parse(registry, k) else {
             return Err(cx.error(
-                values.span(),
-                &format!("sweep.{k}"),
-                "the sweep lists no value",
+                key_span.clone(),
+                &named,
+                format!(
+                    "unknown sweep parameter (known: {})",
+                    SweepKey::known(registry)
+                ),
             ));
+        };
+        if let SweepKey::Solver { solver, .. } = parsed {
+            if !overrides.contains_key(solver) {
+                return Err(cx.error(
+                    key_span.clone(),
+                    &named,
+                    format!("{solver} is not among the solvers of this experiment"),
+                ));
+            }
+        }
+        if values.is_empty() {
+            return Err(cx.error(values_span.clone(), &named, "the sweep lists no value"));
+        }
+        let column = parsed.column();
+        if sweep
+            .iter()
+            .any(|(c, _): &(String, Vec<Value>)| *c == column)
+        {
+            return Err(cx.error(key_span.clone(), &named, format!("{column} is swept twice")));
         }
         let mut checked = Vec::new();
-        for v in values.get_ref() {
+        for v in values {
             let value = match v {
                 toml::Value::Integer(i) => Value::Int(*i),
                 toml::Value::Float(f) => Value::Float(*f),
                 toml::Value::Boolean(b) => Value::Bool(*b),
                 other => {
                     return Err(cx.error(
-                        values.span(),
-                        &format!("sweep.{k}"),
+                        values_span.clone(),
+                        &named,
                         format!("values must be numbers or booleans, got {other}"),
                     ))
                 }
             };
-            let mut g = generator.clone();
-            let mut o = solver_options.clone();
-            apply(k, value, &mut g, &mut o)
-                .map_err(|e| cx.error(values.span(), &format!("sweep.{k}"), e))?;
             checked.push(value);
         }
-        sweep.push((k.clone(), checked));
+        sweep.push((column, checked));
     }
-    let experiment = Experiment {
+    let mut experiment = Experiment {
         name,
         kind,
         description: raw.description,
@@ -488,27 +613,35 @@ pub fn parse(file: &str, text: &str) -> Result<Experiment, ManifestError> {
         solvers,
         objectives,
         generator,
-        solver_options,
+        registry: Arc::clone(registry),
         sweep,
         charts: raw.chart.iter().map(|c| c.get_ref().clone()).collect(),
         oracle_max_uavs: raw.oracle_max_uavs.unwrap_or(5),
         paper_table: raw.paper_table.as_ref().map(|t| t.get_ref().clone()),
         source: text.to_string(),
+        cells: Vec::new(),
     };
     // Every cell's settings must be valid before anything runs.
-    for cell in experiment.cells() {
-        cell.generator.validate().map_err(|e| {
-            cx.error(
-                generator_span.clone(),
-                "generator",
-                format!("cell {}: {e}", cell.describe()),
-            )
+    experiment.cells = experiment
+        .build_cells(&overrides)
+        .map_err(|(key, message)| {
+            let span = if GENERATOR_KEYS.contains(&key.as_str()) || key == "generator" {
+                generator_span.clone()
+            } else {
+                entries
+                    .iter()
+                    .find(|e| {
+                        SweepKey::parse(registry, &e.key).map(SweepKey::column) == Some(key.clone())
+                    })
+                    .map_or(0..0, |e| e.key_span.clone())
+            };
+            let named = if key == "generator" {
+                key
+            } else {
+                format!("sweep.{key}")
+            };
+            cx.error(span, &named, message)
         })?;
-        cell.solver_options
-            .pso
-            .validate()
-            .map_err(|e| cx.error(0..0, "sweep", format!("cell {}: {e}", cell.describe())))?;
-    }
     if let Some(t) = &raw.paper_table {
         if t.get_ref() != "table1" {
             return Err(cx.error(
@@ -519,9 +652,12 @@ pub fn parse(file: &str, text: &str) -> Result<Experiment, ManifestError> {
         }
     }
     let sweep_keys: Vec<&str> = experiment.sweep.iter().map(|(k, _)| k.as_str()).collect();
-    for chart in &raw.chart {
+    for (index, chart) in raw.chart.iter().enumerate() {
         let c = chart.get_ref();
-        let param_ok = |p: &str| sweep_keys.contains(&p);
+        // Charts may name a swept solver parameter either way; they store the column name.
+        let canonical =
+            |p: &str| SweepKey::parse(registry, p).map_or(p.to_string(), SweepKey::column);
+        let param_ok = |p: &str| sweep_keys.contains(&canonical(p).as_str());
         if !param_ok(&c.x) {
             return Err(cx.error(
                 chart.span(),
@@ -563,6 +699,12 @@ pub fn parse(file: &str, text: &str) -> Result<Experiment, ManifestError> {
             o.parse::<Objective>()
                 .map_err(|e| cx.error(chart.span(), "chart.objective", e))?;
         }
+        let spec = &mut experiment.charts[index];
+        spec.x = canonical(&spec.x);
+        if !matches!(spec.series.as_str(), "solver" | "objective") {
+            spec.series = canonical(&spec.series);
+        }
+        spec.panel = spec.panel.as_deref().map(canonical);
     }
     if kind == Kind::Energy && !(sweep_keys.contains(&"uavs") && sweep_keys.contains(&"locations"))
     {
@@ -575,12 +717,28 @@ pub fn parse(file: &str, text: &str) -> Result<Experiment, ManifestError> {
     Ok(experiment)
 }
 
+/// The oracle's registry name: gap experiments run it as the reference.
+pub const ORACLE: &str = "oracle";
+
+/// The parameter a registry error is about, if any.
+fn registry_error_parameter(e: &RegistryError) -> Option<&str> {
+    match e {
+        RegistryError::UnknownParameter { parameter, .. } => Some(parameter),
+        RegistryError::InvalidParameter { error, .. } => Some(&error.parameter),
+        _ => None,
+    }
+}
+
 /// The line a repetition override appends to the stored manifest.
 const REPETITIONS_OVERRIDE: &str = "# repetitions overridden on the command line: ";
 
 /// Parse a manifest stored beside its results, with the repetition override it may record.
-pub fn parse_stored(file: &str, text: &str) -> Result<Experiment, ManifestError> {
-    let mut experiment = parse(file, text)?;
+pub fn parse_stored(
+    file: &str,
+    text: &str,
+    registry: &Arc<Registry>,
+) -> Result<Experiment, ManifestError> {
+    let mut experiment = parse(file, text, registry)?;
     if let Some(r) = text
         .lines()
         .last()
@@ -601,7 +759,45 @@ impl Experiment {
     }
 
     /// Every cell of the sweep, in sweep order (the first key varies slowest).
-    pub fn cells(&self) -> Vec<Cell> {
+    pub fn cells(&self) -> &[Cell] {
+        &self.cells
+    }
+
+    /// The solvers whose parameters the run records, in registry order: the listed solvers and,
+    /// in a gap experiment, the oracle.
+    pub fn run_solvers(&self) -> Vec<&'static str> {
+        let listed = |name: &str| {
+            self.solvers.iter().any(|s| s == name) || (self.kind == Kind::Gap && name == ORACLE)
+        };
+        self.registry
+            .names()
+            .into_iter()
+            .filter(|n| listed(n))
+            .collect()
+    }
+
+    /// The results columns of the solver parameters: every parameter of every solver in the
+    /// run, `NAME_PARAM`, in registry and declaration order.
+    pub fn parameter_columns(&self) -> Vec<ParameterColumn> {
+        let mut columns = Vec::new();
+        for name in self.run_solvers() {
+            let Ok(descriptor) = self.registry.get(name) else {
+                continue;
+            };
+            for parameter in descriptor.parameters {
+                columns.push(ParameterColumn {
+                    solver: descriptor.name(),
+                    parameter,
+                    column: format!("{}_{}", descriptor.name(), parameter.name),
+                });
+            }
+        }
+        columns
+    }
+
+    /// The cells of the sweep with their resolved settings, or the first (key, message) that
+    /// fails.
+    fn build_cells(&self, overrides: &SolverParameters) -> Result<Vec<Cell>, (String, String)> {
         let mut assignments: Vec<Vec<(String, Value)>> = vec![Vec::new()];
         for (key, values) in &self.sweep {
             let mut next = Vec::new();
@@ -614,24 +810,50 @@ impl Experiment {
             }
             assignments = next;
         }
-        assignments
-            .into_iter()
-            .enumerate()
-            .map(|(index, values)| {
-                let mut generator = self.generator.clone();
-                let mut solver_options = self.solver_options.clone();
-                for (k, v) in &values {
-                    apply(k, *v, &mut generator, &mut solver_options)
-                        .expect("checked at parse time");
+        let mut cells = Vec::with_capacity(assignments.len());
+        for (index, values) in assignments.into_iter().enumerate() {
+            let mut generator = self.generator.clone();
+            let mut cell_overrides = overrides.clone();
+            for (k, v) in &values {
+                match SweepKey::parse(&self.registry, k) {
+                    Some(SweepKey::Generator(g)) => {
+                        apply_generator(g, *v, &mut generator).map_err(|e| (k.clone(), e))?
+                    }
+                    Some(SweepKey::Solver { solver, parameter }) => {
+                        if let Some(o) = cell_overrides.get_mut(solver) {
+                            o.insert(parameter.to_string(), v.to_json());
+                        }
+                    }
+                    None => return Err((k.clone(), "unknown sweep parameter".into())),
                 }
-                Cell {
-                    index,
-                    values,
-                    generator,
-                    solver_options,
-                }
-            })
-            .collect()
+            }
+            let mut cell = Cell {
+                index,
+                values,
+                generator,
+                parameters: SolverParameters::new(),
+            };
+            cell.generator.validate().map_err(|e| {
+                (
+                    "generator".to_string(),
+                    format!("cell {}: {e}", cell.describe()),
+                )
+            })?;
+            for (solver, o) in &cell_overrides {
+                let descriptor = self
+                    .registry
+                    .get(solver)
+                    .map_err(|e| ("solvers".to_string(), e.to_string()))?;
+                let resolved = descriptor.resolve(o).map_err(|e| {
+                    let key = registry_error_parameter(&e)
+                        .map_or("solvers".to_string(), |p| format!("{solver}_{p}"));
+                    (key, format!("cell {}: {e}", cell.describe()))
+                })?;
+                cell.parameters.insert(solver.clone(), resolved);
+            }
+            cells.push(cell);
+        }
+        Ok(cells)
     }
 }
 
@@ -687,13 +909,21 @@ y = "mission_time"
 series = "sensor_range"
 "#;
 
+    fn registry() -> Arc<Registry> {
+        Arc::new(Registry::builtin())
+    }
+
+    fn ok(text: &str) -> Experiment {
+        parse("m.toml", text, &registry()).unwrap()
+    }
+
     fn err(text: &str) -> ManifestError {
-        parse("m.toml", text).unwrap_err()
+        parse("m.toml", text, &registry()).unwrap_err()
     }
 
     #[test]
     fn good_manifest_has_the_cartesian_product() {
-        let e = parse("m.toml", GOOD).unwrap();
+        let e = ok(GOOD);
         let cells = e.cells();
         assert_eq!(cells.len(), 4);
         // Keys in sorted order: sensor_range varies slowest.
@@ -728,5 +958,86 @@ series = "sensor_range"
         let e = err(&GOOD.replace("uavs = [5, 10]", "uavs = [0, 10]"));
         assert_eq!(e.key, "generator", "{e}");
         assert!(e.to_string().starts_with("m.toml:"));
+    }
+
+    const PSO: &str = r#"
+name = "budget"
+repetitions = 2
+solvers = ["pso", "ptcfa"]
+
+[solver.pso]
+swarm_size = 12
+
+[sweep]
+pso.iterations = [5, 10]
+uavs = [3]
+"#;
+
+    #[test]
+    fn solver_tables_and_sweeps_reach_the_solvers_parameters() {
+        let e = ok(PSO);
+        assert_eq!(e.sweep[0].0, "pso_iterations", "stored by column name");
+        let cells = e.cells();
+        assert_eq!(cells.len(), 2);
+        let pso = &cells[1].parameters["pso"];
+        assert_eq!(
+            (pso["swarm_size"].as_u64(), pso["iterations"].as_u64()),
+            (Some(12), Some(10))
+        );
+        assert!(
+            cells[1].parameters["ptcfa"].is_empty(),
+            "ptcfa has no parameters"
+        );
+        let columns: Vec<String> = e
+            .parameter_columns()
+            .into_iter()
+            .map(|c| c.column)
+            .collect();
+        assert_eq!(
+            columns,
+            [
+                "pso_swarm_size",
+                "pso_iterations",
+                "pso_inertia",
+                "pso_cognitive",
+                "pso_social"
+            ]
+        );
+        // The older spelling sets the same parameter.
+        for spelling in ["pso_iterations", "\"pso.iterations\""] {
+            let other = ok(&PSO.replace("pso.iterations", spelling));
+            assert_eq!(
+                other.cells()[1].parameters,
+                cells[1].parameters,
+                "{spelling}"
+            );
+        }
+    }
+
+    #[test]
+    fn solver_parameter_errors_name_the_key_and_line() {
+        let e = err(&PSO.replace("swarm_size = 12", "swarm_size = 12\nswarm = 3"));
+        assert_eq!((e.key.as_str(), e.line), ("solver.pso.swarm", 8), "{e}");
+        assert!(
+            e.message.contains("swarm_size") && e.message.contains("iterations"),
+            "{e}"
+        );
+        let e = err(&PSO.replace("swarm_size = 12", "swarm_size = 0"));
+        assert_eq!(
+            (e.key.as_str(), e.line),
+            ("solver.pso.swarm_size", 7),
+            "{e}"
+        );
+        let e = err(&PSO.replace("swarm_size = 12", "swarm_size = 1.5"));
+        assert_eq!(e.key, "solver.pso.swarm_size", "{e}");
+        let e = err(&PSO.replace("[solver.pso]", "[solver.oracle]"));
+        assert!(e.message.contains("not among the solvers"), "{e}");
+        let e = err(&PSO.replace("[5, 10]", "[5, 0]"));
+        assert_eq!(e.key, "sweep.pso_iterations", "{e}");
+        let e = err(&PSO.replace("pso.iterations", "ocfa.iterations"));
+        assert!(
+            e.message.contains("pso.iterations"),
+            "known keys listed: {e}"
+        );
     }
 }

@@ -4,37 +4,55 @@ use anyhow::Context;
 use std::io::Write;
 use std::path::Path;
 
-/// Write `contents` to `path` atomically: a temporary file beside it, then a rename, so a
-/// failure never leaves a partial file.
+/// Write `contents` to `path` atomically: a temporary file beside it (tempfile), synced, then
+/// renamed over `path`, so a failure never leaves a partial file.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> anyhow::Result<()> {
     let dir = path
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .with_context(|| format!("{} is not a file path", path.display()))?;
-    let tmp = dir.join(format!(
-        ".{}.tmp{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(contents)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
+    let result = (|| -> std::io::Result<()> {
+        let mut tmp = tempfile::NamedTempFile::new_in(dir)?;
+        tmp.write_all(contents)?;
+        tmp.as_file().sync_all()?;
+        tmp.persist(path).map_err(|e| e.error)?;
+        Ok(())
     })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
     result.with_context(|| format!("writing {}", path.display()))
+}
+
+/// A Markdown table.
+pub fn markdown(header: &[String], rows: &[Vec<String>]) -> String {
+    let mut s = format!(
+        "| {} |\n|{}\n",
+        header.join(" | "),
+        "---|".repeat(header.len())
+    );
+    for r in rows {
+        s.push_str(&format!("| {} |\n", r.join(" | ")));
+    }
+    s
+}
+
+/// A number with `decimals` decimals, or an en dash when it is not finite.
+pub fn fmt(v: f64, decimals: usize) -> String {
+    if v.is_finite() {
+        format!("{v:.decimals$}")
+    } else {
+        "–".into()
+    }
+}
+
+/// Header cells from string literals.
+pub fn column_names(names: &[&str]) -> Vec<String> {
+    names.iter().map(|s| s.to_string()).collect()
 }
 
 /// A text table with right-aligned columns.
 pub struct Table {
     header: Vec<String>,
     rows: Vec<Vec<String>>,
+    left: Vec<bool>,
 }
 
 impl Table {
@@ -42,7 +60,18 @@ impl Table {
         Table {
             header: header.iter().map(|h| h.to_string()).collect(),
             rows: Vec::new(),
+            left: vec![false; header.len()],
         }
+    }
+
+    /// Align these columns to the left (text), the others stay right-aligned (numbers).
+    pub fn left_aligned(mut self, columns: &[usize]) -> Self {
+        for &c in columns {
+            if let Some(l) = self.left.get_mut(c) {
+                *l = true;
+            }
+        }
+        self
     }
 
     pub fn row(&mut self, cells: Vec<String>) {
@@ -63,7 +92,11 @@ impl Table {
                 if i > 0 {
                     s.push_str("  ");
                 }
-                s.push_str(&format!("{:>width$}", c, width = widths[i]));
+                if self.left[i] {
+                    s.push_str(&format!("{:<width$}", c, width = widths[i]));
+                } else {
+                    s.push_str(&format!("{:>width$}", c, width = widths[i]));
+                }
             }
             s.trim_end().to_string()
         };

@@ -1,18 +1,16 @@
-//! The paper's manifests (embedded in the binary), the paper's reported figures, and the
-//! outputs of each kind of experiment: results, summaries, charts and the paper's tables.
+//! The paper: its manifests (embedded in the binary), its reported figures, and the tables that
+//! put ours beside them (Table 1, the Table 2 trace, the energy statistic).
 
-use crate::charts::draw_chart;
-use crate::frames::{mean_std_ci, write_csv, write_tables, SummaryRow};
+use crate::frames::{write_string_table, SummaryRow};
 use crate::manifest::{parse, Experiment, Kind};
-use crate::output::write_atomic;
-use crate::runner::{run_units, ResultRow, RunOptions, SharedRuns, BOUND};
-use polars::prelude::{Column, DataFrame};
+use crate::output::{column_names, fmt, markdown, write_atomic};
 use serde::Deserialize;
-use std::collections::BTreeMap;
 use std::path::Path;
+use std::sync::Arc;
+use uav_coalitions::generate;
 use uav_coalitions::generator::{energy_statistic, EnergyStatistic};
-use uav_coalitions::{generate, Objective};
-use uav_coalitions_solvers::registry::solver_by_name;
+use uav_coalitions::SolveContext;
+use uav_coalitions_solvers::Registry;
 
 /// The paper's manifests, in the order `uavc paper` runs them.
 pub const MANIFESTS: [(&str, &str); 9] = [
@@ -82,95 +80,7 @@ pub fn paper_numbers() -> PaperNumbers {
     toml::from_str(PAPER_NUMBERS).expect("the embedded paper numbers parse")
 }
 
-/// A Markdown table.
-pub fn markdown(header: &[String], rows: &[Vec<String>]) -> String {
-    let mut s = format!(
-        "| {} |\n|{}\n",
-        header.join(" | "),
-        "---|".repeat(header.len())
-    );
-    for r in rows {
-        s.push_str(&format!("| {} |\n", r.join(" | ")));
-    }
-    s
-}
-
-/// Write a table of strings as CSV (through polars) and as Markdown.
-fn write_string_table(
-    dir: &Path,
-    stem: &str,
-    header: &[String],
-    rows: &[Vec<String>],
-    preamble: &str,
-) -> anyhow::Result<()> {
-    let columns: Vec<Column> = header
-        .iter()
-        .enumerate()
-        .map(|(i, h)| {
-            Column::new(
-                h.as_str().into(),
-                rows.iter().map(|r| r[i].clone()).collect::<Vec<String>>(),
-            )
-        })
-        .collect();
-    write_csv(
-        &dir.join(format!("{stem}.csv")),
-        &mut DataFrame::new_infer_height(columns)?,
-    )?;
-    write_atomic(
-        &dir.join(format!("{stem}.md")),
-        format!("{preamble}{}", markdown(header, rows)).as_bytes(),
-    )
-}
-
-fn fmt(v: f64, decimals: usize) -> String {
-    if v.is_finite() {
-        format!("{v:.decimals$}")
-    } else {
-        "–".into()
-    }
-}
-
-/// Run one experiment into `dir`, writing every output of its kind. A shard writes only its
-/// rows and results; `uavc merge` writes the rest.
-pub fn execute(
-    experiment: &Experiment,
-    dir: &Path,
-    options: &RunOptions,
-    shared: Option<&SharedRuns>,
-) -> anyhow::Result<()> {
-    match experiment.kind {
-        Kind::Energy => energy(experiment, dir),
-        Kind::Trace => trace(experiment, dir),
-        Kind::Sweep | Kind::Gap => {
-            let rows = run_units(experiment, dir, options, shared)?;
-            if options.shard.is_some() {
-                crate::frames::write_results(&rows, dir)
-            } else {
-                finish(experiment, &rows, dir)
-            }
-        }
-    }
-}
-
-/// Write the tables, charts and paper tables of a complete set of rows.
-pub fn finish(experiment: &Experiment, rows: &[ResultRow], dir: &Path) -> anyhow::Result<()> {
-    std::fs::create_dir_all(dir)?;
-    let summary = write_tables(experiment, rows, dir)?;
-    let objective = experiment.objectives[0].as_str();
-    for chart in &experiment.charts {
-        draw_chart(chart, &summary, objective, dir)?;
-    }
-    if experiment.paper_table.as_deref() == Some("table1") {
-        table1(&summary, dir)?;
-    }
-    if experiment.kind == Kind::Gap {
-        gap_table(experiment, rows, dir)?;
-    }
-    Ok(())
-}
-
-fn table1(summary: &[SummaryRow], dir: &Path) -> anyhow::Result<()> {
+pub fn table1(summary: &[SummaryRow], dir: &Path) -> anyhow::Result<()> {
     let paper = paper_numbers().table1;
     let index = |name: &str| paper.columns.iter().position(|c| c == name);
     let ours = |locations: f64, uavs: f64, solver: &str, objective: &str| -> f64 {
@@ -219,138 +129,6 @@ fn table1(summary: &[SummaryRow], dir: &Path) -> anyhow::Result<()> {
                     (its hardware and language are not stated). `coalition` = coalition-time cost, \
                     `mission` = mission-time cost.\n\n";
     write_string_table(dir, "table1", &header, &rows, preamble)
-}
-
-/// The value of `objective` in a row.
-pub fn objective_value(objective: Objective, row: &ResultRow) -> Option<f64> {
-    match objective {
-        Objective::MissionTime => row.mission_time,
-        Objective::CoalitionTime => row.coalition_time,
-    }
-}
-
-/// The rows of each instance of a gap experiment, by (cell, repetition).
-pub fn rows_by_instance(rows: &[ResultRow]) -> BTreeMap<(usize, usize), Vec<&ResultRow>> {
-    let mut by_instance: BTreeMap<(usize, usize), Vec<&ResultRow>> = BTreeMap::new();
-    for r in rows {
-        by_instance.entry((r.cell, r.rep)).or_default().push(r);
-    }
-    by_instance
-}
-
-/// Gaps (%) of one solver in one cell: to the oracle's proven optimum and to the LP bound.
-pub struct CellGaps {
-    pub uavs: usize,
-    pub locations: usize,
-    pub solver: String,
-    pub to_oracle: Vec<f64>,
-    pub to_bound: Vec<f64>,
-}
-
-/// Every solver's gaps, per cell, from the rows of a gap experiment.
-pub fn gap_statistics(objective: Objective, rows: &[ResultRow]) -> Vec<CellGaps> {
-    let mut gaps: BTreeMap<(usize, String), CellGaps> = BTreeMap::new();
-    for ((cell, _), instance) in rows_by_instance(rows) {
-        let of = |name: &str| instance.iter().find(|r| r.solver == name);
-        let oracle = of("oracle")
-            .filter(|r| r.status == "optimal" && r.objective == objective.as_str())
-            .and_then(|r| objective_value(objective, r));
-        let bound = of(BOUND).and_then(|r| r.mission_time);
-        for r in &instance {
-            if r.solver == BOUND || r.solver == "oracle" || r.objective != objective.as_str() {
-                continue;
-            }
-            let Some(v) = objective_value(objective, r).filter(|_| r.is_complete()) else {
-                continue;
-            };
-            let entry = gaps.entry((cell, r.solver.clone())).or_insert(CellGaps {
-                uavs: r.uavs,
-                locations: r.locations,
-                solver: r.solver.clone(),
-                to_oracle: Vec::new(),
-                to_bound: Vec::new(),
-            });
-            if let Some(o) = oracle.filter(|&o| o > 0.0) {
-                entry.to_oracle.push(100.0 * (v - o) / o);
-            }
-            if let Some(b) = bound.filter(|&b| b > 0.0 && objective == Objective::MissionTime) {
-                entry.to_bound.push(100.0 * (v - b) / b);
-            }
-        }
-    }
-    gaps.into_values().collect()
-}
-
-/// The gap statistics as a table: header and rows.
-pub fn gap_table_rows(stats: &[CellGaps]) -> (Vec<String>, Vec<Vec<String>>) {
-    let header: Vec<String> = [
-        "uavs",
-        "locations",
-        "solver",
-        "n_oracle",
-        "gap_oracle_mean_pct",
-        "gap_oracle_median_pct",
-        "gap_oracle_max_pct",
-        "gap_oracle_min_pct",
-        "n_bound",
-        "gap_bound_mean_pct",
-        "gap_bound_max_pct",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
-    let median = |v: &[f64]| {
-        let mut v = v.to_vec();
-        v.sort_by(f64::total_cmp);
-        match v.len() {
-            0 => f64::NAN,
-            n if n % 2 == 1 => v[n / 2],
-            n => (v[n / 2 - 1] + v[n / 2]) / 2.0,
-        }
-    };
-    let max = |v: &[f64]| v.iter().copied().fold(f64::NAN, f64::max);
-    let min = |v: &[f64]| v.iter().copied().fold(f64::NAN, f64::min);
-    let rows = stats
-        .iter()
-        .map(|g| {
-            vec![
-                g.uavs.to_string(),
-                g.locations.to_string(),
-                g.solver.clone(),
-                g.to_oracle.len().to_string(),
-                fmt(mean_std_ci(&g.to_oracle).0, 2),
-                fmt(median(&g.to_oracle), 2),
-                fmt(max(&g.to_oracle), 2),
-                fmt(min(&g.to_oracle), 2),
-                g.to_bound.len().to_string(),
-                fmt(mean_std_ci(&g.to_bound).0, 2),
-                fmt(max(&g.to_bound), 2),
-            ]
-        })
-        .collect();
-    (header, rows)
-}
-
-/// "The oracle proved K of N instances optimal."
-pub fn oracle_sentence(rows: &[ResultRow]) -> String {
-    let oracle_rows: Vec<&ResultRow> = rows.iter().filter(|r| r.solver == "oracle").collect();
-    let optimal = oracle_rows.iter().filter(|r| r.status == "optimal").count();
-    format!(
-        "The oracle proved {optimal} of {} instances optimal.",
-        oracle_rows.len()
-    )
-}
-
-fn gap_table(experiment: &Experiment, rows: &[ResultRow], dir: &Path) -> anyhow::Result<()> {
-    let objective = experiment.objectives[0];
-    let (header, table) = gap_table_rows(&gap_statistics(objective, rows));
-    let preamble = format!(
-        "Gap (%) of each solver's {objective} to the oracle's proven optimum and to the LP lower bound. \
-         {} A negative gap to the oracle means an online rule let a free UAV wait, which the oracle's \
-         plans never do.\n\n",
-        oracle_sentence(rows)
-    );
-    write_string_table(dir, "gap", &header, &table, &preamble)
 }
 
 /// Our energy statistic beside the paper's §5.4.3 figure: a summary paragraph and the JSON
@@ -405,7 +183,7 @@ pub fn energy_comparison(stat: &EnergyStatistic, seed: u64) -> (String, serde_js
     (summary, json)
 }
 
-fn energy(experiment: &Experiment, dir: &Path) -> anyhow::Result<()> {
+pub fn energy(experiment: &Experiment, dir: &Path) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir)?;
     let grid = |key: &str| -> Vec<usize> {
         experiment
@@ -424,17 +202,14 @@ fn energy(experiment: &Experiment, dir: &Path) -> anyhow::Result<()> {
     )?;
     let (summary, json) = energy_comparison(&stat, experiment.seed);
     let paper = paper_numbers().energy_savings;
-    let header: Vec<String> = [
+    let header = column_names(&[
         "locations",
         "uavs",
         "draws",
         "infeasible",
         "share",
         "exact_share",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
+    ]);
     let mut rows: Vec<Vec<String>> = stat
         .cells
         .iter()
@@ -476,13 +251,11 @@ fn energy(experiment: &Experiment, dir: &Path) -> anyhow::Result<()> {
     write_atomic(&dir.join("manifest.toml"), experiment.source.as_bytes())
 }
 
-fn trace(experiment: &Experiment, dir: &Path) -> anyhow::Result<()> {
+pub fn trace(experiment: &Experiment, dir: &Path) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir)?;
-    let cell = experiment
-        .cells()
-        .into_iter()
-        .next()
-        .expect("a trace has one cell");
+    let Some(cell) = experiment.cells().first() else {
+        anyhow::bail!("{}: a trace experiment needs one cell", experiment.name);
+    };
     let seed = cell.instance_seed(experiment.seed, 0);
     let scenario = generate(&cell.generator, seed)?;
     write_atomic(
@@ -490,7 +263,7 @@ fn trace(experiment: &Experiment, dir: &Path) -> anyhow::Result<()> {
         (scenario.to_json() + "\n").as_bytes(),
     )?;
     let paper = paper_numbers().table2;
-    let header: Vec<String> = [
+    let header = column_names(&[
         "solver",
         "source",
         "location",
@@ -501,15 +274,16 @@ fn trace(experiment: &Experiment, dir: &Path) -> anyhow::Result<()> {
         "coalition_time_s",
         "leader",
         "arrival_s",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
+    ]);
     let mut rows = Vec::new();
     let mut totals = Vec::new();
     for name in &experiment.solvers {
-        let solver = solver_by_name(name, &cell.solver_options)?;
-        let report = solver.solve(&scenario, experiment.objectives[0])?;
+        let solver = experiment
+            .registry
+            .get(name)?
+            .build(&cell.parameters[name.as_str()])?;
+        let context = SolveContext::new(experiment.objectives[0]).with_seed(seed);
+        let report = solver.solve(&scenario, &context)?;
         for c in &report.coalitions {
             rows.push(vec![
                 name.clone(),
@@ -575,7 +349,7 @@ fn trace(experiment: &Experiment, dir: &Path) -> anyhow::Result<()> {
         preamble.push_str(&format!("- {n}\n"));
     }
     preamble.push('\n');
-    let totals_header: Vec<String> = [
+    let totals_header = column_names(&[
         "solver",
         "source",
         "mission_time_s",
@@ -583,10 +357,7 @@ fn trace(experiment: &Experiment, dir: &Path) -> anyhow::Result<()> {
         "total_coalition_time_s",
         "compute_ms",
         "status",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
+    ]);
     preamble.push_str(&markdown(&totals_header, &totals));
     preamble.push('\n');
     write_string_table(dir, "table2", &header, &rows, &preamble)?;
@@ -594,11 +365,18 @@ fn trace(experiment: &Experiment, dir: &Path) -> anyhow::Result<()> {
 }
 
 /// The embedded manifests, parsed, with an optional repetition override.
-pub fn paper_experiments(reps: Option<usize>) -> anyhow::Result<Vec<Experiment>> {
+pub fn paper_experiments(
+    registry: &Arc<Registry>,
+    reps: Option<usize>,
+) -> anyhow::Result<Vec<Experiment>> {
     MANIFESTS
         .iter()
         .map(|(name, text)| {
-            let mut e = parse(&format!("experiments/manifests/{name}.toml"), text)?;
+            let mut e = parse(
+                &format!("experiments/manifests/{name}.toml"),
+                text,
+                registry,
+            )?;
             if let Some(r) = reps {
                 if e.kind != Kind::Trace {
                     e.override_repetitions(r);
@@ -615,7 +393,7 @@ mod tests {
 
     #[test]
     fn embedded_manifests_and_paper_numbers_parse() {
-        let experiments = paper_experiments(None).unwrap();
+        let experiments = paper_experiments(&Arc::new(Registry::builtin()), None).unwrap();
         assert_eq!(experiments.len(), 9);
         for (e, (name, _)) in experiments.iter().zip(MANIFESTS) {
             assert_eq!(e.name, name, "a manifest's name is its file's");

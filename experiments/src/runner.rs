@@ -6,7 +6,7 @@
 //! are built from the rows sorted by unit, so they are identical whatever the thread count,
 //! interruptions or sharding (compute-time columns aside).
 
-use crate::manifest::{Cell, Experiment, Kind};
+use crate::manifest::{Cell, Experiment, Kind, ORACLE};
 use anyhow::Context;
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, HashMap};
@@ -14,9 +14,8 @@ use std::io::{BufRead, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use uav_coalitions::generator::GeneratorError;
-use uav_coalitions::{generate, Objective, SolveError};
+use uav_coalitions::{generate, MissionReport, Objective, SolveContext, SolveError};
 use uav_coalitions_solvers::mission_time_lower_bound;
-use uav_coalitions_solvers::registry::solver_by_name;
 
 /// One finished unit: every parameter, every metric, the status, the seed and the version.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -39,12 +38,10 @@ pub struct ResultRow {
     pub requirement_max: u32,
     pub capacity_max: u32,
     pub feasibility_filter: bool,
-    pub pso_swarm_size: usize,
-    pub pso_iterations: u64,
-    pub pso_inertia: f64,
-    pub pso_cognitive: f64,
-    pub pso_social: f64,
-    pub oracle_max_plans: Option<u64>,
+    /// Every parameter of every solver in the run, by column name (`pso_iterations`, …): the
+    /// cell's settings, whichever solver the row is of.
+    #[serde(flatten)]
+    pub parameters: BTreeMap<String, serde_json::Value>,
     pub status: String,
     pub mission_time: Option<f64>,
     pub coalition_time: Option<f64>,
@@ -88,14 +85,89 @@ impl ResultRow {
             "requirement_max" => self.requirement_max as f64,
             "capacity_max" => self.capacity_max as f64,
             "feasibility_filter" => self.feasibility_filter as u8 as f64,
-            "pso_swarm_size" => self.pso_swarm_size as f64,
-            "pso_iterations" => self.pso_iterations as f64,
-            "pso_inertia" => self.pso_inertia,
-            "pso_cognitive" => self.pso_cognitive,
-            "pso_social" => self.pso_social,
-            "oracle_max_plans" => self.oracle_max_plans? as f64,
-            _ => return None,
+            other => match self.parameters.get(other)? {
+                serde_json::Value::Bool(b) => *b as u8 as f64,
+                value => value.as_f64()?,
+            },
         })
+    }
+
+    /// The row of `unit` before it runs: every parameter, no metric yet.
+    fn new(experiment: &Experiment, cell: &Cell, unit: &Unit, seed: u64) -> ResultRow {
+        let g = &cell.generator;
+        let parameters = experiment
+            .parameter_columns()
+            .into_iter()
+            .map(|c| {
+                let value = cell
+                    .parameters
+                    .get(c.solver)
+                    .and_then(|p| p.get(c.parameter.name))
+                    .cloned()
+                    .unwrap_or(serde_json::Value::Null);
+                (c.column, value)
+            })
+            .collect();
+        ResultRow {
+            experiment: experiment.name.clone(),
+            unit: unit.index,
+            cell: unit.cell,
+            rep: unit.rep,
+            seed,
+            solver: unit.solver.clone(),
+            objective: unit.objective.as_str().into(),
+            uavs: g.uavs,
+            locations: g.locations,
+            resource_types: g.resource_types,
+            sensor_range: g.sensor_range,
+            side: g.side,
+            margin: g.margin,
+            speed: g.speed,
+            min_turn_radius: g.min_turn_radius,
+            requirement_max: g.requirement_max,
+            capacity_max: g.effective_capacity_max(),
+            feasibility_filter: g.feasibility_filter,
+            parameters,
+            status: String::new(),
+            mission_time: None,
+            coalition_time: None,
+            coalition_path_length: None,
+            total_distance: None,
+            member_path_length: None,
+            coalition_count: None,
+            mean_coalition_size: None,
+            compute_ms: None,
+            unserved: 0,
+            version: uav_coalitions::VERSION.into(),
+        }
+    }
+
+    /// Fill the metrics from a solver's report.
+    fn record(&mut self, report: &MissionReport) {
+        self.status = report.status.as_str().into();
+        self.mission_time = Some(report.mission_time);
+        self.coalition_time = Some(report.total_coalition_time);
+        self.coalition_path_length = Some(report.total_coalition_path_length);
+        self.total_distance = Some(report.total_distance);
+        self.member_path_length = Some(report.total_member_path_length);
+        self.coalition_count = Some(report.coalition_count as f64);
+        self.mean_coalition_size = Some(report.mean_coalition_size);
+        self.compute_ms = Some(report.compute_ms);
+        self.unserved = report.unserved.len();
+    }
+
+    /// Take the measured columns (status, metrics, unserved) of `other`.
+    fn copy_measurement(&mut self, other: &ResultRow) {
+        self.status = other.status.clone();
+        self.mission_time = other.mission_time;
+        self.coalition_time = other.coalition_time;
+        self.coalition_path_length = other.coalition_path_length;
+        self.total_distance = other.total_distance;
+        self.member_path_length = other.member_path_length;
+        self.coalition_count = other.coalition_count;
+        self.mean_coalition_size = other.mean_coalition_size;
+        self.compute_ms = other.compute_ms;
+        self.unserved = other.unserved;
     }
 
     /// Whether the mission served every location (its metrics describe a whole mission).
@@ -125,9 +197,9 @@ pub fn units(experiment: &Experiment, cells: &[Cell]) -> Vec<Unit> {
             let mut solvers: Vec<String> = experiment.solvers.clone();
             if experiment.kind == Kind::Gap {
                 if cell.generator.uavs <= experiment.oracle_max_uavs
-                    && !solvers.iter().any(|s| s == "oracle")
+                    && !solvers.iter().any(|s| s == ORACLE)
                 {
-                    solvers.push("oracle".into());
+                    solvers.push(ORACLE.into());
                 }
                 solvers.push(BOUND.into());
             }
@@ -164,72 +236,29 @@ fn run_unit(
     shared: Option<&SharedRuns>,
 ) -> anyhow::Result<ResultRow> {
     let seed = cell.instance_seed(experiment.seed, unit.rep);
-    let mut options = cell.solver_options.clone();
-    options.pso.seed = seed; // the planner's own draws follow the instance, not the solver list
+    let mut row = ResultRow::new(experiment, cell, unit, seed);
+    let no_parameters = serde_json::Map::new();
+    let parameters = cell.parameters.get(&unit.solver).unwrap_or(&no_parameters);
+    // The same instance, solver, parameters and objective give the same measurement.
     let key = format!(
-        "{}|{seed}|{}|{:?}|{:?}|{}",
+        "{}|{seed}|{}|{}|{}",
         serde_json::to_string(&cell.generator)?,
         unit.solver,
-        options.pso,
-        options.oracle,
+        serde_json::to_string(parameters)?,
         unit.objective
     );
     if let Some(shared) = shared {
-        if let Some(row) = shared.memo.lock().expect("memo lock").get(&key) {
-            return Ok(ResultRow {
-                experiment: experiment.name.clone(),
-                unit: unit.index,
-                cell: unit.cell,
-                rep: unit.rep,
-                ..row.clone()
-            });
+        if let Some(done) = shared.memo.lock().expect("memo lock").get(&key) {
+            row.copy_measurement(done);
+            return Ok(row);
         }
     }
-    let generated = generate(&cell.generator, seed);
-    let g = &cell.generator;
-    let mut row = ResultRow {
-        experiment: experiment.name.clone(),
-        unit: unit.index,
-        cell: unit.cell,
-        rep: unit.rep,
-        seed,
-        solver: unit.solver.clone(),
-        objective: unit.objective.as_str().into(),
-        uavs: g.uavs,
-        locations: g.locations,
-        resource_types: g.resource_types,
-        sensor_range: g.sensor_range,
-        side: g.side,
-        margin: g.margin,
-        speed: g.speed,
-        min_turn_radius: g.min_turn_radius,
-        requirement_max: g.requirement_max,
-        capacity_max: g.effective_capacity_max(),
-        feasibility_filter: g.feasibility_filter,
-        pso_swarm_size: options.pso.swarm_size,
-        pso_iterations: options.pso.iterations,
-        pso_inertia: options.pso.inertia,
-        pso_cognitive: options.pso.cognitive,
-        pso_social: options.pso.social,
-        oracle_max_plans: options.oracle.max_plans,
-        status: String::new(),
-        mission_time: None,
-        coalition_time: None,
-        coalition_path_length: None,
-        total_distance: None,
-        member_path_length: None,
-        coalition_count: None,
-        mean_coalition_size: None,
-        compute_ms: None,
-        unserved: 0,
-        version: uav_coalitions::VERSION.into(),
-    };
-    let scenario = match generated {
+    let scenario = match generate(&cell.generator, seed) {
         Ok(s) => s,
         Err(GeneratorError::FilterHopeless { .. } | GeneratorError::FilterExhausted { .. }) => {
             // The cell's settings cannot give an instance: a row that says so, not an abort.
             row.status = "no-instance".into();
-            row.unserved = g.locations;
+            row.unserved = cell.generator.locations;
             return Ok(row);
         }
         Err(e) => {
@@ -251,20 +280,12 @@ fn run_unit(
         row.mission_time = bound.mission_time;
         row.compute_ms = Some(bound.compute_ms);
     } else {
-        let solver = solver_by_name(&unit.solver, &options)?;
-        match solver.solve(&scenario, unit.objective) {
-            Ok(report) => {
-                row.status = report.status.as_str().into();
-                row.mission_time = Some(report.mission_time);
-                row.coalition_time = Some(report.total_coalition_time);
-                row.coalition_path_length = Some(report.total_coalition_path_length);
-                row.total_distance = Some(report.total_distance);
-                row.member_path_length = Some(report.total_member_path_length);
-                row.coalition_count = Some(report.coalition_count as f64);
-                row.mean_coalition_size = Some(report.mean_coalition_size);
-                row.compute_ms = Some(report.compute_ms);
-                row.unserved = report.unserved.len();
-            }
+        let solver = experiment.registry.get(&unit.solver)?.build(parameters)?;
+        // The instance seed drives the solver's own draws: they follow the instance, never
+        // the list of solvers, the thread count or the shard.
+        let context = SolveContext::new(unit.objective).with_seed(seed);
+        match solver.solve(&scenario, &context) {
+            Ok(report) => row.record(&report),
             Err(SolveError::NeedsFullKnowledge { .. }) => {
                 row.status = "needs-full-knowledge".into();
                 row.unserved = scenario.locations.len();
@@ -376,13 +397,13 @@ pub fn run_units(
     if manifest_path.exists() {
         let previous = std::fs::read_to_string(&manifest_path)?;
         if previous != experiment.source {
-            return crate::bad_input(format!(
+            return crate::error::bad_input(format!(
                 "{} holds results of a different manifest; choose another --out or remove it",
                 dir.display()
             ));
         }
         if !options.resume && rows_path.exists() {
-            return crate::bad_input(format!(
+            return crate::error::bad_input(format!(
                 "{} already holds results of this manifest; pass --resume to finish them, or remove it",
                 dir.display()
             ));
@@ -391,7 +412,7 @@ pub fn run_units(
         crate::output::write_atomic(&manifest_path, experiment.source.as_bytes())?;
     }
     let cells = experiment.cells();
-    let all = units(experiment, &cells);
+    let all = units(experiment, cells);
     let mine: Vec<&Unit> = all
         .iter()
         .filter(|u| options.shard.is_none_or(|(i, n)| u.index % n == i))
@@ -412,7 +433,7 @@ pub fn run_units(
     );
     let results = execute_units(
         experiment,
-        &cells,
+        cells,
         &pending,
         options,
         mine.len() - pending.len(),
@@ -442,13 +463,13 @@ pub fn merge_rows(experiment: &Experiment, dirs: &[PathBuf]) -> anyhow::Result<V
     let mut rows: BTreeMap<usize, ResultRow> = BTreeMap::new();
     for dir in dirs {
         let text = std::fs::read_to_string(dir.join("manifest.toml")).or_else(|e| {
-            crate::bad_input(format!(
+            crate::error::bad_input(format!(
                 "{}: no manifest.toml ({e}); not a results folder",
                 dir.display()
             ))
         })?;
         if text != experiment.source {
-            return crate::bad_input(format!(
+            return crate::error::bad_input(format!(
                 "{} holds results of a different manifest",
                 dir.display()
             ));
@@ -457,9 +478,9 @@ pub fn merge_rows(experiment: &Experiment, dirs: &[PathBuf]) -> anyhow::Result<V
             rows.insert(r.unit, r);
         }
     }
-    let expected = units(experiment, &experiment.cells()).len();
+    let expected = units(experiment, experiment.cells()).len();
     if rows.len() != expected {
-        return crate::bad_input(format!(
+        return crate::error::bad_input(format!(
             "the folders hold {} of the manifest's {expected} units; run the missing shards (or --resume them) first",
             rows.len()
         ));

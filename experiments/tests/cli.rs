@@ -348,3 +348,86 @@ fn solve_accepts_the_planners_and_gap_reports_every_solver() {
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("swarm"), "{}", stderr(&out));
 }
+
+#[test]
+fn solvers_lists_every_solver_with_its_parameters() {
+    let out = uavc(&["solvers", "--json"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let all: Vec<serde_json::Value> = serde_json::from_slice(&out.stdout).unwrap();
+    let names: Vec<&str> = all.iter().map(|s| s["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["ptcfa", "ocfa", "pso", "oracle"]);
+    for s in &all {
+        for key in [
+            "kind",
+            "description",
+            "needs_full_knowledge",
+            "seeded",
+            "parameters",
+        ] {
+            assert!(s.get(key).is_some(), "{}: missing {key}", s["name"]);
+        }
+        for p in s["parameters"].as_array().unwrap() {
+            assert!(p.get("default").is_some() && !p["doc"].as_str().unwrap().is_empty());
+        }
+    }
+    let pso = &all[2];
+    assert_eq!(pso["kind"], "planner");
+    assert_eq!(pso["needs_full_knowledge"], true);
+    assert_eq!(pso["parameters"][0]["name"], "swarm_size");
+    assert_eq!(pso["parameters"][0]["default"], 40);
+    let text = uavc(&["solvers"]);
+    assert!(String::from_utf8_lossy(&text.stdout).contains("oracle.max_plans"));
+}
+
+#[test]
+fn set_reaches_the_solver_and_the_older_flags_are_aliases() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = generate_file(dir.path(), "4", "4", "5");
+    let path = path.to_str().unwrap();
+    let solve = |extra: &[&str]| {
+        let mut args = vec!["solve", path, "--solver", "pso", "--json"];
+        args.extend_from_slice(extra);
+        let out = uavc(&args);
+        assert!(out.status.success(), "{extra:?}: {}", stderr(&out));
+        let mut r: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        r["compute_ms"] = 0.into();
+        r
+    };
+    let set = solve(&[
+        "--set",
+        "pso.swarm_size=8",
+        "--set",
+        "pso.iterations=5",
+        "--seed",
+        "9",
+    ]);
+    let alias = solve(&[
+        "--pso-swarm",
+        "8",
+        "--pso-iterations",
+        "5",
+        "--pso-seed",
+        "9",
+    ]);
+    assert_eq!(set, alias);
+    assert_ne!(
+        set,
+        solve(&["--set", "pso.swarm_size=8", "--set", "pso.iterations=5"]),
+        "the seed matters"
+    );
+    for (flag, needle) in [
+        ("pso.swarm=8", "swarm_size"),
+        ("pso.iterations=0", "pso.iterations"),
+        ("pso.iterations=2.5", "pso.iterations"),
+        ("oracle.max_plans=5", "not run here"),
+    ] {
+        let out = uavc(&["solve", path, "--solver", "pso", "--set", flag]);
+        assert_eq!(out.status.code(), Some(2), "{flag}");
+        let err = stderr(&out);
+        assert!(
+            err.contains(needle) && err.contains("--set"),
+            "{flag}: {err}"
+        );
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+    }
+}

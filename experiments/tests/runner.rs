@@ -119,6 +119,30 @@ fn output_is_identical_across_thread_counts_and_summaries_are_complete() {
         );
     }
     assert_eq!(summary.lines().count(), 1 + 2 * 3 * 2);
+    // Every parameter of every solver in the run is a column, whatever solver the row is of.
+    let results = std::fs::read_to_string(one.join("results.csv")).unwrap();
+    let columns: Vec<&str> = results.lines().next().unwrap().split(',').collect();
+    for col in [
+        "pso_swarm_size",
+        "pso_iterations",
+        "pso_inertia",
+        "pso_cognitive",
+        "pso_social",
+    ] {
+        assert!(columns.contains(&col), "results lack {col}");
+    }
+    assert!(
+        !columns.iter().any(|c| c.starts_with("oracle_")),
+        "the oracle is not run here"
+    );
+    let swarm = columns.iter().position(|c| *c == "pso_swarm_size").unwrap();
+    for line in results.lines().skip(1) {
+        assert_eq!(
+            line.split(',').nth(swarm),
+            Some("12"),
+            "[solver.pso] reaches every row"
+        );
+    }
     // A second run into the same folder refuses instead of mixing results.
     let o = uavc(&["run", &m, "--out", one.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
@@ -277,6 +301,15 @@ fn manifest_errors_exit_2_naming_file_line_and_key() {
             MANIFEST.replace("repetitions = 6", "repetitions = 0"),
             "repetitions",
         ),
+        // An unknown solver parameter names the key, its line and the known keys.
+        (
+            MANIFEST.replace("iterations = 15", "iterations = 15\nspeed = 3"),
+            "solver.pso.speed",
+        ),
+        (
+            MANIFEST.replace("uavs = [4, 6]", "uavs = [4, 6]\npso.swarm = [3]"),
+            "sweep.pso.swarm",
+        ),
     ] {
         let m = write_manifest(dir.path(), &edit);
         let out = dir.path().join("never");
@@ -322,6 +355,20 @@ fn paper_smoke_writes_every_artefact() {
         "gap/gap.csv",
     ] {
         assert!(out.join(file).exists(), "missing {file}");
+    }
+    // A gap experiment runs the oracle, so its parameters are columns too.
+    let gap = std::fs::read_to_string(out.join("gap/results.csv")).unwrap();
+    let header = gap.lines().next().unwrap();
+    for col in [
+        "pso_iterations",
+        "oracle_max_plans",
+        "oracle_max_seconds",
+        "oracle_prune",
+    ] {
+        assert!(
+            header.split(',').any(|h| h == col),
+            "gap results lack {col}"
+        );
     }
     let table1 = std::fs::read_to_string(out.join("table1/table1.csv")).unwrap();
     assert!(table1.lines().next().unwrap().contains("pso_mission_paper"));

@@ -9,7 +9,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
-use uav_coalitions::{generate, GeneratorSettings, Objective, Solver};
+use uav_coalitions::{generate, GeneratorSettings, Objective, SolveContext, Solver};
 use uav_coalitions_solvers::{mission_time_lower_bound, Ocfa, Oracle, Pso, Ptcfa};
 
 fn bench(c: &mut Criterion) {
@@ -29,7 +29,10 @@ fn bench(c: &mut Criterion) {
                 b.iter(|| {
                     i = (i + 1) % scenarios.len();
                     solver
-                        .solve(black_box(&scenarios[i]), Objective::MissionTime)
+                        .solve(
+                            black_box(&scenarios[i]),
+                            &SolveContext::new(Objective::MissionTime),
+                        )
                         .unwrap()
                         .mission_time
                 })
@@ -44,7 +47,7 @@ fn bench(c: &mut Criterion) {
     group.bench_function("pso_default_20x20", |b| {
         b.iter(|| {
             Pso::default()
-                .solve(black_box(&big), Objective::MissionTime)
+                .solve(black_box(&big), &SolveContext::new(Objective::MissionTime))
                 .unwrap()
                 .mission_time
         })
@@ -64,7 +67,10 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             i = (i + 1) % small.len();
             let r = Oracle::default()
-                .solve(black_box(&small[i]), Objective::MissionTime)
+                .solve(
+                    black_box(&small[i]),
+                    &SolveContext::new(Objective::MissionTime),
+                )
                 .unwrap();
             assert_eq!(r.status.as_str(), "optimal");
             r.mission_time

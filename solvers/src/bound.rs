@@ -153,14 +153,16 @@ pub fn mission_time_lower_bound(scenario: &Scenario) -> Result<LowerBound, Solve
 mod tests {
     use super::*;
     use crate::{Ocfa, Oracle, Ptcfa};
-    use uav_coalitions::{generate, GeneratorSettings, Objective, Solver, Status};
+    use uav_coalitions::{generate, GeneratorSettings, Objective, SolveContext, Solver, Status};
 
     #[test]
     fn never_above_the_oracle_optimum() {
         for seed in 0..40 {
             let s = generate(&GeneratorSettings::new(3, 3).unwrap(), seed).unwrap();
             let bound = mission_time_lower_bound(&s).unwrap().mission_time.unwrap();
-            let r = Oracle::default().solve(&s, Objective::MissionTime).unwrap();
+            let r = Oracle::default()
+                .solve(&s, &SolveContext::new(Objective::MissionTime))
+                .unwrap();
             assert_eq!(r.status, Status::Optimal);
             assert!(
                 bound <= r.mission_time + 1e-9,
@@ -177,7 +179,9 @@ mod tests {
             let s = generate(&GeneratorSettings::new(15, 15).unwrap(), seed).unwrap();
             let bound = mission_time_lower_bound(&s).unwrap().mission_time.unwrap();
             for solver in [&Ptcfa as &dyn Solver, &Ocfa] {
-                let r = solver.solve(&s, Objective::MissionTime).unwrap();
+                let r = solver
+                    .solve(&s, &SolveContext::new(Objective::MissionTime))
+                    .unwrap();
                 assert!(bound <= r.mission_time + 1e-9);
             }
         }

@@ -8,21 +8,26 @@
 //! - [`Pso`] (§3.3) on argmin's particle swarm, a full-knowledge planner;
 //! - [`Oracle`]: exhaustive search over plans, proven optimal on small instances;
 //! - [`bound::mission_time_lower_bound`]: an LP lower bound (clarabel) for large ones;
-//! - [`registry::solver_by_name`]: the solvers by their names.
+//! - [`registry`]: the [`Registry`] of [`SolverDescriptor`]s, the one list of solvers, with
+//!   their typed options ([`options`], declared with [`solver_options!`]).
+//!
+//! A new solver is one module that implements [`Solver`] and declares a `descriptor()`, plus
+//! one line in [`Registry::builtin`] (or [`Registry::register`] from a user's own crate).
 //!
 //! ```
-//! use uav_coalitions::{generate, GeneratorSettings, Objective, Status};
+//! use uav_coalitions::{generate, GeneratorSettings, Objective, SolveContext, Status};
 //! use uav_coalitions_solvers::registry::solver_by_name;
 //!
 //! let scenario = generate(&GeneratorSettings::new(5, 5).unwrap(), 3).unwrap();
-//! let ptcfa = solver_by_name("ptcfa", &Default::default()).unwrap();
-//! let report = ptcfa.solve(&scenario, Objective::MissionTime).unwrap();
+//! let ptcfa = solver_by_name("ptcfa").unwrap();
+//! let report = ptcfa.solve(&scenario, &SolveContext::new(Objective::MissionTime)).unwrap();
 //! assert_eq!(report.status, Status::Heuristic);
 //! assert!(report.unserved.is_empty());
 //! ```
 
 pub mod bound;
 pub mod ocfa;
+pub mod options;
 pub mod oracle;
 pub mod pso;
 pub mod ptcfa;
@@ -33,6 +38,7 @@ pub use ocfa::{Ocfa, OcfaRule};
 pub use oracle::{Oracle, OracleOptions};
 pub use pso::{Pso, PsoOptions};
 pub use ptcfa::{Ptcfa, PtcfaRule};
+pub use registry::{Registry, RegistryError, SolverDescriptor, SolverInfo, SolverKind};
 
 use std::time::Instant;
 use uav_coalitions::engine::{run_online, run_plan, CoalitionRule, EngineOptions};
@@ -60,8 +66,9 @@ pub(crate) fn plan_report(
     ))
 }
 
-/// Run an online rule through the engine and time it: the whole simulated mission is the solve.
-pub(crate) fn run_online_solver(
+/// Run an online rule through the engine and time it (the whole simulated mission is the solve):
+/// the report of an online solver, `heuristic`, or `incomplete` when locations were left.
+pub fn run_online_solver(
     name: &str,
     scenario: &Scenario,
     objective: Objective,

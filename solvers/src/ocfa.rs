@@ -6,12 +6,14 @@
 //! members, then the least total member path length. It is optimal per location, not per
 //! mission.
 
+use crate::options::NoOptions;
 use crate::ptcfa::covering_prefix;
+use crate::registry::{SolverDescriptor, SolverInfo, SolverKind};
 use crate::run_online_solver;
 use good_lp::{constraint, variable, Expression, ProblemVariables, Solution, SolverModel};
 use uav_coalitions::coalition::covers;
 use uav_coalitions::engine::{Candidate, CoalitionRule, RuleError};
-use uav_coalitions::{MissionReport, Objective, Scenario, SolveError, Solver};
+use uav_coalitions::{MissionReport, Scenario, SolveContext, SolveError, Solver};
 
 /// The MILP backend, chosen by cargo feature (see `solvers/Cargo.toml`).
 #[cfg(not(feature = "highs"))]
@@ -111,17 +113,31 @@ impl CoalitionRule for OcfaRule {
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Ocfa;
 
-impl Solver for Ocfa {
-    fn name(&self) -> &str {
-        "ocfa"
-    }
+impl Ocfa {
+    pub const NAME: &'static str = "ocfa";
+}
 
+/// OCFA's registry entry.
+pub fn descriptor() -> SolverDescriptor {
+    SolverDescriptor::new(
+        SolverInfo {
+            name: Ocfa::NAME,
+            description: "Online rule (paper §3.2): PTCFA's arrival, then the smallest coalition by an exact MILP",
+            kind: SolverKind::OnlineRule,
+            needs_full_knowledge: false,
+            seeded: false,
+        },
+        |_: NoOptions| Box::new(Ocfa),
+    )
+}
+
+impl Solver for Ocfa {
     fn solve(
         &self,
         scenario: &Scenario,
-        objective: Objective,
+        context: &SolveContext,
     ) -> Result<MissionReport, SolveError> {
-        run_online_solver(self.name(), scenario, objective, &mut OcfaRule)
+        run_online_solver(Ocfa::NAME, scenario, context.objective, &mut OcfaRule)
     }
 }
 

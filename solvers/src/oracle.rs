@@ -19,31 +19,43 @@
 //! keep a free UAV waiting for a later event, which no plan does, so on rare instances they can
 //! beat the oracle (a negative gap). The LP bound holds for every mission.
 
+use crate::options::{at_least_one, ParameterError, SolverOptions};
 use crate::plan_report;
-use std::time::Instant;
+use crate::registry::{SolverDescriptor, SolverInfo, SolverKind};
+use std::time::{Duration, Instant};
 use uav_coalitions::coalition::covers;
 use uav_coalitions::geometry::shortest_distance_to_point;
 use uav_coalitions::plan::PlanSimulator;
-use uav_coalitions::{MissionReport, Objective, Plan, Scenario, SolveError, Solver, Status};
+use uav_coalitions::{
+    MissionReport, Objective, Plan, Scenario, SolveContext, SolveError, Solver, Status,
+};
 
-/// Oracle parameters.
-#[derive(Debug, Clone, PartialEq)]
-pub struct OracleOptions {
-    /// Coalitions previewed before giving up (deterministic); `None` for no limit.
-    pub max_plans: Option<u64>,
-    /// Wall-clock limit in seconds (not reproducible across machines); `None` for no limit.
-    pub max_seconds: Option<f64>,
-    /// Partial-order reduction and branch and bound; off only to check them.
-    pub prune: bool,
+crate::solver_options! {
+    /// Oracle parameters.
+    pub struct OracleOptions {
+        /// Coalitions previewed before giving up (deterministic); none for no limit.
+        pub max_plans: Option<u64> = Some(20_000_000),
+        /// Wall-clock limit in seconds (results then depend on the machine); none for no limit.
+        pub max_seconds: Option<f64> = None,
+        /// Partial-order reduction and branch and bound; off only to check them.
+        pub prune: bool = true,
+    }
 }
 
-impl Default for OracleOptions {
-    fn default() -> Self {
-        OracleOptions {
-            max_plans: Some(20_000_000),
-            max_seconds: None,
-            prune: true,
+impl SolverOptions for OracleOptions {
+    fn validate(&self) -> Result<(), ParameterError> {
+        if let Some(s) = self.max_seconds {
+            if !s.is_finite() || s <= 0.0 {
+                return Err(ParameterError::new(
+                    "max_seconds",
+                    format!("must be a positive finite number, got {s}"),
+                ));
+            }
         }
+        if let Some(m) = self.max_plans {
+            at_least_one("max_plans", m)?;
+        }
+        Ok(())
     }
 }
 
@@ -67,29 +79,19 @@ pub struct Oracle {
 }
 
 impl Oracle {
-    pub fn new(options: OracleOptions) -> Result<Self, SolveError> {
-        if let Some(s) = options.max_seconds {
-            if !s.is_finite() || s <= 0.0 {
-                return Err(SolveError::InvalidParameter {
-                    parameter: "max_seconds".into(),
-                    reason: format!("must be a positive finite number, got {s}"),
-                });
-            }
-        }
-        if options.max_plans == Some(0) {
-            return Err(SolveError::InvalidParameter {
-                parameter: "max_plans".into(),
-                reason: "must be at least 1".into(),
-            });
-        }
+    pub const NAME: &'static str = "oracle";
+
+    pub fn new(options: OracleOptions) -> Result<Self, ParameterError> {
+        options.validate()?;
         Ok(Oracle { options })
     }
 
-    /// Search the plan space.
+    /// Search the plan space, within the options' budget and `time_limit`.
     pub fn search(
         &self,
         scenario: &Scenario,
         objective: Objective,
+        time_limit: Option<Duration>,
     ) -> Result<OracleResult, SolveError> {
         scenario.validate()?;
         let start = PlanSimulator::new(scenario).ok_or_else(|| SolveError::NeedsFullKnowledge {
@@ -104,9 +106,14 @@ impl Oracle {
                 ),
             });
         }
+        let seconds = self.options.max_seconds.map(Duration::from_secs_f64);
         let mut search = Search {
             objective,
             options: &self.options,
+            time_limit: match (seconds, time_limit) {
+                (Some(a), Some(b)) => Some(a.min(b)),
+                (a, b) => a.or(b),
+            },
             best_value: f64::INFINITY,
             best_plan: None,
             plans: 0,
@@ -126,6 +133,7 @@ impl Oracle {
 struct Search<'o> {
     objective: Objective,
     options: &'o OracleOptions,
+    time_limit: Option<Duration>,
     best_value: f64,
     best_plan: Option<Plan>,
     plans: u64,
@@ -193,9 +201,9 @@ impl Search<'_> {
             return true;
         }
         let over_plans = self.options.max_plans.is_some_and(|m| self.plans >= m);
-        let over_time = self.options.max_seconds.is_some_and(|s| {
-            self.plans.is_multiple_of(256) && self.started.elapsed().as_secs_f64() >= s
-        });
+        let over_time = self
+            .time_limit
+            .is_some_and(|limit| self.plans.is_multiple_of(256) && self.started.elapsed() >= limit);
         if over_plans || over_time {
             self.exhausted = true;
         }
@@ -272,25 +280,36 @@ impl Search<'_> {
     }
 }
 
-impl Solver for Oracle {
-    fn name(&self) -> &str {
-        "oracle"
-    }
+/// The oracle's registry entry.
+pub fn descriptor() -> SolverDescriptor {
+    SolverDescriptor::new(
+        SolverInfo {
+            name: Oracle::NAME,
+            description: "Exhaustive plan search with partial-order reduction and branch and bound (small instances)",
+            kind: SolverKind::Exact,
+            needs_full_knowledge: true,
+            seeded: false,
+        },
+        |options: OracleOptions| Box::new(Oracle { options }),
+    )
+}
 
+impl Solver for Oracle {
     fn solve(
         &self,
         scenario: &Scenario,
-        objective: Objective,
+        context: &SolveContext,
     ) -> Result<MissionReport, SolveError> {
         let started = Instant::now();
-        let result = self.search(scenario, objective)?;
+        let objective = context.objective;
+        let result = self.search(scenario, objective, context.time_limit)?;
         let status = match (&result.plan, result.finished) {
             (Some(_), true) => Status::Optimal,
             (None, true) => Status::Infeasible,
             (_, false) => Status::BudgetExceeded,
         };
         let plan = result.plan.unwrap_or_default();
-        let mut report = plan_report(self.name(), scenario, objective, &plan, status, started)?;
+        let mut report = plan_report(Oracle::NAME, scenario, objective, &plan, status, started)?;
         if status != Status::Optimal {
             report.status = status; // an empty or partial plan is not "incomplete" by itself
         }
@@ -314,14 +333,14 @@ mod tests {
             };
             let s = generate(&settings, seed).unwrap();
             for objective in Objective::ALL {
-                let pruned = Oracle::default().search(&s, objective).unwrap();
+                let pruned = Oracle::default().search(&s, objective, None).unwrap();
                 let plain = Oracle::new(OracleOptions {
                     prune: false,
                     max_plans: None,
                     ..OracleOptions::default()
                 })
                 .unwrap()
-                .search(&s, objective)
+                .search(&s, objective, None)
                 .unwrap();
                 assert!(pruned.finished && plain.finished);
                 assert_eq!(pruned.plan.is_some(), plain.plan.is_some(), "seed {seed}");
@@ -342,8 +361,10 @@ mod tests {
     fn optimal_report_matches_the_search_value() {
         let s = generate(&GeneratorSettings::new(3, 3).unwrap(), 4).unwrap();
         let oracle = Oracle::default();
-        let result = oracle.search(&s, Objective::MissionTime).unwrap();
-        let report = oracle.solve(&s, Objective::MissionTime).unwrap();
+        let result = oracle.search(&s, Objective::MissionTime, None).unwrap();
+        let report = oracle
+            .solve(&s, &SolveContext::new(Objective::MissionTime))
+            .unwrap();
         assert_eq!(report.status, Status::Optimal);
         assert!((report.mission_time - result.value).abs() < 1e-9);
     }
@@ -356,7 +377,9 @@ mod tests {
             ..OracleOptions::default()
         })
         .unwrap();
-        let report = oracle.solve(&s, Objective::MissionTime).unwrap();
+        let report = oracle
+            .solve(&s, &SolveContext::new(Objective::MissionTime))
+            .unwrap();
         assert_eq!(report.status, Status::BudgetExceeded);
     }
 }

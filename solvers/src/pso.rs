@@ -8,7 +8,9 @@
 //! penalty that still orders particles (fewer unserved locations and uncovered units first).
 //! The best particle's plan is executed by the engine for the report.
 
+use crate::options::{at_least_one, non_negative, ParameterError, SolverOptions};
 use crate::plan_report;
+use crate::registry::{SolverDescriptor, SolverInfo, SolverKind};
 use argmin::core::{CostFunction, Executor, State};
 use argmin::solver::particleswarm::ParticleSwarm;
 use rand_xoshiro::rand_core::SeedableRng;
@@ -16,63 +18,37 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use std::time::Instant;
 use uav_coalitions::coalition::covers;
 use uav_coalitions::plan::PlanSimulator;
-use uav_coalitions::{MissionReport, Objective, Plan, Scenario, SolveError, Solver, Status};
+use uav_coalitions::{
+    MissionReport, Objective, Plan, Scenario, SolveContext, SolveError, Solver, Status,
+};
 
 /// Fitness offset of a plan that leaves locations unserved; larger than any mission's objective.
 pub const UNSERVED_PENALTY: f64 = 1e9;
 
-/// PSO parameters. Defaults: 40 particles, 100 iterations, and argmin's factors
-/// (inertia 1/(2 ln 2) ≈ 0.721, cognitive and social 0.5 + ln 2 ≈ 1.193), seed 0.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PsoOptions {
-    pub swarm_size: usize,
-    pub iterations: u64,
-    pub inertia: f64,
-    pub cognitive: f64,
-    pub social: f64,
-    pub seed: u64,
-}
-
-impl Default for PsoOptions {
-    fn default() -> Self {
-        PsoOptions {
-            swarm_size: 40,
-            iterations: 100,
-            inertia: 1.0 / (2.0 * std::f64::consts::LN_2),
-            cognitive: 0.5 + std::f64::consts::LN_2,
-            social: 0.5 + std::f64::consts::LN_2,
-            seed: 0,
-        }
+crate::solver_options! {
+    /// PSO parameters. The factors default to argmin's: inertia 1/(2 ln 2) ≈ 0.721, cognitive
+    /// and social 0.5 + ln 2 ≈ 1.193. The seed comes with each solve call.
+    pub struct PsoOptions {
+        /// Particles in the swarm.
+        pub swarm_size: usize = 40,
+        /// Iterations of the swarm (the budget).
+        pub iterations: u64 = 100,
+        /// Inertia factor.
+        pub inertia: f64 = 1.0 / (2.0 * std::f64::consts::LN_2),
+        /// Cognitive factor (pull towards a particle's own best).
+        pub cognitive: f64 = 0.5 + std::f64::consts::LN_2,
+        /// Social factor (pull towards the swarm's best).
+        pub social: f64 = 0.5 + std::f64::consts::LN_2,
     }
 }
 
-impl PsoOptions {
-    pub fn validate(&self) -> Result<(), SolveError> {
-        let bad = |parameter: &str, reason: String| {
-            Err(SolveError::InvalidParameter {
-                parameter: parameter.into(),
-                reason,
-            })
-        };
-        if self.swarm_size == 0 {
-            return bad("swarm_size", "must be at least 1".into());
-        }
-        if self.iterations == 0 {
-            return bad("iterations", "must be at least 1".into());
-        }
-        for (name, v) in [
-            ("inertia", self.inertia),
-            ("cognitive", self.cognitive),
-            ("social", self.social),
-        ] {
-            if !v.is_finite() || v < 0.0 {
-                return bad(
-                    name,
-                    format!("must be a non-negative finite number, got {v}"),
-                );
-            }
-        }
-        Ok(())
+impl SolverOptions for PsoOptions {
+    fn validate(&self) -> Result<(), ParameterError> {
+        at_least_one("swarm_size", self.swarm_size as u64)?;
+        at_least_one("iterations", self.iterations)?;
+        non_negative("inertia", self.inertia)?;
+        non_negative("cognitive", self.cognitive)?;
+        non_negative("social", self.social)
     }
 }
 
@@ -83,7 +59,9 @@ pub struct Pso {
 }
 
 impl Pso {
-    pub fn new(options: PsoOptions) -> Result<Self, SolveError> {
+    pub const NAME: &'static str = "pso";
+
+    pub fn new(options: PsoOptions) -> Result<Self, ParameterError> {
         options.validate()?;
         Ok(Pso { options })
     }
@@ -91,6 +69,21 @@ impl Pso {
     pub fn options(&self) -> &PsoOptions {
         &self.options
     }
+}
+
+/// PSO's registry entry.
+pub fn descriptor() -> SolverDescriptor {
+    SolverDescriptor::new(
+        SolverInfo {
+            name: Pso::NAME,
+            description:
+                "Particle-swarm planner (paper §3.3) over N×M preference matrices, on argmin",
+            kind: SolverKind::Planner,
+            needs_full_knowledge: true,
+            seeded: true,
+        },
+        |options: PsoOptions| Box::new(Pso { options }),
+    )
 }
 
 /// Decode a particle into a plan grown on `sim`; returns the simulator after decoding.
@@ -164,11 +157,12 @@ impl CostFunction for PlanCost<'_, '_> {
 }
 
 impl Pso {
-    /// The best plan the swarm finds, and its fitness.
+    /// The best plan the swarm finds from `seed`, and its fitness.
     pub fn best_plan(
         &self,
         scenario: &Scenario,
         objective: Objective,
+        seed: u64,
     ) -> Result<(Plan, f64), SolveError> {
         scenario.validate()?;
         let start = PlanSimulator::new(scenario).ok_or_else(|| SolveError::NeedsFullKnowledge {
@@ -188,7 +182,7 @@ impl Pso {
             .map_err(backend)?
             .with_social_factor(o.social)
             .map_err(backend)?
-            .with_rng_generator(Xoshiro256PlusPlus::seed_from_u64(o.seed));
+            .with_rng_generator(Xoshiro256PlusPlus::seed_from_u64(seed));
         let problem = PlanCost {
             start: &start,
             objective,
@@ -210,21 +204,17 @@ impl Pso {
 }
 
 impl Solver for Pso {
-    fn name(&self) -> &str {
-        "pso"
-    }
-
     fn solve(
         &self,
         scenario: &Scenario,
-        objective: Objective,
+        context: &SolveContext,
     ) -> Result<MissionReport, SolveError> {
         let started = Instant::now();
-        let (plan, _) = self.best_plan(scenario, objective)?;
+        let (plan, _) = self.best_plan(scenario, context.objective, context.seed)?;
         plan_report(
-            self.name(),
+            Pso::NAME,
             scenario,
-            objective,
+            context.objective,
             &plan,
             Status::Heuristic,
             started,
@@ -242,15 +232,15 @@ mod tests {
         let s = generate(&GeneratorSettings::new(5, 5).unwrap(), 8).unwrap();
         let pso = Pso::new(PsoOptions {
             iterations: 30,
-            seed: 5,
             ..PsoOptions::default()
         })
         .unwrap();
-        let a = pso.best_plan(&s, Objective::MissionTime).unwrap();
-        let b = pso.best_plan(&s, Objective::MissionTime).unwrap();
+        let a = pso.best_plan(&s, Objective::MissionTime, 5).unwrap();
+        let b = pso.best_plan(&s, Objective::MissionTime, 5).unwrap();
         assert_eq!(a, b);
-        let mut r1 = pso.solve(&s, Objective::MissionTime).unwrap();
-        let mut r2 = pso.solve(&s, Objective::MissionTime).unwrap();
+        let context = SolveContext::new(Objective::MissionTime).with_seed(5);
+        let mut r1 = pso.solve(&s, &context).unwrap();
+        let mut r2 = pso.solve(&s, &context).unwrap();
         r1.compute_ms = 0.0;
         r2.compute_ms = 0.0;
         assert_eq!(r1, r2);
@@ -305,7 +295,7 @@ mod tests {
         };
         let s = generate(&settings, 2).unwrap();
         assert!(matches!(
-            Pso::default().solve(&s, Objective::MissionTime),
+            Pso::default().solve(&s, &SolveContext::new(Objective::MissionTime)),
             Err(SolveError::NeedsFullKnowledge { .. })
         ));
     }

@@ -4,10 +4,12 @@
 //! ascending ETA order, every member whose removal still leaves the requirement covered is
 //! dropped.
 
+use crate::options::NoOptions;
+use crate::registry::{SolverDescriptor, SolverInfo, SolverKind};
 use crate::run_online_solver;
 use uav_coalitions::coalition::covers;
 use uav_coalitions::engine::{Candidate, CoalitionRule, RuleError};
-use uav_coalitions::{MissionReport, Objective, Scenario, SolveError, Solver};
+use uav_coalitions::{MissionReport, Scenario, SolveContext, SolveError, Solver};
 
 /// The PTCFA coalition rule.
 #[derive(Debug, Clone, Copy, Default)]
@@ -66,17 +68,31 @@ impl CoalitionRule for PtcfaRule {
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Ptcfa;
 
-impl Solver for Ptcfa {
-    fn name(&self) -> &str {
-        "ptcfa"
-    }
+impl Ptcfa {
+    pub const NAME: &'static str = "ptcfa";
+}
 
+/// PTCFA's registry entry.
+pub fn descriptor() -> SolverDescriptor {
+    SolverDescriptor::new(
+        SolverInfo {
+            name: Ptcfa::NAME,
+            description: "Greedy online rule (paper §3.1): nearest UAVs by ETA until covered, then drop the redundant",
+            kind: SolverKind::OnlineRule,
+            needs_full_knowledge: false,
+            seeded: false,
+        },
+        |_: NoOptions| Box::new(Ptcfa),
+    )
+}
+
+impl Solver for Ptcfa {
     fn solve(
         &self,
         scenario: &Scenario,
-        objective: Objective,
+        context: &SolveContext,
     ) -> Result<MissionReport, SolveError> {
-        run_online_solver(self.name(), scenario, objective, &mut PtcfaRule)
+        run_online_solver(Ptcfa::NAME, scenario, context.objective, &mut PtcfaRule)
     }
 }
 

@@ -1,0 +1,34 @@
+//! `uavc merge`: join the shard folders of one manifest into one table, with its charts.
+
+use crate::error::{bad_input, read_input};
+use crate::manifest::parse_stored;
+use crate::pipeline::finish;
+use crate::runner::merge_rows;
+use clap::Args;
+use std::path::PathBuf;
+use std::sync::Arc;
+use uav_coalitions_solvers::Registry;
+
+#[derive(Args, Debug)]
+pub struct MergeArgs {
+    /// Shard output folders of one manifest.
+    #[arg(required = true)]
+    dirs: Vec<PathBuf>,
+    /// Where to write the merged tables and charts (default: merged/<manifest name>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+pub fn run(args: MergeArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
+    let first = args.dirs[0].join("manifest.toml");
+    let text = read_input(&first)?;
+    let experiment = parse_stored(&first.display().to_string(), &text, registry)
+        .or_else(|e| bad_input(e.to_string()))?;
+    let rows = merge_rows(&experiment, &args.dirs)?;
+    let out = args
+        .out
+        .unwrap_or_else(|| PathBuf::from("merged").join(&experiment.name));
+    finish(&experiment, &rows, &out)?;
+    eprintln!("merged {} rows into {}", rows.len(), out.display());
+    Ok(())
+}

@@ -1,0 +1,267 @@
+//! The `uavc` subcommands, one module each, and what they share: number checks, scenario and
+//! manifest loading, shards, and solver parameters from the command line.
+
+pub mod dubins;
+pub mod energy;
+pub mod gap;
+pub mod generate;
+pub mod merge;
+pub mod paper;
+pub mod run;
+pub mod solve;
+pub mod solvers;
+
+use crate::error::{bad_input, read_input, BadInput};
+use crate::manifest::{parse, Experiment, SolverParameters};
+use clap::Args;
+use std::num::{NonZeroU64, NonZeroUsize};
+use std::path::Path;
+use std::sync::Arc;
+use uav_coalitions::generator::GeneratorError;
+use uav_coalitions::Scenario;
+use uav_coalitions_solvers::registry::ParameterValues;
+use uav_coalitions_solvers::Registry;
+
+pub(crate) fn check_finite(flag: &str, value: f64) -> anyhow::Result<()> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        bad_input(format!("{flag} must be a finite number, got {value}"))
+    }
+}
+
+pub(crate) fn check_positive(flag: &str, value: f64) -> anyhow::Result<()> {
+    check_finite(flag, value)?;
+    if value > 0.0 {
+        Ok(())
+    } else {
+        bad_input(format!("{flag} must be positive, got {value}"))
+    }
+}
+
+/// A generator error: a bad setting is bad input named by its flag.
+pub(crate) fn generator_error(e: GeneratorError) -> anyhow::Error {
+    match e {
+        GeneratorError::InvalidSetting { field, reason } => {
+            BadInput(format!("--{}: {reason}", field.replace('_', "-"))).into()
+        }
+        other => anyhow::Error::new(other),
+    }
+}
+
+/// Read and validate a scenario file.
+pub fn load_scenario(path: &Path) -> anyhow::Result<Scenario> {
+    let text = read_input(path)?;
+    Scenario::from_json(&text).or_else(|e| bad_input(format!("{}: {e}", path.display())))
+}
+
+/// Read and check a manifest, with an optional repetition override.
+pub fn load_manifest(
+    path: &Path,
+    reps: Option<NonZeroUsize>,
+    registry: &Arc<Registry>,
+) -> anyhow::Result<Experiment> {
+    let text = read_input(path)?;
+    let mut experiment = parse(&path.display().to_string(), &text, registry)
+        .or_else(|e| bad_input(e.to_string()))?;
+    if let Some(r) = reps {
+        experiment.override_repetitions(r.get());
+    }
+    Ok(experiment)
+}
+
+/// `--shard I/N`, or the SLURM array variables when the flag is absent.
+pub(crate) fn parse_shard(text: Option<&str>) -> anyhow::Result<Option<(usize, usize)>> {
+    let from_env = || -> Option<String> {
+        let id: usize = std::env::var("SLURM_ARRAY_TASK_ID").ok()?.parse().ok()?;
+        let count: usize = std::env::var("SLURM_ARRAY_TASK_COUNT").ok()?.parse().ok()?;
+        let min: usize = std::env::var("SLURM_ARRAY_TASK_MIN")
+            .ok()
+            .and_then(|m| m.parse().ok())
+            .unwrap_or(0);
+        Some(format!("{}/{count}", id.checked_sub(min)?))
+    };
+    let Some(text) = text.map(str::to_string).or_else(from_env) else {
+        return Ok(None);
+    };
+    let parsed = text.split_once('/').and_then(|(i, n)| {
+        Some((
+            i.trim().parse::<usize>().ok()?,
+            n.trim().parse::<usize>().ok()?,
+        ))
+    });
+    match parsed {
+        Some((i, n)) if n > 0 && i < n => Ok(Some((i, n))),
+        _ => bad_input(format!(
+            "--shard must be I/N with 0 ≤ I < N (for example 0/4), got '{text}'"
+        )),
+    }
+}
+
+/// Solver parameters from the command line: `--set SOLVER.PARAM=VALUE`, and the older
+/// `--pso-*` / `--oracle-*` flags as aliases of it.
+#[derive(Args, Debug, Clone, Default)]
+pub struct SolverArgs {
+    /// Set a solver parameter, SOLVER.PARAM=VALUE (repeatable; `uavc solvers` lists them).
+    #[arg(long = "set", value_name = "SOLVER.PARAM=VALUE")]
+    set: Vec<String>,
+    /// Alias of --set pso.swarm_size=N.
+    #[arg(long)]
+    pso_swarm: Option<NonZeroUsize>,
+    /// Alias of --set pso.iterations=N.
+    #[arg(long)]
+    pso_iterations: Option<NonZeroU64>,
+    /// Alias of --set pso.inertia=X.
+    #[arg(long, allow_hyphen_values = true)]
+    pso_inertia: Option<f64>,
+    /// Alias of --set pso.cognitive=X.
+    #[arg(long, allow_hyphen_values = true)]
+    pso_cognitive: Option<f64>,
+    /// Alias of --set pso.social=X.
+    #[arg(long, allow_hyphen_values = true)]
+    pso_social: Option<f64>,
+    /// Alias of --set oracle.max_plans=N (coalitions previewed before `budget-exceeded`).
+    #[arg(long)]
+    oracle_budget: Option<NonZeroU64>,
+    /// Alias of --set oracle.max_seconds=X (makes results depend on the machine).
+    #[arg(long, allow_hyphen_values = true)]
+    oracle_seconds: Option<f64>,
+}
+
+/// A `--set` value: JSON when it parses (numbers, true, false, null), else a string.
+fn parse_value(text: &str) -> serde_json::Value {
+    serde_json::from_str(text).unwrap_or_else(|_| serde_json::Value::String(text.to_string()))
+}
+
+impl SolverArgs {
+    /// (flag, solver, parameter, value) in the order given: aliases, then `--set`.
+    fn assignments(&self) -> anyhow::Result<Vec<(String, String, String, serde_json::Value)>> {
+        let mut list = Vec::new();
+        let mut alias = |flag: &str, solver: &str, parameter: &str, value: serde_json::Value| {
+            list.push((flag.to_string(), solver.into(), parameter.into(), value));
+        };
+        if let Some(v) = self.pso_swarm {
+            alias("--pso-swarm", "pso", "swarm_size", v.get().into());
+        }
+        if let Some(v) = self.pso_iterations {
+            alias("--pso-iterations", "pso", "iterations", v.get().into());
+        }
+        for (flag, parameter, value) in [
+            ("--pso-inertia", "inertia", self.pso_inertia),
+            ("--pso-cognitive", "cognitive", self.pso_cognitive),
+            ("--pso-social", "social", self.pso_social),
+        ] {
+            if let Some(v) = value {
+                check_finite(flag, v)?;
+                alias(flag, "pso", parameter, v.into());
+            }
+        }
+        if let Some(v) = self.oracle_budget {
+            alias("--oracle-budget", "oracle", "max_plans", v.get().into());
+        }
+        if let Some(v) = self.oracle_seconds {
+            check_finite("--oracle-seconds", v)?;
+            alias("--oracle-seconds", "oracle", "max_seconds", v.into());
+        }
+        for item in &self.set {
+            let flag = format!("--set {item}");
+            let Some((key, value)) = item.split_once('=') else {
+                return bad_input(format!("{flag}: expected SOLVER.PARAM=VALUE"));
+            };
+            let Some((solver, parameter)) = key.trim().split_once('.') else {
+                return bad_input(format!("{flag}: expected SOLVER.PARAM=VALUE"));
+            };
+            list.push((
+                flag,
+                solver.to_string(),
+                parameter.to_string(),
+                parse_value(value.trim()),
+            ));
+        }
+        Ok(list)
+    }
+
+    /// The overrides of each solver of `solvers`, each value checked on its own so that an
+    /// error names its flag; a parameter of a solver outside `solvers` is bad input.
+    pub fn overrides(
+        &self,
+        registry: &Registry,
+        solvers: &[&str],
+    ) -> anyhow::Result<SolverParameters> {
+        let mut overrides: SolverParameters = solvers
+            .iter()
+            .map(|s| (s.to_string(), ParameterValues::new()))
+            .collect();
+        for (flag, solver, parameter, value) in self.assignments()? {
+            let descriptor = registry
+                .get(&solver)
+                .or_else(|e| bad_input(format!("{flag}: {e}")))?;
+            let Some(values) = overrides.get_mut(&solver) else {
+                if !flag.starts_with("--set") {
+                    continue; // the older flags were always accepted, and ignored when unused
+                }
+                return bad_input(format!(
+                    "{flag}: {solver} is not run here (solvers: {})",
+                    solvers.join(", ")
+                ));
+            };
+            let mut single = ParameterValues::new();
+            single.insert(parameter.clone(), value.clone());
+            descriptor
+                .resolve(&single)
+                .or_else(|e| bad_input(format!("{flag}: {e}")))?;
+            values.insert(parameter, value);
+        }
+        for (solver, values) in &overrides {
+            registry
+                .get(solver)?
+                .resolve(values)
+                .or_else(|e| bad_input(format!("--set: {e}")))?;
+        }
+        Ok(overrides)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn set_values_are_json_scalars_or_strings() {
+        assert_eq!(parse_value("60"), serde_json::json!(60));
+        assert_eq!(parse_value("0.5"), serde_json::json!(0.5));
+        assert_eq!(parse_value("true"), serde_json::json!(true));
+        assert_eq!(parse_value("fast"), serde_json::json!("fast"));
+    }
+
+    #[test]
+    fn overrides_name_the_flag_that_failed() {
+        let registry = Registry::builtin();
+        let args = SolverArgs {
+            set: vec!["pso.swarm_size=60".into(), "pso.iterations=7".into()],
+            ..SolverArgs::default()
+        };
+        let o = args.overrides(&registry, &["pso"]).unwrap();
+        assert_eq!(o["pso"]["swarm_size"], 60);
+        // An alias of a solver that does not run is ignored, as the older flags always were.
+        let alias = SolverArgs {
+            oracle_budget: NonZeroU64::new(5),
+            ..SolverArgs::default()
+        };
+        assert!(alias.overrides(&registry, &["pso"]).unwrap()["pso"].is_empty());
+        for (set, needle) in [
+            ("pso.swarm=3", "--set pso.swarm=3"),
+            ("pso.iterations=0", "iterations"),
+            ("simplex.x=1", "unknown solver"),
+            ("oracle.max_plans=5", "not run here"),
+            ("pso", "SOLVER.PARAM=VALUE"),
+        ] {
+            let args = SolverArgs {
+                set: vec![set.into()],
+                ..SolverArgs::default()
+            };
+            let e = args.overrides(&registry, &["pso"]).unwrap_err().to_string();
+            assert!(e.contains(needle), "{set}: {e}");
+        }
+    }
+}

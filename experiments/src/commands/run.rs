@@ -1,0 +1,55 @@
+//! `uavc run`: one sweep manifest, with resume and shards.
+
+use super::{load_manifest, parse_shard};
+use crate::pipeline::execute;
+use crate::runner::RunOptions;
+use clap::Args;
+use std::num::NonZeroUsize;
+use std::path::PathBuf;
+use std::sync::Arc;
+use uav_coalitions_solvers::Registry;
+
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    /// The manifest (TOML).
+    manifest: PathBuf,
+    /// Output folder (default: results/<manifest name>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Override the manifest's repetitions.
+    #[arg(long)]
+    reps: Option<NonZeroUsize>,
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long)]
+    jobs: Option<NonZeroUsize>,
+    /// Finish an interrupted run in the same folder without redoing finished units.
+    #[arg(long)]
+    resume: bool,
+    /// Run every N-th unit, starting at I (`I/N`, 0-based); default from SLURM_ARRAY_TASK_ID
+    /// and SLURM_ARRAY_TASK_COUNT when set.
+    #[arg(long)]
+    shard: Option<String>,
+}
+
+pub fn run(args: RunArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
+    let shard = parse_shard(args.shard.as_deref())?;
+    let experiment = load_manifest(&args.manifest, args.reps, registry)?;
+    let out = args
+        .out
+        .unwrap_or_else(|| PathBuf::from("results").join(&experiment.name));
+    let options = RunOptions {
+        jobs: args.jobs.map(NonZeroUsize::get),
+        shard,
+        resume: args.resume,
+        progress: true,
+    };
+    let started = std::time::Instant::now();
+    execute(&experiment, &out, &options, None)?;
+    eprintln!(
+        "{}: done in {:.1} s, written to {}",
+        experiment.name,
+        started.elapsed().as_secs_f64(),
+        out.display()
+    );
+    Ok(())
+}

@@ -1,0 +1,127 @@
+//! `uavc solve`: one mission with one solver; the paper's Table 2 columns, or the report as JSON.
+
+use super::{load_scenario, SolverArgs};
+use crate::error::bad_input;
+use crate::output::Table;
+use clap::Args;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::Duration;
+use uav_coalitions::{Objective, SolveContext, SolveError};
+use uav_coalitions_solvers::Registry;
+
+/// An objective flag: `mission-time` or `coalition-time`.
+pub(crate) fn parse_objective(text: &str) -> Result<Objective, String> {
+    text.parse()
+}
+
+#[derive(Args, Debug)]
+pub struct SolveArgs {
+    /// Scenario JSON file.
+    scenario: PathBuf,
+    /// Solver name (`uavc solvers` lists them).
+    #[arg(long)]
+    solver: String,
+    /// mission-time or coalition-time.
+    #[arg(long, default_value = "mission-time", value_parser = parse_objective)]
+    objective: Objective,
+    /// Seed of the solver's random draws (seeded solvers only).
+    #[arg(long, default_value_t = 0, alias = "pso-seed")]
+    seed: u64,
+    /// Wall-clock limit in seconds; a search that reaches it reports `budget-exceeded` (results
+    /// then depend on the machine).
+    #[arg(long)]
+    time_limit: Option<f64>,
+    /// Print the report as JSON.
+    #[arg(long)]
+    json: bool,
+    #[command(flatten)]
+    parameters: SolverArgs,
+}
+
+pub fn run(args: SolveArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
+    let time_limit = match args.time_limit {
+        Some(s) if s.is_finite() && s > 0.0 => Some(Duration::from_secs_f64(s)),
+        Some(s) => {
+            return bad_input(format!(
+                "--time-limit must be a positive number of seconds, got {s}"
+            ))
+        }
+        None => None,
+    };
+    let descriptor = registry
+        .get(&args.solver)
+        .or_else(|e| bad_input(format!("--solver: {e}")))?;
+    let overrides = args.parameters.overrides(registry, &[descriptor.name()])?;
+    let solver = descriptor.build(&overrides[descriptor.name()])?;
+    let scenario = load_scenario(&args.scenario)?;
+    for w in scenario.warnings() {
+        eprintln!("warning: {w}");
+    }
+    let context = SolveContext::new(args.objective)
+        .with_seed(args.seed)
+        .with_time_limit(time_limit);
+    let report = match solver.solve(&scenario, &context) {
+        Err(e @ SolveError::NeedsFullKnowledge { .. }) => {
+            return bad_input(format!("--solver: {e}"))
+        }
+        other => other?,
+    };
+    if args.json {
+        println!("{}", report.to_json());
+        return Ok(());
+    }
+    let mut table = Table::new(&[
+        "location",
+        "agents",
+        "detected at (s)",
+        "formed at (s)",
+        "path length (m)",
+        "coalition time (s)",
+        "leader",
+        "arrival (s)",
+    ]);
+    for c in &report.coalitions {
+        table.row(vec![
+            c.location.to_string(),
+            format!(
+                "[{}]",
+                c.members
+                    .iter()
+                    .map(|m| m.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            format!("{:.1}", c.detected_at),
+            format!("{:.1}", c.formed_at),
+            format!("{:.2}", c.path_length),
+            format!("{:.1}", c.coalition_time),
+            c.leader.to_string(),
+            format!("{:.1}", c.arrival),
+        ]);
+    }
+    println!(
+        "{} ({}), status {}",
+        report.solver, report.objective, report.status
+    );
+    print!("{}", table.render());
+    println!("mission time            {:.2} s", report.mission_time);
+    println!(
+        "total coalition time    {:.2} s",
+        report.total_coalition_time
+    );
+    println!(
+        "total path length       {:.2} m",
+        report.total_coalition_path_length
+    );
+    println!("total distance flown    {:.2} m", report.total_distance);
+    println!(
+        "coalitions              {} (mean size {:.2})",
+        report.coalition_count, report.mean_coalition_size
+    );
+    println!("compute time            {:.3} ms", report.compute_ms);
+    if !report.unserved.is_empty() {
+        println!("unserved locations      {:?}", report.unserved);
+    }
+    Ok(())
+}

@@ -1,0 +1,51 @@
+//! # uav-coalitions-lab
+//!
+//! The experiment side of uav-coalitions, usable as a library: TOML manifests
+//! ([`manifest::parse`] → [`Experiment`]), the sweep runner with its crash-safe journal, resume
+//! and shards ([`runner`]), polars tables ([`frames`]), plotters charts ([`charts`]), the
+//! paper's embedded manifests and comparison tables ([`paper`]), and the `uavc` command line
+//! ([`cli::main`]).
+//!
+//! Every solver comes from a [`Registry`]: a binary of your own can register its solvers beside
+//! the built-in ones and run any manifest with them through the same runner, journal, tables
+//! and charts — or hand the registry to [`cli::main`] and get the whole `uavc` CLI
+//! (`examples/custom_solver.rs` shows both).
+//!
+//! ```
+//! use std::sync::Arc;
+//! use uav_coalitions_lab::{manifest, Registry};
+//!
+//! let registry = Arc::new(Registry::builtin());
+//! let text = r#"
+//! name = "demo"
+//! repetitions = 2
+//! solvers = ["ptcfa", "pso"]
+//! [sweep]
+//! uavs = [3, 4]
+//! pso.iterations = [10, 20]
+//! "#;
+//! let experiment = manifest::parse("demo.toml", text, &registry).unwrap();
+//! // Sweep keys in sorted order, the first varying slowest: (10, 3), (10, 4), (20, 3), (20, 4).
+//! let cells = experiment.cells();
+//! assert_eq!(cells.len(), 4);
+//! assert_eq!(cells[2].parameters["pso"]["iterations"], 20);
+//! assert_eq!(cells[2].generator.uavs, 3);
+//! ```
+
+pub mod charts;
+pub mod cli;
+pub mod commands;
+pub mod error;
+pub mod frames;
+pub mod gaps;
+pub mod manifest;
+pub mod output;
+pub mod paper;
+pub mod pipeline;
+pub mod runner;
+
+pub use error::{bad_input, read_input, BadInput};
+pub use manifest::{Cell, Experiment};
+pub use pipeline::{execute, finish};
+pub use runner::{ResultRow, RunOptions};
+pub use uav_coalitions_solvers::Registry;

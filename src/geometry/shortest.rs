@@ -1,0 +1,148 @@
+//! The free-heading shortest distance from a pose to a point (CS or CC, Bui, Boissonnat,
+//! Souères & Laumond 1994) and full three-segment Dubins paths between poses.
+
+use super::two_segment::arc_then_tangent;
+use super::{angle_of, check_inputs, dlp_turn, normalize_angle, turning_center};
+use super::{GeometryError, Pose, Turn};
+use nalgebra::{Point2, Vector2};
+use std::f64::consts::TAU;
+
+/// The length of the shortest curvature-constrained path from `pose` to `target` with free final
+/// heading (Bui, Boissonnat, Souères & Laumond 1994): the best of the arc–straight (CS) and
+/// arc–arc (CC) paths. A valid lower bound on any flight from that pose to that point with turn
+/// radius ≥ `radius`.
+pub fn shortest_distance_to_point(
+    pose: &Pose,
+    target: &Point2<f64>,
+    radius: f64,
+) -> Result<f64, GeometryError> {
+    check_inputs(pose, target, radius)?;
+    let mut best = f64::INFINITY;
+    if dlp_turn(pose, target) == Turn::Straight {
+        best = (target - pose.position).norm();
+    }
+    for turn in [Turn::Left, Turn::Right] {
+        if let Some(path) = arc_then_tangent(pose, target, radius, turn) {
+            best = best.min(path.length);
+        }
+        best = best.min(arc_arc_length(pose, target, radius, turn));
+    }
+    Ok(best)
+}
+
+/// Shortest arc–arc path: first arc with `first` turn, then an arc of the opposite turn, both of
+/// radius `radius`, ending on the target. Infinity when the target is not reachable that way.
+fn arc_arc_length(pose: &Pose, target: &Point2<f64>, radius: f64, first: Turn) -> f64 {
+    let sign = first.sign();
+    let c1 = turning_center(pose, radius, first);
+    let w = target - c1;
+    let d = w.norm();
+    // The second centre c2 lies at 2r from c1 and at r from the target.
+    if d < radius || d > 3.0 * radius || d == 0.0 {
+        return f64::INFINITY;
+    }
+    let a = (d * d + 4.0 * radius * radius - radius * radius) / (2.0 * d); // distance c1→foot
+    let h2 = 4.0 * radius * radius - a * a;
+    let h = h2.max(0.0).sqrt();
+    let u = w / d;
+    let perp = Vector2::new(-u.y, u.x);
+    let start_angle = angle_of(pose.position - c1);
+    let mut best = f64::INFINITY;
+    for k in [-1.0, 1.0] {
+        let c2 = c1 + a * u + k * h * perp;
+        let switch_angle = angle_of(c2 - c1);
+        // First arc: from the start angle to the switch angle in the first turn's direction.
+        let phi1 = normalize_angle(sign * (switch_angle - start_angle));
+        // Second arc, opposite direction, around c2 from the switch point to the target.
+        let switch_point = c1 + radius * (c2 - c1) / (2.0 * radius);
+        let from = angle_of(switch_point - c2);
+        let to = angle_of(target - c2);
+        let phi2 = normalize_angle(-sign * (to - from));
+        best = best.min(radius * (phi1 + phi2));
+    }
+    best
+}
+
+/// Length of the shortest full Dubins path (LSL, RSR, LSR, RSL, RLR, LRL) between two poses.
+/// Used to check [`shortest_distance_to_point`] against a brute force over final headings.
+pub fn dubins_pose_to_pose_length(start: &Pose, end: &Pose, radius: f64) -> f64 {
+    // Standard normalised formulation: scale by the radius, rotate so the goal lies on +x.
+    let delta = end.position - start.position;
+    let d = delta.norm() / radius;
+    let theta = if delta.norm() > 0.0 {
+        delta.y.atan2(delta.x)
+    } else {
+        0.0
+    };
+    let a = normalize_angle(start.heading - theta);
+    let b = normalize_angle(end.heading - theta);
+    let (sa, ca, sb, cb) = (a.sin(), a.cos(), b.sin(), b.cos());
+    let cab = (a - b).cos();
+    let mut best = f64::INFINITY;
+    // LSL
+    let p2 = 2.0 + d * d - 2.0 * cab + 2.0 * d * (sa - sb);
+    if p2 >= 0.0 {
+        let tmp = (cb - ca).atan2(d + sa - sb);
+        let t = normalize_angle(tmp - a);
+        let q = normalize_angle(b - tmp);
+        best = best.min(t + p2.sqrt() + q);
+    }
+    // RSR
+    let p2 = 2.0 + d * d - 2.0 * cab + 2.0 * d * (sb - sa);
+    if p2 >= 0.0 {
+        let tmp = (ca - cb).atan2(d - sa + sb);
+        let t = normalize_angle(a - tmp);
+        let q = normalize_angle(tmp - b);
+        best = best.min(t + p2.sqrt() + q);
+    }
+    // LSR
+    let p2 = -2.0 + d * d + 2.0 * cab + 2.0 * d * (sa + sb);
+    if p2 >= 0.0 {
+        let p = p2.sqrt();
+        let tmp = (-ca - cb).atan2(d + sa + sb) - (-2.0f64).atan2(p);
+        let t = normalize_angle(tmp - a);
+        let q = normalize_angle(tmp - b);
+        best = best.min(t + p + q);
+    }
+    // RSL
+    let p2 = d * d - 2.0 + 2.0 * cab - 2.0 * d * (sa + sb);
+    if p2 >= 0.0 {
+        let p = p2.sqrt();
+        let tmp = (ca + cb).atan2(d - sa - sb) - 2.0f64.atan2(p);
+        let t = normalize_angle(a - tmp);
+        let q = normalize_angle(b - tmp);
+        best = best.min(t + p + q);
+    }
+    // RLR
+    let tmp = (6.0 - d * d + 2.0 * cab + 2.0 * d * (sa - sb)) / 8.0;
+    if tmp.abs() <= 1.0 {
+        let p = normalize_angle(TAU - tmp.acos());
+        let t = normalize_angle(a - (ca - cb).atan2(d - sa + sb) + p / 2.0);
+        let q = normalize_angle(a - b - t + p);
+        best = best.min(t + p + q);
+    }
+    // LRL
+    let tmp = (6.0 - d * d + 2.0 * cab + 2.0 * d * (sb - sa)) / 8.0;
+    if tmp.abs() <= 1.0 {
+        let p = normalize_angle(TAU - tmp.acos());
+        let t = normalize_angle(-a - (ca - cb).atan2(d + sa - sb) + p / 2.0);
+        let q = normalize_angle(b - a - t + p);
+        best = best.min(t + p + q);
+    }
+    best * radius
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn free_heading_shortest_in_a_known_case() {
+        // Target straight to the left at distance 2r: a left quarter... half circle of length πr.
+        let d =
+            shortest_distance_to_point(&Pose::new(0.0, 0.0, 0.0), &Point2::new(0.0, 100.0), 50.0)
+                .unwrap();
+        assert!((d - PI * 50.0).abs() < 1e-9);
+    }
+}
