@@ -1,12 +1,8 @@
-//! A solver of your own beside the built-in ones: an online rule that takes the nearest free
-//! UAVs (by ETA) until the requirement is covered, with no pruning, capped in size.
-//!
-//! `cargo run --release --example custom_solver -- OUT_DIR` runs a small manifest with PTCFA and
-//! this rule through the toolkit's runner, tables and charts; `-- cli ARGS…` gives the whole
-//! `uavc` command line with the rule registered (try `-- cli solvers`).
+//! Your own solver beside the built-in ones: the nearest free UAVs (by ETA) until covered, no
+//! pruning. `-- OUT_DIR` runs a manifest with it and PTCFA through the toolkit's runner, tables
+//! and charts; `-- cli ARGS…` is the whole `uavc` CLI with it registered (`-- cli solvers`).
 
-use std::process::ExitCode;
-use std::sync::Arc;
+use std::{process::ExitCode, sync::Arc};
 use uav_coalitions::engine::{Candidate, CoalitionRule, RuleError};
 use uav_coalitions::{
     coalition::covers, MissionReport, Scenario, SolveContext, SolveError, Solver,
@@ -38,20 +34,15 @@ impl CoalitionRule for Nearest {
         c: &[Candidate],
     ) -> Result<Option<Vec<usize>>, RuleError> {
         // Candidates come sorted by ETA: the shortest covering prefix, if small enough.
-        let covering = (1..=c.len().min(self.0.max_size))
-            .find(|&n| covers(need, c[..n].iter().map(|m| m.remaining.as_slice())));
-        Ok(covering.map(|n| c[..n].iter().map(|m| m.uav).collect()))
+        let n = (1..=c.len().min(self.0.max_size))
+            .find(|&n| covers(need, c[..n].iter().map(|m| &m.remaining[..])));
+        Ok(n.map(|n| c[..n].iter().map(|m| m.uav).collect()))
     }
 }
 
 impl Solver for Nearest {
-    fn solve(&self, scenario: &Scenario, cx: &SolveContext) -> Result<MissionReport, SolveError> {
-        run_online_solver(
-            "nearest",
-            scenario,
-            cx.objective,
-            &mut Nearest(self.0.clone()),
-        )
+    fn solve(&self, s: &Scenario, cx: &SolveContext) -> Result<MissionReport, SolveError> {
+        run_online_solver("nearest", s, cx.objective, &mut Nearest(self.0.clone()))
     }
 }
 
@@ -69,39 +60,25 @@ fn descriptor() -> SolverDescriptor {
 const MANIFEST: &str = r#"
 name = "nearest_vs_ptcfa"
 repetitions = 5
-seed = 3
 solvers = ["ptcfa", "nearest"]
-[generator]
-locations = 8
-[sweep]
-uavs = [5, 10]
-nearest.max_size = [2, 5]
-[[chart]]
-name = "nearest_mission_time"
-x = "uavs"
-y = "mission_time"
-series = "solver"
-panel = "nearest_max_size"
+generator.locations = 8
+sweep.uavs = [5, 10]
+sweep.nearest.max_size = [2, 5]
+chart = [{ name = "nearest_mission_time", x = "uavs", y = "mission_time", series = "solver", panel = "nearest.max_size" }]
 "#;
 
 fn main() -> anyhow::Result<ExitCode> {
     let mut registry = Registry::builtin();
     registry.register(descriptor())?;
     let args: Vec<String> = std::env::args().skip(1).collect();
-    if args.first().map(String::as_str) == Some("cli") {
-        return Ok(cli::main_from(registry, args[1..].iter().cloned()));
+    if args.first().is_some_and(|a| a == "cli") {
+        return Ok(cli::main_from(registry, &args[1..]));
     }
     let out = args
         .first()
-        .map_or("results/nearest_vs_ptcfa".into(), String::clone);
+        .map_or("results/nearest_vs_ptcfa", String::as_str);
     let experiment = manifest::parse("example", MANIFEST, &Arc::new(registry))?;
-    let options = RunOptions {
-        jobs: None,
-        shard: None,
-        resume: false,
-        progress: false,
-    };
-    execute(&experiment, out.as_ref(), &options, None)?;
+    execute(&experiment, out.as_ref(), &RunOptions::default(), None)?;
     print!("{}", std::fs::read_to_string(format!("{out}/summary.csv"))?);
     Ok(ExitCode::SUCCESS)
 }

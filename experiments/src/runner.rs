@@ -333,8 +333,9 @@ pub fn read_rows(dir: &Path) -> anyhow::Result<Vec<ResultRow>> {
     Ok(rows)
 }
 
-/// How to run: threads, shard, resume, progress.
-#[derive(Debug, Clone)]
+/// How to run: threads, shard, resume, progress (default: all cores, no shard, a fresh run,
+/// no progress bar).
+#[derive(Debug, Clone, Default)]
 pub struct RunOptions {
     pub jobs: Option<usize>,
     /// `(index, count)`: run units with `unit % count == index`.

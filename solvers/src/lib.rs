@@ -26,6 +26,7 @@
 //! ```
 
 pub mod bound;
+pub mod descriptor;
 pub mod ocfa;
 pub mod options;
 pub mod oracle;
@@ -34,11 +35,12 @@ pub mod ptcfa;
 pub mod registry;
 
 pub use bound::{mission_time_lower_bound, LowerBound};
+pub use descriptor::{RegistryError, SolverDescriptor, SolverInfo, SolverKind};
 pub use ocfa::{Ocfa, OcfaRule};
 pub use oracle::{Oracle, OracleOptions};
 pub use pso::{Pso, PsoOptions};
 pub use ptcfa::{Ptcfa, PtcfaRule};
-pub use registry::{Registry, RegistryError, SolverDescriptor, SolverInfo, SolverKind};
+pub use registry::Registry;
 
 use std::time::Instant;
 use uav_coalitions::engine::{run_online, run_plan, CoalitionRule, EngineOptions};

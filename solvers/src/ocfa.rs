@@ -6,9 +6,9 @@
 //! members, then the least total member path length. It is optimal per location, not per
 //! mission.
 
+use crate::descriptor::{SolverDescriptor, SolverInfo, SolverKind};
 use crate::options::NoOptions;
 use crate::ptcfa::covering_prefix;
-use crate::registry::{SolverDescriptor, SolverInfo, SolverKind};
 use crate::run_online_solver;
 use good_lp::{constraint, variable, Expression, ProblemVariables, Solution, SolverModel};
 use uav_coalitions::coalition::covers;

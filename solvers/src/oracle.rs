@@ -19,9 +19,9 @@
 //! keep a free UAV waiting for a later event, which no plan does, so on rare instances they can
 //! beat the oracle (a negative gap). The LP bound holds for every mission.
 
+use crate::descriptor::{SolverDescriptor, SolverInfo, SolverKind};
 use crate::options::{at_least_one, ParameterError, SolverOptions};
 use crate::plan_report;
-use crate::registry::{SolverDescriptor, SolverInfo, SolverKind};
 use std::time::{Duration, Instant};
 use uav_coalitions::coalition::covers;
 use uav_coalitions::geometry::shortest_distance_to_point;

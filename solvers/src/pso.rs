@@ -8,9 +8,9 @@
 //! penalty that still orders particles (fewer unserved locations and uncovered units first).
 //! The best particle's plan is executed by the engine for the report.
 
+use crate::descriptor::{SolverDescriptor, SolverInfo, SolverKind};
 use crate::options::{at_least_one, non_negative, ParameterError, SolverOptions};
 use crate::plan_report;
-use crate::registry::{SolverDescriptor, SolverInfo, SolverKind};
 use argmin::core::{CostFunction, Executor, State};
 use argmin::solver::particleswarm::ParticleSwarm;
 use rand_xoshiro::rand_core::SeedableRng;

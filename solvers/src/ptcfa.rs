@@ -4,8 +4,8 @@
 //! ascending ETA order, every member whose removal still leaves the requirement covered is
 //! dropped.
 
+use crate::descriptor::{SolverDescriptor, SolverInfo, SolverKind};
 use crate::options::NoOptions;
-use crate::registry::{SolverDescriptor, SolverInfo, SolverKind};
 use crate::run_online_solver;
 use uav_coalitions::coalition::covers;
 use uav_coalitions::engine::{Candidate, CoalitionRule, RuleError};

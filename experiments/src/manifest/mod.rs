@@ -28,12 +28,21 @@
 //! series = "uavs"
 //! ```
 
+mod checks;
+mod raw;
+mod sweep;
+
+pub use sweep::{apply_generator, ParameterColumn, SweepKey, Value, GENERATOR_KEYS};
+
+use checks::{
+    check_charts, checked_sweep, registry_error_parameter, solver_overrides, sweep_entries,
+};
+use raw::{line_column, Context, RawManifest};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::sync::Arc;
-use toml::Spanned;
 use uav_coalitions::{GeneratorSettings, Objective};
-use uav_coalitions_solvers::registry::{ParameterValues, Registry, RegistryError};
+use uav_coalitions_solvers::registry::{ParameterValues, Registry};
 
 /// A manifest error: where, which key, what.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -81,34 +90,6 @@ pub struct ChartSpec {
     /// Only rows of this objective (default: the first of the manifest).
     #[serde(default)]
     pub objective: Option<String>,
-}
-
-/// A value of a swept parameter.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Value {
-    Int(i64),
-    Float(f64),
-    Bool(bool),
-}
-
-impl Value {
-    pub fn as_f64(self) -> f64 {
-        match self {
-            Value::Int(i) => i as f64,
-            Value::Float(f) => f,
-            Value::Bool(b) => b as u8 as f64,
-        }
-    }
-}
-
-impl std::fmt::Display for Value {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Value::Int(i) => write!(f, "{i}"),
-            Value::Float(x) => write!(f, "{x}"),
-            Value::Bool(b) => write!(f, "{b}"),
-        }
-    }
 }
 
 /// The metrics of a mission, as results columns: rows, summaries and charts read this list.
@@ -162,203 +143,6 @@ pub struct Cell {
     pub values: Vec<(String, Value)>,
     pub generator: GeneratorSettings,
     pub parameters: SolverParameters,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawManifest {
-    name: Spanned<String>,
-    #[serde(default)]
-    kind: Option<Spanned<String>>,
-    #[serde(default)]
-    description: String,
-    #[serde(default)]
-    notes: Vec<String>,
-    repetitions: Spanned<i64>,
-    #[serde(default)]
-    seed: u64,
-    #[serde(default)]
-    solvers: Option<Spanned<Vec<Spanned<String>>>>,
-    #[serde(default)]
-    objectives: Option<Spanned<Vec<Spanned<String>>>>,
-    #[serde(default)]
-    generator: Option<Spanned<GeneratorSettings>>,
-    #[serde(default)]
-    sweep: BTreeMap<Spanned<String>, Spanned<toml::Value>>,
-    #[serde(default)]
-    solver: BTreeMap<Spanned<String>, Spanned<RawSolverTable>>,
-    #[serde(default)]
-    chart: Vec<Spanned<ChartSpec>>,
-    #[serde(default)]
-    oracle_max_uavs: Option<usize>,
-    #[serde(default)]
-    paper_table: Option<Spanned<String>>,
-}
-
-/// A `[solver.NAME]` table: keys with their spans, checked against the solver's parameters.
-type RawSolverTable = BTreeMap<Spanned<String>, Spanned<toml::Value>>;
-
-/// Generator settings a sweep may list.
-pub const GENERATOR_KEYS: [&str; 11] = [
-    "uavs",
-    "locations",
-    "resource_types",
-    "side",
-    "margin",
-    "speed",
-    "min_turn_radius",
-    "sensor_range",
-    "requirement_max",
-    "capacity_max",
-    "feasibility_filter",
-];
-
-/// What a sweep key sets.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SweepKey {
-    Generator(&'static str),
-    Solver {
-        solver: &'static str,
-        parameter: &'static str,
-    },
-}
-
-impl SweepKey {
-    /// `uavs`, or `NAME.PARAM` / `NAME_PARAM` of a registered solver.
-    pub fn parse(registry: &Registry, key: &str) -> Option<SweepKey> {
-        if let Some(&g) = GENERATOR_KEYS.iter().find(|&&g| g == key) {
-            return Some(SweepKey::Generator(g));
-        }
-        registry.iter().find_map(|d| {
-            let rest = key.strip_prefix(d.name())?;
-            let name = rest.strip_prefix('.').or_else(|| rest.strip_prefix('_'))?;
-            let parameter = d.parameter(name)?;
-            Some(SweepKey::Solver {
-                solver: d.name(),
-                parameter: parameter.name,
-            })
-        })
-    }
-
-    /// The results column this key fills.
-    pub fn column(self) -> String {
-        match self {
-            SweepKey::Generator(g) => g.to_string(),
-            SweepKey::Solver { solver, parameter } => format!("{solver}_{parameter}"),
-        }
-    }
-
-    /// Every key a sweep accepts, for messages.
-    pub fn known(registry: &Registry) -> String {
-        let mut keys: Vec<String> = GENERATOR_KEYS.iter().map(|s| s.to_string()).collect();
-        for d in registry.iter() {
-            keys.extend(
-                d.parameters
-                    .iter()
-                    .map(|p| format!("{}.{}", d.name(), p.name)),
-            );
-        }
-        keys.join(", ")
-    }
-}
-
-/// One swept key as written, with where it and its values stand in the file.
-struct SweepEntry {
-    key_span: std::ops::Range<usize>,
-    key: String,
-    values_span: std::ops::Range<usize>,
-    values: Vec<toml::Value>,
-}
-
-/// A results column of a solver parameter.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ParameterColumn {
-    pub solver: &'static str,
-    pub parameter: &'static uav_coalitions_solvers::options::Parameter,
-    /// `NAME_PARAM`.
-    pub column: String,
-}
-
-fn line_column(text: &str, offset: usize) -> (usize, usize) {
-    let before = &text[..offset.min(text.len())];
-    let line = before.matches('\n').count() + 1;
-    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-    (line, column)
-}
-
-struct Context<'a> {
-    file: &'a str,
-    text: &'a str,
-}
-
-impl Context<'_> {
-    fn error(
-        &self,
-        span: std::ops::Range<usize>,
-        key: &str,
-        message: impl Into<String>,
-    ) -> ManifestError {
-        let (line, column) = line_column(self.text, span.start);
-        ManifestError {
-            file: self.file.to_string(),
-            line,
-            column,
-            key: key.to_string(),
-            message: message.into(),
-        }
-    }
-}
-
-/// Apply one swept value to the generator settings.
-pub fn apply_generator(
-    key: &str,
-    value: Value,
-    generator: &mut GeneratorSettings,
-) -> Result<(), String> {
-    let as_count = |v: Value| -> Result<usize, String> {
-        match v {
-            Value::Int(i) if i >= 0 => Ok(i as usize),
-            other => Err(format!("expected a non-negative integer, got {other}")),
-        }
-    };
-    let as_number = |v: Value| -> Result<f64, String> {
-        match v {
-            Value::Int(i) => Ok(i as f64),
-            Value::Float(f) if f.is_finite() => Ok(f),
-            other => Err(format!("expected a finite number, got {other}")),
-        }
-    };
-    let as_u32 = |v: Value| -> Result<u32, String> {
-        as_count(v).and_then(|c| u32::try_from(c).map_err(|_| format!("{c} is too large")))
-    };
-    match key {
-        "uavs" => generator.uavs = as_count(value)?,
-        "locations" => generator.locations = as_count(value)?,
-        "resource_types" => generator.resource_types = as_count(value)?,
-        "side" => generator.side = as_number(value)?,
-        "margin" => generator.margin = as_number(value)?,
-        "speed" => generator.speed = as_number(value)?,
-        "min_turn_radius" => generator.min_turn_radius = as_number(value)?,
-        "sensor_range" => generator.sensor_range = as_number(value)?,
-        "requirement_max" => generator.requirement_max = as_u32(value)?,
-        "capacity_max" => generator.capacity_max = Some(as_u32(value)?),
-        "feasibility_filter" => match value {
-            Value::Bool(b) => generator.feasibility_filter = b,
-            other => return Err(format!("expected true or false, got {other}")),
-        },
-        other => return Err(format!("'{other}' is not a generator setting")),
-    }
-    Ok(())
-}
-
-impl Value {
-    fn to_json(self) -> serde_json::Value {
-        match self {
-            Value::Int(i) => i.into(),
-            Value::Float(f) => f.into(),
-            Value::Bool(b) => b.into(),
-        }
-    }
 }
 
 /// Parse and check a manifest; `file` is how errors name it.
@@ -452,43 +236,7 @@ pub fn parse(
         })?;
         run_solvers.push(ORACLE.to_string());
     }
-    let mut overrides: SolverParameters = run_solvers
-        .iter()
-        .map(|s| (s.clone(), ParameterValues::new()))
-        .collect();
-    for (name, table) in &raw.solver {
-        let key = format!("solver.{}", name.get_ref());
-        let descriptor = registry
-            .get(name.get_ref())
-            .map_err(|e| cx.error(name.span(), &key, e.to_string()))?;
-        let Some(values) = overrides.get_mut(name.get_ref()) else {
-            return Err(cx.error(
-                name.span(),
-                &key,
-                format!(
-                    "{} is not among the solvers of this experiment",
-                    name.get_ref()
-                ),
-            ));
-        };
-        for (parameter, value) in table.get_ref() {
-            let json = serde_json::to_value(value.get_ref()).map_err(|e| {
-                cx.error(
-                    value.span(),
-                    &format!("{key}.{}", parameter.get_ref()),
-                    e.to_string(),
-                )
-            })?;
-            values.insert(parameter.get_ref().clone(), json);
-        }
-        descriptor.resolve(values).map_err(|e| {
-            let span = registry_error_parameter(&e)
-                .and_then(|p| table.get_ref().iter().find(|(k, _)| k.get_ref() == p))
-                .map_or(table.span(), |(k, _)| k.span());
-            let named = registry_error_parameter(&e).map_or(key.clone(), |p| format!("{key}.{p}"));
-            cx.error(span, &named, e.to_string())
-        })?;
-    }
+    let overrides = solver_overrides(&cx, &raw.solver, registry, &run_solvers)?;
     let objectives: Vec<Objective> = match &raw.objectives {
         Some(list) => {
             if list.get_ref().is_empty() {
@@ -509,100 +257,8 @@ pub fn parse(
         Some(g) => (g.get_ref().clone(), g.span()),
         None => (GeneratorSettings::default(), 0..0),
     };
-    // `pso.iterations = [..]` is a dotted key, a table under `pso`; `"pso.iterations"` and
-    // `pso_iterations` are plain keys. All three name the same parameter.
-    let mut entries: Vec<SweepEntry> = Vec::new();
-    for (key, value) in &raw.sweep {
-        match value.get_ref() {
-            toml::Value::Array(values) => entries.push(SweepEntry {
-                key_span: key.span(),
-                key: key.get_ref().clone(),
-                values_span: value.span(),
-                values: values.clone(),
-            }),
-            toml::Value::Table(table) => {
-                for (inner, values) in table {
-                    let name = format!("{}.{inner}", key.get_ref());
-                    let toml::Value::Array(values) = values else {
-                        return Err(cx.error(
-                            key.span(),
-                            &format!("sweep.{name}"),
-                            "expected a list of values",
-                        ));
-                    };
-                    entries.push(SweepEntry {
-                        key_span: key.span(),
-                        key: name,
-                        values_span: value.span(),
-                        values: values.clone(),
-                    });
-                }
-            }
-            _ => {
-                return Err(cx.error(
-                    value.span(),
-                    &format!("sweep.{}", key.get_ref()),
-                    "expected a list of values",
-                ))
-            }
-        }
-    }
-    let mut sweep = Vec::new();
-    for SweepEntry {
-        key_span,
-        key: k,
-        values_span,
-        values,
-    } in &entries
-    {
-        let named = format!("sweep.{k}");
-        let Some(parsed) = SweepKey::parse(registry, k) else {
-            return Err(cx.error(
-                key_span.clone(),
-                &named,
-                format!(
-                    "unknown sweep parameter (known: {})",
-                    SweepKey::known(registry)
-                ),
-            ));
-        };
-        if let SweepKey::Solver { solver, .. } = parsed {
-            if !overrides.contains_key(solver) {
-                return Err(cx.error(
-                    key_span.clone(),
-                    &named,
-                    format!("{solver} is not among the solvers of this experiment"),
-                ));
-            }
-        }
-        if values.is_empty() {
-            return Err(cx.error(values_span.clone(), &named, "the sweep lists no value"));
-        }
-        let column = parsed.column();
-        if sweep
-            .iter()
-            .any(|(c, _): &(String, Vec<Value>)| *c == column)
-        {
-            return Err(cx.error(key_span.clone(), &named, format!("{column} is swept twice")));
-        }
-        let mut checked = Vec::new();
-        for v in values {
-            let value = match v {
-                toml::Value::Integer(i) => Value::Int(*i),
-                toml::Value::Float(f) => Value::Float(*f),
-                toml::Value::Boolean(b) => Value::Bool(*b),
-                other => {
-                    return Err(cx.error(
-                        values_span.clone(),
-                        &named,
-                        format!("values must be numbers or booleans, got {other}"),
-                    ))
-                }
-            };
-            checked.push(value);
-        }
-        sweep.push((column, checked));
-    }
+    let entries = sweep_entries(&cx, &raw.sweep)?;
+    let sweep = checked_sweep(&cx, &entries, registry, &overrides)?;
     let mut experiment = Experiment {
         name,
         kind,
@@ -651,61 +307,8 @@ pub fn parse(
             ));
         }
     }
+    check_charts(&cx, &raw.chart, &mut experiment)?;
     let sweep_keys: Vec<&str> = experiment.sweep.iter().map(|(k, _)| k.as_str()).collect();
-    for (index, chart) in raw.chart.iter().enumerate() {
-        let c = chart.get_ref();
-        // Charts may name a swept solver parameter either way; they store the column name.
-        let canonical =
-            |p: &str| SweepKey::parse(registry, p).map_or(p.to_string(), SweepKey::column);
-        let param_ok = |p: &str| sweep_keys.contains(&canonical(p).as_str());
-        if !param_ok(&c.x) {
-            return Err(cx.error(
-                chart.span(),
-                "chart.x",
-                format!(
-                    "'{}' is not a swept parameter (swept: {})",
-                    c.x,
-                    sweep_keys.join(", ")
-                ),
-            ));
-        }
-        if !METRICS.contains(&c.y.as_str()) {
-            return Err(cx.error(
-                chart.span(),
-                "chart.y",
-                format!("unknown metric '{}' (known: {})", c.y, METRICS.join(", ")),
-            ));
-        }
-        if c.series != "solver" && c.series != "objective" && !param_ok(&c.series) {
-            return Err(cx.error(
-                chart.span(),
-                "chart.series",
-                format!(
-                    "'{}' is neither a swept parameter nor solver/objective",
-                    c.series
-                ),
-            ));
-        }
-        if let Some(p) = &c.panel {
-            if !param_ok(p) {
-                return Err(cx.error(
-                    chart.span(),
-                    "chart.panel",
-                    format!("'{p}' is not a swept parameter"),
-                ));
-            }
-        }
-        if let Some(o) = &c.objective {
-            o.parse::<Objective>()
-                .map_err(|e| cx.error(chart.span(), "chart.objective", e))?;
-        }
-        let spec = &mut experiment.charts[index];
-        spec.x = canonical(&spec.x);
-        if !matches!(spec.series.as_str(), "solver" | "objective") {
-            spec.series = canonical(&spec.series);
-        }
-        spec.panel = spec.panel.as_deref().map(canonical);
-    }
     if kind == Kind::Energy && !(sweep_keys.contains(&"uavs") && sweep_keys.contains(&"locations"))
     {
         return Err(cx.error(
@@ -719,15 +322,6 @@ pub fn parse(
 
 /// The oracle's registry name: gap experiments run it as the reference.
 pub const ORACLE: &str = "oracle";
-
-/// The parameter a registry error is about, if any.
-fn registry_error_parameter(e: &RegistryError) -> Option<&str> {
-    match e {
-        RegistryError::UnknownParameter { parameter, .. } => Some(parameter),
-        RegistryError::InvalidParameter { error, .. } => Some(&error.parameter),
-        _ => None,
-    }
-}
 
 /// The line a repetition override appends to the stored manifest.
 const REPETITIONS_OVERRIDE: &str = "# repetitions overridden on the command line: ";

@@ -1,0 +1,243 @@
+//! The checks that turn the raw manifest's solver tables, sweep and charts into checked parts,
+//! each error pointing at its key in the file.
+
+use super::raw::{Context, RawSolverTable, SweepEntry};
+use super::sweep::{SweepKey, Value};
+use super::{ChartSpec, Experiment, ManifestError, SolverParameters, METRICS};
+use std::collections::BTreeMap;
+use toml::Spanned;
+use uav_coalitions::Objective;
+use uav_coalitions_solvers::registry::{ParameterValues, Registry, RegistryError};
+
+/// The parameter a registry error is about, if any.
+pub(super) fn registry_error_parameter(e: &RegistryError) -> Option<&str> {
+    match e {
+        RegistryError::UnknownParameter { parameter, .. } => Some(parameter),
+        RegistryError::InvalidParameter { error, .. } => Some(&error.parameter),
+        _ => None,
+    }
+}
+
+/// The `[solver.NAME]` tables as checked overrides of every solver in the run.
+pub(super) fn solver_overrides(
+    cx: &Context<'_>,
+    tables: &BTreeMap<Spanned<String>, Spanned<RawSolverTable>>,
+    registry: &Registry,
+    run_solvers: &[String],
+) -> Result<SolverParameters, ManifestError> {
+    let mut overrides: SolverParameters = run_solvers
+        .iter()
+        .map(|s| (s.clone(), ParameterValues::new()))
+        .collect();
+    for (name, table) in tables {
+        let key = format!("solver.{}", name.get_ref());
+        let descriptor = registry
+            .get(name.get_ref())
+            .map_err(|e| cx.error(name.span(), &key, e.to_string()))?;
+        let Some(values) = overrides.get_mut(name.get_ref()) else {
+            return Err(cx.error(
+                name.span(),
+                &key,
+                format!(
+                    "{} is not among the solvers of this experiment",
+                    name.get_ref()
+                ),
+            ));
+        };
+        for (parameter, value) in table.get_ref() {
+            let json = serde_json::to_value(value.get_ref()).map_err(|e| {
+                cx.error(
+                    value.span(),
+                    &format!("{key}.{}", parameter.get_ref()),
+                    e.to_string(),
+                )
+            })?;
+            values.insert(parameter.get_ref().clone(), json);
+        }
+        descriptor.resolve(values).map_err(|e| {
+            let span = registry_error_parameter(&e)
+                .and_then(|p| table.get_ref().iter().find(|(k, _)| k.get_ref() == p))
+                .map_or(table.span(), |(k, _)| k.span());
+            let named = registry_error_parameter(&e).map_or(key.clone(), |p| format!("{key}.{p}"));
+            cx.error(span, &named, e.to_string())
+        })?;
+    }
+    Ok(overrides)
+}
+
+/// The sweep's keys as written: `pso.iterations = [..]` is a dotted key, a table under `pso`;
+/// `"pso.iterations"` and `pso_iterations` are plain keys. All three name the same parameter.
+pub(super) fn sweep_entries(
+    cx: &Context<'_>,
+    sweep: &BTreeMap<Spanned<String>, Spanned<toml::Value>>,
+) -> Result<Vec<SweepEntry>, ManifestError> {
+    let mut entries: Vec<SweepEntry> = Vec::new();
+    for (key, value) in sweep {
+        match value.get_ref() {
+            toml::Value::Array(values) => entries.push(SweepEntry {
+                key_span: key.span(),
+                key: key.get_ref().clone(),
+                values_span: value.span(),
+                values: values.clone(),
+            }),
+            toml::Value::Table(table) => {
+                for (inner, values) in table {
+                    let name = format!("{}.{inner}", key.get_ref());
+                    let toml::Value::Array(values) = values else {
+                        return Err(cx.error(
+                            key.span(),
+                            &format!("sweep.{name}"),
+                            "expected a list of values",
+                        ));
+                    };
+                    entries.push(SweepEntry {
+                        key_span: key.span(),
+                        key: name,
+                        values_span: value.span(),
+                        values: values.clone(),
+                    });
+                }
+            }
+            _ => {
+                return Err(cx.error(
+                    value.span(),
+                    &format!("sweep.{}", key.get_ref()),
+                    "expected a list of values",
+                ))
+            }
+        }
+    }
+    Ok(entries)
+}
+
+/// The swept values by column name, each key known and its solver in the run.
+pub(super) fn checked_sweep(
+    cx: &Context<'_>,
+    entries: &[SweepEntry],
+    registry: &Registry,
+    overrides: &SolverParameters,
+) -> Result<Vec<(String, Vec<Value>)>, ManifestError> {
+    let mut sweep = Vec::new();
+    for SweepEntry {
+        key_span,
+        key: k,
+        values_span,
+        values,
+    } in entries
+    {
+        let named = format!("sweep.{k}");
+        let Some(parsed) = SweepKey::parse(registry, k) else {
+            return Err(cx.error(
+                key_span.clone(),
+                &named,
+                format!(
+                    "unknown sweep parameter (known: {})",
+                    SweepKey::known(registry)
+                ),
+            ));
+        };
+        if let SweepKey::Solver { solver, .. } = parsed {
+            if !overrides.contains_key(solver) {
+                return Err(cx.error(
+                    key_span.clone(),
+                    &named,
+                    format!("{solver} is not among the solvers of this experiment"),
+                ));
+            }
+        }
+        if values.is_empty() {
+            return Err(cx.error(values_span.clone(), &named, "the sweep lists no value"));
+        }
+        let column = parsed.column();
+        if sweep
+            .iter()
+            .any(|(c, _): &(String, Vec<Value>)| *c == column)
+        {
+            return Err(cx.error(key_span.clone(), &named, format!("{column} is swept twice")));
+        }
+        let mut checked = Vec::new();
+        for v in values {
+            let value = match v {
+                toml::Value::Integer(i) => Value::Int(*i),
+                toml::Value::Float(f) => Value::Float(*f),
+                toml::Value::Boolean(b) => Value::Bool(*b),
+                other => {
+                    return Err(cx.error(
+                        values_span.clone(),
+                        &named,
+                        format!("values must be numbers or booleans, got {other}"),
+                    ))
+                }
+            };
+            checked.push(value);
+        }
+        sweep.push((column, checked));
+    }
+    Ok(sweep)
+}
+
+/// Check every chart against the sweep and the metrics, and store its parameters by column name.
+pub(super) fn check_charts(
+    cx: &Context<'_>,
+    charts: &[Spanned<ChartSpec>],
+    experiment: &mut Experiment,
+) -> Result<(), ManifestError> {
+    let registry = std::sync::Arc::clone(&experiment.registry);
+    let sweep_keys: Vec<String> = experiment.sweep.iter().map(|(k, _)| k.clone()).collect();
+    let sweep_keys: Vec<&str> = sweep_keys.iter().map(String::as_str).collect();
+    for (index, chart) in charts.iter().enumerate() {
+        let c = chart.get_ref();
+        // Charts may name a swept solver parameter either way; they store the column name.
+        let canonical =
+            |p: &str| SweepKey::parse(&registry, p).map_or(p.to_string(), SweepKey::column);
+        let param_ok = |p: &str| sweep_keys.contains(&canonical(p).as_str());
+        if !param_ok(&c.x) {
+            return Err(cx.error(
+                chart.span(),
+                "chart.x",
+                format!(
+                    "'{}' is not a swept parameter (swept: {})",
+                    c.x,
+                    sweep_keys.join(", ")
+                ),
+            ));
+        }
+        if !METRICS.contains(&c.y.as_str()) {
+            return Err(cx.error(
+                chart.span(),
+                "chart.y",
+                format!("unknown metric '{}' (known: {})", c.y, METRICS.join(", ")),
+            ));
+        }
+        if c.series != "solver" && c.series != "objective" && !param_ok(&c.series) {
+            return Err(cx.error(
+                chart.span(),
+                "chart.series",
+                format!(
+                    "'{}' is neither a swept parameter nor solver/objective",
+                    c.series
+                ),
+            ));
+        }
+        if let Some(p) = &c.panel {
+            if !param_ok(p) {
+                return Err(cx.error(
+                    chart.span(),
+                    "chart.panel",
+                    format!("'{p}' is not a swept parameter"),
+                ));
+            }
+        }
+        if let Some(o) = &c.objective {
+            o.parse::<Objective>()
+                .map_err(|e| cx.error(chart.span(), "chart.objective", e))?;
+        }
+        let spec = &mut experiment.charts[index];
+        spec.x = canonical(&spec.x);
+        if !matches!(spec.series.as_str(), "solver" | "objective") {
+            spec.series = canonical(&spec.series);
+        }
+        spec.panel = spec.panel.as_deref().map(canonical);
+    }
+    Ok(())
+}
