@@ -26,7 +26,7 @@ pub struct ChartInfo {
     pub size: (u32, u32),
 }
 
-fn register_fonts() -> anyhow::Result<()> {
+pub(crate) fn register_fonts() -> anyhow::Result<()> {
     static DONE: OnceLock<bool> = OnceLock::new();
     let ok = *DONE.get_or_init(|| {
         plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular())
@@ -73,7 +73,7 @@ fn series_label(key: &str, value: &str) -> String {
 }
 
 /// A tick label with about three significant digits (log axes produce values like 0.30000001).
-fn tick_label(v: f64) -> String {
+pub(crate) fn tick_label(v: f64) -> String {
     let a = v.abs();
     if a == 0.0 {
         "0".into()
@@ -180,7 +180,7 @@ fn panels(spec: &ChartSpec, summary: &[SummaryRow], objective: &str) -> Vec<Pane
         .collect()
 }
 
-const COLORS: [RGBColor; 8] = [
+pub(crate) const COLORS: [RGBColor; 8] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),

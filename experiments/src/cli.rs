@@ -40,6 +40,8 @@ enum Command {
     Merge(commands::merge::MergeArgs),
     /// Regenerate every artefact of the paper from the embedded manifests.
     Paper(commands::paper::PaperArgs),
+    /// Paired comparison of the solvers of a results folder: tests, effect sizes, profiles.
+    Compare(commands::compare::CompareArgs),
 }
 
 /// The clap command with the registry's solver names as the accepted values.
@@ -101,6 +103,7 @@ where
         Command::Run(args) => commands::run::run(args, &registry),
         Command::Merge(args) => commands::merge::run(args, &registry),
         Command::Paper(args) => commands::paper::run(args, &registry),
+        Command::Compare(args) => commands::compare::run(args, &registry),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -147,26 +147,12 @@ impl SummaryRow {
     }
 }
 
-/// Parameter columns of the summary: the generator's main settings and every swept key.
-fn summary_parameters(experiment: &Experiment) -> Vec<String> {
-    let mut names: Vec<String> = ["uavs", "locations", "resource_types", "sensor_range"]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-    for (k, _) in &experiment.sweep {
-        if !names.contains(k) {
-            names.push(k.clone());
-        }
-    }
-    names
-}
-
 /// (cell, solver, objective)
 type GroupKey = (usize, String, String);
 
 /// Summaries per (cell, solver, objective), in unit order.
 pub fn summarise(experiment: &Experiment, rows: &[ResultRow]) -> Vec<SummaryRow> {
-    let parameters = summary_parameters(experiment);
+    let parameters = experiment.cell_parameter_names();
     // Groups in order of first appearance (unit order).
     let mut index: std::collections::HashMap<GroupKey, usize> = Default::default();
     let mut groups: Vec<(GroupKey, Vec<&ResultRow>)> = Vec::new();

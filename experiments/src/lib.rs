@@ -35,6 +35,7 @@
 pub mod charts;
 pub mod cli;
 pub mod commands;
+pub mod compare;
 pub mod error;
 pub mod frames;
 pub mod gaps;
@@ -42,7 +43,9 @@ pub mod manifest;
 pub mod output;
 pub mod paper;
 pub mod pipeline;
+pub mod profiles;
 pub mod runner;
+pub mod stats;
 
 pub use error::{bad_input, read_input, BadInput};
 pub use manifest::{Cell, Experiment};

@@ -353,6 +353,11 @@ fn paper_smoke_writes_every_artefact() {
         "fig13_mission_time/fig13_mission_time.png",
         "fig14_compute_time/fig14_compute_time.svg",
         "gap/gap.csv",
+        "gap/compare.md",
+        "gap/gap_profile_mission_time.png",
+        "gap/gap_gap_ecdf.svg",
+        "fig13_mission_time/compare.csv",
+        "fig13_mission_time/fig13_mission_time_profile_compute_ms.png",
     ] {
         assert!(out.join(file).exists(), "missing {file}");
     }
@@ -373,4 +378,103 @@ fn paper_smoke_writes_every_artefact() {
     let table1 = std::fs::read_to_string(out.join("table1/table1.csv")).unwrap();
     assert!(table1.lines().next().unwrap().contains("pso_mission_paper"));
     assert_eq!(table1.lines().count(), 17);
+}
+
+#[test]
+fn compare_pairs_the_solvers_of_a_results_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = MANIFEST.replace(
+        "[sweep]",
+        "[compare]\nmetric = \"mission_time\"\nbaseline = \"ptcfa\"\n\n[sweep]",
+    );
+    let m = write_manifest(dir.path(), &text);
+    let out = dir.path().join("out");
+    run(&m, &out, &[]);
+    // The manifest's [compare] writes the tables and the profiles beside the results.
+    for file in [
+        "compare.csv",
+        "compare.md",
+        "small_profile_mission_time.png",
+        "small_profile_compute_ms.svg",
+        "small_gap_ecdf.png",
+    ] {
+        assert!(out.join(file).exists(), "missing {file}");
+    }
+    let o = uavc(&["compare", out.to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rows: Vec<serde_json::Value> = String::from_utf8_lossy(&o.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    // Two cells × (ocfa, pso) against ptcfa, then the two all-cells rows.
+    assert_eq!(rows.len(), 2 * 2 + 2);
+    for r in &rows {
+        for key in [
+            "solver",
+            "baseline",
+            "n",
+            "wins",
+            "ties",
+            "losses",
+            "p_value",
+            "p_holm",
+            "effect_size",
+            "median_ratio",
+            "uavs",
+            "locations",
+        ] {
+            assert!(r.get(key).is_some(), "missing {key}: {r}");
+        }
+        assert_eq!(r["baseline"], "ptcfa");
+        let n = r["n"].as_u64().unwrap();
+        let counted = ["wins", "ties", "losses"]
+            .iter()
+            .map(|k| r[*k].as_u64().unwrap())
+            .sum::<u64>();
+        assert_eq!(n, counted);
+    }
+    assert_eq!(
+        rows[4]["n"].as_u64().unwrap() + rows[4]["left_out"].as_u64().unwrap(),
+        12
+    );
+    // The JSON and the manifest's table come from the same comparison.
+    let csv = std::fs::read_to_string(out.join("compare.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + rows.len());
+    for (args, needle) in [
+        (vec!["--metric", "happiness"], "--metric"),
+        (vec!["--baseline", "oracle"], "--baseline"),
+        (
+            vec!["--objective", "coalition-time", "--baseline", "simplex"],
+            "--baseline",
+        ),
+    ] {
+        let mut all = vec!["compare", out.to_str().unwrap()];
+        all.extend(args.iter().copied());
+        let o = uavc(&all);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        let err = stderr(&o);
+        assert!(
+            err.contains(needle) && err.trim().lines().count() == 1,
+            "{args:?}: {err}"
+        );
+    }
+    let o = uavc(&["compare", dir.path().to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("not a results folder"));
+    // A manifest cannot ask for a comparison with a single solver.
+    let single = MANIFEST
+        .replace(
+            "solvers = [\"ptcfa\", \"ocfa\", \"pso\"]",
+            "solvers = [\"ptcfa\"]",
+        )
+        .replace("[solver.pso]\niterations = 15\nswarm_size = 12\n", "")
+        .replace("[sweep]", "[compare]\n\n[sweep]");
+    let o = uavc(&[
+        "run",
+        &write_manifest(dir.path(), &single),
+        "--out",
+        dir.path().join("x").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("compare"));
 }

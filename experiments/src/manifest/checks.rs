@@ -1,9 +1,9 @@
 //! The checks that turn the raw manifest's solver tables, sweep and charts into checked parts,
 //! each error pointing at its key in the file.
 
-use super::raw::{Context, RawSolverTable, SweepEntry};
+use super::raw::{Context, RawCompare, RawSolverTable, SweepEntry};
 use super::sweep::{SweepKey, Value};
-use super::{ChartSpec, Experiment, ManifestError, SolverParameters, METRICS};
+use super::{ChartSpec, CompareSpec, Experiment, ManifestError, SolverParameters, METRICS};
 use std::collections::BTreeMap;
 use toml::Spanned;
 use uav_coalitions::Objective;
@@ -240,4 +240,45 @@ pub(super) fn check_charts(
         spec.panel = spec.panel.as_deref().map(canonical);
     }
     Ok(())
+}
+
+/// The `[compare]` table: a known metric, a baseline that runs, and two solvers at least.
+pub(super) fn check_compare(
+    cx: &Context<'_>,
+    raw: &Spanned<RawCompare>,
+    run_solvers: &[String],
+) -> Result<CompareSpec, ManifestError> {
+    let c = raw.get_ref();
+    let metric = c.metric.clone().unwrap_or_else(|| "mission_time".into());
+    if !METRICS.contains(&metric.as_str()) {
+        return Err(cx.error(
+            raw.span(),
+            "compare.metric",
+            format!("unknown metric '{metric}' (known: {})", METRICS.join(", ")),
+        ));
+    }
+    if let Some(b) = &c.baseline {
+        if !run_solvers.contains(b) {
+            return Err(cx.error(
+                raw.span(),
+                "compare.baseline",
+                format!(
+                    "'{b}' is not among the solvers ({})",
+                    run_solvers.join(", ")
+                ),
+            ));
+        }
+    }
+    if run_solvers.len() < 2 {
+        return Err(cx.error(
+            raw.span(),
+            "compare",
+            "a comparison needs two solvers at least",
+        ));
+    }
+    Ok(CompareSpec {
+        metric,
+        baseline: c.baseline.clone(),
+        objective: None,
+    })
 }

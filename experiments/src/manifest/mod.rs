@@ -35,7 +35,8 @@ mod sweep;
 pub use sweep::{apply_generator, ParameterColumn, SweepKey, Value, GENERATOR_KEYS};
 
 use checks::{
-    check_charts, checked_sweep, registry_error_parameter, solver_overrides, sweep_entries,
+    check_charts, check_compare, checked_sweep, registry_error_parameter, solver_overrides,
+    sweep_entries,
 };
 use raw::{line_column, Context, RawManifest};
 use serde::Deserialize;
@@ -104,6 +105,26 @@ pub const METRICS: [&str; 8] = [
     "mean_coalition_size",
 ];
 
+/// What a paired comparison compares (`[compare]` in a manifest, flags of `uavc compare`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct CompareSpec {
+    pub metric: String,
+    /// Default: the experiment's first solver.
+    pub baseline: Option<String>,
+    /// Default: the experiment's first objective.
+    pub objective: Option<String>,
+}
+
+impl Default for CompareSpec {
+    fn default() -> Self {
+        CompareSpec {
+            metric: "mission_time".into(),
+            baseline: None,
+            objective: None,
+        }
+    }
+}
+
 /// Resolved parameters of every solver of a run, by solver name.
 pub type SolverParameters = BTreeMap<String, ParameterValues>;
 
@@ -129,6 +150,8 @@ pub struct Experiment {
     pub oracle_max_uavs: usize,
     /// A paper table to build beside the results (`table1`).
     pub paper_table: Option<String>,
+    /// The paired comparison to write beside the results (`[compare]`).
+    pub compare: Option<CompareSpec>,
     /// The manifest's text, stored beside its results.
     pub source: String,
     /// Every cell of the sweep, checked at parse time.
@@ -274,6 +297,7 @@ pub fn parse(
         charts: raw.chart.iter().map(|c| c.get_ref().clone()).collect(),
         oracle_max_uavs: raw.oracle_max_uavs.unwrap_or(5),
         paper_table: raw.paper_table.as_ref().map(|t| t.get_ref().clone()),
+        compare: None,
         source: text.to_string(),
         cells: Vec::new(),
     };
@@ -298,6 +322,9 @@ pub fn parse(
             };
             cx.error(span, &named, message)
         })?;
+    if let Some(c) = &raw.compare {
+        experiment.compare = Some(check_compare(&cx, c, &run_solvers)?);
+    }
     if let Some(t) = &raw.paper_table {
         if t.get_ref() != "table1" {
             return Err(cx.error(
@@ -355,6 +382,21 @@ impl Experiment {
     /// Every cell of the sweep, in sweep order (the first key varies slowest).
     pub fn cells(&self) -> &[Cell] {
         &self.cells
+    }
+
+    /// The parameters that name a cell in tables: the generator's main settings, then every
+    /// swept key.
+    pub fn cell_parameter_names(&self) -> Vec<String> {
+        let mut names: Vec<String> = ["uavs", "locations", "resource_types", "sensor_range"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        for (k, _) in &self.sweep {
+            if !names.contains(k) {
+                names.push(k.clone());
+            }
+        }
+        names
     }
 
     /// The solvers whose parameters the run records, in registry order: the listed solvers and,
@@ -452,6 +494,28 @@ impl Experiment {
 }
 
 impl Cell {
+    /// A parameter's value in this cell: a swept key, or one of the generator's settings.
+    pub fn parameter(&self, name: &str) -> Option<f64> {
+        if let Some((_, v)) = self.values.iter().find(|(k, _)| k == name) {
+            return Some(v.as_f64());
+        }
+        let g = &self.generator;
+        Some(match name {
+            "uavs" => g.uavs as f64,
+            "locations" => g.locations as f64,
+            "resource_types" => g.resource_types as f64,
+            "sensor_range" => g.sensor_range,
+            "side" => g.side,
+            "margin" => g.margin,
+            "speed" => g.speed,
+            "min_turn_radius" => g.min_turn_radius,
+            "requirement_max" => g.requirement_max as f64,
+            "capacity_max" => g.effective_capacity_max() as f64,
+            "feasibility_filter" => g.feasibility_filter as u8 as f64,
+            _ => return None,
+        })
+    }
+
     pub fn describe(&self) -> String {
         if self.values.is_empty() {
             return "(base)".into();

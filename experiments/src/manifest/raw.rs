@@ -36,6 +36,18 @@ pub(super) struct RawManifest {
     pub(super) oracle_max_uavs: Option<usize>,
     #[serde(default)]
     pub(super) paper_table: Option<Spanned<String>>,
+    #[serde(default)]
+    pub(super) compare: Option<Spanned<RawCompare>>,
+}
+
+/// The `[compare]` table: a paired comparison written beside the results.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawCompare {
+    #[serde(default)]
+    pub(super) metric: Option<String>,
+    #[serde(default)]
+    pub(super) baseline: Option<String>,
 }
 
 /// A `[solver.NAME]` table: keys with their spans, checked against the solver's parameters.

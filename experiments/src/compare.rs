@@ -1,0 +1,496 @@
+//! Paired solver comparisons of one results folder: for each cell and over all cells, each
+//! solver against a baseline on the same instances — win/tie/loss, mean and median ratio,
+//! Wilcoxon's signed-rank test ([`crate::stats`]), Holm-adjusted p-values and the matched-pairs
+//! rank-biserial correlation.
+//!
+//! A pair is one instance (cell, repetition, instance seed) and one objective: the baseline's
+//! and the solver's values of the metric, both from complete missions. Lower is better for
+//! every metric, so a *win* is a smaller value than the baseline's. An instance where either
+//! side did not complete (refused, incomplete, no instance) is left out, and the table says how
+//! many and why. The Holm family is the per-cell rows of one table; the all-cells rows are a
+//! second family.
+
+use crate::manifest::{CompareSpec, Experiment, METRICS};
+use crate::runner::{ResultRow, BOUND};
+use crate::stats::{holm, median, wilcoxon, Method};
+use std::collections::BTreeMap;
+
+/// One solver's value of the metric on one instance (`None` when the mission did not complete).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Observation {
+    pub cell: usize,
+    pub rep: usize,
+    pub seed: u64,
+    pub solver: String,
+    pub objective: String,
+    pub status: String,
+    pub value: Option<f64>,
+}
+
+impl Observation {
+    /// The observation of `metric` in a results row.
+    pub fn from_row(row: &ResultRow, metric: &str) -> Self {
+        Observation {
+            cell: row.cell,
+            rep: row.rep,
+            seed: row.seed,
+            solver: row.solver.clone(),
+            objective: row.objective.clone(),
+            status: row.status.clone(),
+            value: row.metric(metric).filter(|_| row.is_complete()),
+        }
+    }
+}
+
+/// Why a comparison cannot be made.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum CompareError {
+    #[error("unknown metric '{0}' (known: {known})", known = METRICS.join(", "))]
+    UnknownMetric(String),
+    #[error("the baseline '{baseline}' did not run (solvers: {solvers})")]
+    BaselineNotRun { baseline: String, solvers: String },
+    #[error("objective '{objective}' did not run (objectives: {objectives})")]
+    ObjectiveNotRun {
+        objective: String,
+        objectives: String,
+    },
+    #[error("a comparison needs at least two solvers; the results hold {0}")]
+    TooFewSolvers(String),
+    #[error("the results hold no row")]
+    NoRows,
+}
+
+/// One solver against the baseline, in one cell (`cell: None`: over all cells).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ComparisonRow {
+    pub cell: Option<usize>,
+    /// The cell's parameters (NaN over all cells).
+    pub parameters: Vec<(String, f64)>,
+    pub solver: String,
+    pub baseline: String,
+    pub n: usize,
+    pub left_out: usize,
+    /// "solver status ×count" for the left-out instances.
+    pub left_out_reasons: String,
+    pub wins: usize,
+    pub ties: usize,
+    pub losses: usize,
+    pub mean_ratio: f64,
+    pub median_ratio: f64,
+    /// SciPy's statistic min(R+, R−).
+    pub statistic: f64,
+    pub p_value: f64,
+    pub p_holm: f64,
+    /// Rank-biserial correlation of solver − baseline: negative when the solver tends lower.
+    pub effect_size: f64,
+    pub method: Method,
+}
+
+/// A comparison table with what it compares.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Comparison {
+    pub metric: String,
+    pub objective: String,
+    pub baseline: String,
+    pub solvers: Vec<String>,
+    pub rows: Vec<ComparisonRow>,
+}
+
+/// The statement of method printed with every table.
+pub const METHOD_NOTE: &str = "Pairs: the same instance (cell, repetition, instance seed) and \
+objective, both missions complete. Win = lower value than the baseline. p: two-sided Wilcoxon \
+signed-rank test as scipy.stats.wilcoxon(x, y) with its defaults (zero differences dropped; exact \
+null distribution up to 50 pairs without ties or zeros, exact permutation distribution up to 13 \
+pairs with them, else the normal approximation with tie correction and no continuity \
+correction). p_holm: Holm–Bonferroni over the per-cell rows of the table (the all-cells rows are \
+a second family). Effect: matched-pairs rank-biserial correlation of solver − baseline (−1: \
+the solver is always lower). With 5 or fewer non-zero differences no two-sided p-value can fall \
+below 0.05.";
+
+/// Pair solver with baseline in one group of observations, keyed by instance.
+fn pair_row(
+    cell: Option<usize>,
+    parameters: Vec<(String, f64)>,
+    solver: &str,
+    baseline: &str,
+    by_instance: &BTreeMap<(usize, usize, u64), BTreeMap<&str, &Observation>>,
+) -> ComparisonRow {
+    let mut x = Vec::new(); // the solver's values
+    let mut y = Vec::new(); // the baseline's
+    let mut reasons: BTreeMap<String, usize> = BTreeMap::new();
+    let mut left_out = 0;
+    for by_solver in by_instance.values() {
+        let (s, b) = (by_solver.get(solver), by_solver.get(baseline));
+        match (s.and_then(|o| o.value), b.and_then(|o| o.value)) {
+            (Some(v), Some(w)) => {
+                x.push(v);
+                y.push(w);
+            }
+            _ => {
+                left_out += 1;
+                for (name, o) in [(solver, s), (baseline, b)] {
+                    let why = match o {
+                        None => "missing".to_string(),
+                        Some(o) if o.value.is_none() => o.status.clone(),
+                        Some(_) => continue,
+                    };
+                    *reasons.entry(format!("{name} {why}")).or_default() += 1;
+                }
+            }
+        }
+    }
+    let test = wilcoxon(&x, &y);
+    let ratios: Vec<f64> = x
+        .iter()
+        .zip(&y)
+        .filter(|(_, &w)| w > 0.0)
+        .map(|(v, w)| v / w)
+        .collect();
+    let mean_ratio = if ratios.is_empty() {
+        f64::NAN
+    } else {
+        ratios.iter().sum::<f64>() / ratios.len() as f64
+    };
+    ComparisonRow {
+        cell,
+        parameters,
+        solver: solver.to_string(),
+        baseline: baseline.to_string(),
+        n: x.len(),
+        left_out,
+        left_out_reasons: reasons
+            .iter()
+            .map(|(k, v)| format!("{k} ×{v}"))
+            .collect::<Vec<_>>()
+            .join("; "),
+        wins: x.iter().zip(&y).filter(|(v, w)| v < w).count(),
+        ties: x.iter().zip(&y).filter(|(v, w)| v == w).count(),
+        losses: x.iter().zip(&y).filter(|(v, w)| v > w).count(),
+        mean_ratio,
+        median_ratio: median(&ratios),
+        statistic: test.statistic,
+        p_value: test.p_value,
+        p_holm: f64::NAN,
+        effect_size: test.rank_biserial(),
+        method: test.method,
+    }
+}
+
+/// The solvers of the observations in order of first appearance (unit order), the bound aside.
+pub fn solvers_of(observations: &[Observation]) -> Vec<String> {
+    let mut solvers: Vec<String> = Vec::new();
+    for o in observations {
+        if o.solver != BOUND && !solvers.contains(&o.solver) {
+            solvers.push(o.solver.clone());
+        }
+    }
+    solvers
+}
+
+/// Compare every solver of `observations` with the baseline, per cell and over all cells.
+pub fn compare(
+    experiment: &Experiment,
+    observations: &[Observation],
+    spec: &CompareSpec,
+) -> Result<Comparison, CompareError> {
+    if !METRICS.contains(&spec.metric.as_str()) {
+        return Err(CompareError::UnknownMetric(spec.metric.clone()));
+    }
+    if observations.is_empty() {
+        return Err(CompareError::NoRows);
+    }
+    let objectives: Vec<&str> = experiment.objectives.iter().map(|o| o.as_str()).collect();
+    let objective = spec
+        .objective
+        .clone()
+        .unwrap_or_else(|| objectives[0].to_string());
+    if !objectives.contains(&objective.as_str()) {
+        return Err(CompareError::ObjectiveNotRun {
+            objective,
+            objectives: objectives.join(", "),
+        });
+    }
+    let solvers = solvers_of(observations);
+    let baseline = spec
+        .baseline
+        .clone()
+        .or_else(|| experiment.solvers.first().cloned())
+        .unwrap_or_default();
+    if !solvers.contains(&baseline) {
+        return Err(CompareError::BaselineNotRun {
+            baseline,
+            solvers: solvers.join(", "),
+        });
+    }
+    if solvers.len() < 2 {
+        return Err(CompareError::TooFewSolvers(solvers.join(", ")));
+    }
+    // (cell, rep, seed) → solver → observation, for this objective only.
+    type Instances<'o> = BTreeMap<(usize, usize, u64), BTreeMap<&'o str, &'o Observation>>;
+    let mut by_cell: BTreeMap<usize, Instances<'_>> = BTreeMap::new();
+    let mut all: Instances<'_> = BTreeMap::new();
+    for o in observations.iter().filter(|o| o.objective == objective) {
+        let key = (o.cell, o.rep, o.seed);
+        by_cell
+            .entry(o.cell)
+            .or_default()
+            .entry(key)
+            .or_default()
+            .insert(&o.solver, o);
+        all.entry(key).or_default().insert(&o.solver, o);
+    }
+    let names = experiment.cell_parameter_names();
+    let others: Vec<&String> = solvers.iter().filter(|s| **s != baseline).collect();
+    let mut rows = Vec::new();
+    for (&cell, instances) in &by_cell {
+        let parameters = names
+            .iter()
+            .map(|n| {
+                let v = experiment.cells().get(cell).and_then(|c| c.parameter(n));
+                (n.clone(), v.unwrap_or(f64::NAN))
+            })
+            .collect::<Vec<_>>();
+        for solver in &others {
+            rows.push(pair_row(
+                Some(cell),
+                parameters.clone(),
+                solver,
+                &baseline,
+                instances,
+            ));
+        }
+    }
+    let per_cell = rows.len();
+    for solver in &others {
+        let parameters = names.iter().map(|n| (n.clone(), f64::NAN)).collect();
+        rows.push(pair_row(None, parameters, solver, &baseline, &all));
+    }
+    for (range, family) in [(0..per_cell, 0), (per_cell..rows.len(), 1)] {
+        let _ = family;
+        let adjusted = holm(
+            &rows[range.clone()]
+                .iter()
+                .map(|r| r.p_value)
+                .collect::<Vec<_>>(),
+        );
+        for (row, p) in rows[range].iter_mut().zip(adjusted) {
+            row.p_holm = p;
+        }
+    }
+    Ok(Comparison {
+        metric: spec.metric.clone(),
+        objective,
+        baseline,
+        solvers,
+        rows,
+    })
+}
+
+impl Comparison {
+    /// Header and rows of the table (numbers formatted for reading).
+    pub fn table(&self) -> (Vec<String>, Vec<Vec<String>>) {
+        let fmt = crate::output::fmt;
+        let p = |v: f64| {
+            if !v.is_finite() {
+                "–".to_string()
+            } else if v < 1e-4 {
+                format!("{v:.1e}")
+            } else {
+                format!("{v:.4}")
+            }
+        };
+        let mut header: Vec<String> = self
+            .rows
+            .first()
+            .map(|r| r.parameters.iter().map(|(k, _)| k.clone()).collect())
+            .unwrap_or_default();
+        header.extend(
+            [
+                "solver",
+                "baseline",
+                "n",
+                "left_out",
+                "wins",
+                "ties",
+                "losses",
+                "mean_ratio",
+                "median_ratio",
+                "statistic",
+                "p_value",
+                "p_holm",
+                "effect_size",
+                "method",
+                "left_out_because",
+            ]
+            .map(String::from),
+        );
+        let rows = self
+            .rows
+            .iter()
+            .map(|r| {
+                let mut cells: Vec<String> = r
+                    .parameters
+                    .iter()
+                    .map(|(_, v)| {
+                        if v.is_finite() {
+                            format!("{v}")
+                        } else {
+                            "all".into()
+                        }
+                    })
+                    .collect();
+                cells.extend([
+                    r.solver.clone(),
+                    r.baseline.clone(),
+                    r.n.to_string(),
+                    r.left_out.to_string(),
+                    r.wins.to_string(),
+                    r.ties.to_string(),
+                    r.losses.to_string(),
+                    fmt(r.mean_ratio, 4),
+                    fmt(r.median_ratio, 4),
+                    fmt(r.statistic, 1),
+                    p(r.p_value),
+                    p(r.p_holm),
+                    fmt(r.effect_size, 3),
+                    r.method.as_str().to_string(),
+                    r.left_out_reasons.clone(),
+                ]);
+                cells
+            })
+            .collect();
+        (header, rows)
+    }
+
+    /// One JSON object per row.
+    pub fn json_rows(&self) -> Vec<serde_json::Value> {
+        let finite = |v: f64| v.is_finite().then_some(v);
+        self.rows
+            .iter()
+            .map(|r| {
+                let mut v = serde_json::json!({
+                    "metric": self.metric,
+                    "objective": self.objective,
+                    "cell": r.cell,
+                    "solver": r.solver,
+                    "baseline": r.baseline,
+                    "n": r.n,
+                    "left_out": r.left_out,
+                    "left_out_because": r.left_out_reasons,
+                    "wins": r.wins,
+                    "ties": r.ties,
+                    "losses": r.losses,
+                    "mean_ratio": finite(r.mean_ratio),
+                    "median_ratio": finite(r.median_ratio),
+                    "statistic": finite(r.statistic),
+                    "p_value": finite(r.p_value),
+                    "p_holm": finite(r.p_holm),
+                    "effect_size": finite(r.effect_size),
+                    "method": r.method.as_str(),
+                });
+                for (k, x) in &r.parameters {
+                    v[k] = serde_json::json!(finite(*x));
+                }
+                v
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::manifest::parse;
+    use std::sync::Arc;
+    use uav_coalitions_solvers::Registry;
+
+    fn experiment() -> Experiment {
+        let text = "name = \"t\"\nrepetitions = 4\nsolvers = [\"ptcfa\", \"ocfa\", \"pso\"]\n[sweep]\nuavs = [3, 4]\n";
+        parse("t.toml", text, &Arc::new(Registry::builtin())).unwrap()
+    }
+
+    fn obs(cell: usize, rep: usize, solver: &str, value: Option<f64>) -> Observation {
+        Observation {
+            cell,
+            rep,
+            seed: (cell * 10 + rep) as u64,
+            solver: solver.into(),
+            objective: "mission-time".into(),
+            status: if value.is_some() {
+                "heuristic"
+            } else {
+                "incomplete"
+            }
+            .into(),
+            value,
+        }
+    }
+
+    #[test]
+    fn pairs_by_instance_counts_and_leaves_out_the_incomplete() {
+        let mut o = Vec::new();
+        for cell in 0..2 {
+            for rep in 0..4 {
+                let base = 100.0 + rep as f64;
+                o.push(obs(cell, rep, "ptcfa", Some(base)));
+                o.push(obs(cell, rep, "ocfa", Some(base)));
+                let pso = if rep == 3 && cell == 1 {
+                    None
+                } else {
+                    Some(base - 1.0 - rep as f64)
+                };
+                o.push(obs(cell, rep, "pso", pso));
+            }
+        }
+        let c = compare(&experiment(), &o, &CompareSpec::default()).unwrap();
+        assert_eq!(c.baseline, "ptcfa");
+        assert_eq!(
+            c.rows.len(),
+            2 * 2 + 2,
+            "two solvers × two cells, then all cells"
+        );
+        let ocfa = &c.rows[0];
+        assert_eq!((ocfa.n, ocfa.ties, ocfa.method), (4, 4, Method::None));
+        let pso = &c.rows[3];
+        assert_eq!(
+            (pso.cell, pso.n, pso.left_out, pso.wins),
+            (Some(1), 3, 1, 3)
+        );
+        assert_eq!(pso.left_out_reasons, "pso incomplete ×1");
+        assert_eq!(pso.effect_size, -1.0, "pso always lower");
+        assert_eq!(pso.parameters[0], ("uavs".to_string(), 4.0));
+        let all = &c.rows[5];
+        assert_eq!((all.cell, all.n, all.wins), (None, 7, 7));
+        // Differences repeat across the cells (ties): the exact permutation distribution, 2 · 2⁻⁷.
+        assert_eq!(all.method, Method::Permutation);
+        assert!((all.p_value - 2.0 / 128.0).abs() < 1e-12);
+        assert!((all.median_ratio - 99.0 / 101.0).abs() < 0.02);
+    }
+
+    #[test]
+    fn bad_requests_are_typed_errors() {
+        let o = vec![obs(0, 0, "ptcfa", Some(1.0)), obs(0, 0, "ocfa", Some(1.0))];
+        let spec = |metric: &str, baseline: Option<&str>| CompareSpec {
+            metric: metric.into(),
+            baseline: baseline.map(String::from),
+            objective: None,
+        };
+        let e = experiment();
+        assert!(matches!(
+            compare(&e, &o, &spec("happiness", None)),
+            Err(CompareError::UnknownMetric(_))
+        ));
+        assert!(matches!(
+            compare(&e, &o, &spec("mission_time", Some("pso"))),
+            Err(CompareError::BaselineNotRun { .. })
+        ));
+        assert!(matches!(
+            compare(&e, &o[..1], &spec("mission_time", None)),
+            Err(CompareError::TooFewSolvers(_))
+        ));
+        assert!(matches!(
+            compare(&e, &[], &spec("mission_time", None)),
+            Err(CompareError::NoRows)
+        ));
+    }
+}

@@ -1,0 +1,292 @@
+//! Performance profiles (Dolan & Moré 2002) and gap ECDFs of the solvers of one results set,
+//! drawn as step charts (PNG + SVG).
+//!
+//! On each instance (cell, repetition, seed) of one objective, solver s's ratio is its value
+//! over the best value of any solver there; ρ_s(τ) is the share of instances with ratio ≤ τ. A
+//! solver that did not complete an instance has ratio ∞ there, so its curve stays below 1.
+//! The gap ECDF is the share of instances on which a solver is within g % of the reference:
+//! the oracle's proven optimum where it has one, else the best value of any solver.
+
+use crate::charts::{register_fonts, tick_label, COLORS, PANEL_SIZE};
+use crate::compare::{solvers_of, Observation};
+use crate::manifest::ORACLE;
+use crate::output::write_atomic;
+use anyhow::Context;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// Each solver's values on one set of instances, in solver order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Curves {
+    /// Instances with at least one complete mission.
+    pub instances: usize,
+    /// (solver, sorted values; ∞ where the solver did not complete).
+    pub solvers: Vec<(String, Vec<f64>)>,
+}
+
+/// instance → solver → observation, for one objective.
+fn instances<'o>(
+    observations: &'o [Observation],
+    objective: &str,
+) -> BTreeMap<(usize, usize, u64), BTreeMap<&'o str, &'o Observation>> {
+    let mut by: BTreeMap<_, BTreeMap<&str, &Observation>> = BTreeMap::new();
+    for o in observations.iter().filter(|o| o.objective == objective) {
+        by.entry((o.cell, o.rep, o.seed))
+            .or_default()
+            .insert(&o.solver, o);
+    }
+    by
+}
+
+fn curves(
+    observations: &[Observation],
+    objective: &str,
+    score: impl Fn(f64, &BTreeMap<&str, &Observation>, f64) -> f64,
+) -> Curves {
+    let solvers = solvers_of(observations);
+    let mut values: Vec<Vec<f64>> = vec![Vec::new(); solvers.len()];
+    let mut count = 0;
+    for by_solver in instances(observations, objective).values() {
+        let best = solvers
+            .iter()
+            .filter_map(|s| by_solver.get(s.as_str()).and_then(|o| o.value))
+            .fold(f64::INFINITY, f64::min);
+        if !best.is_finite() {
+            continue; // no solver completed this instance
+        }
+        count += 1;
+        for (i, s) in solvers.iter().enumerate() {
+            let v = by_solver.get(s.as_str()).and_then(|o| o.value);
+            values[i].push(v.map_or(f64::INFINITY, |v| score(v, by_solver, best)));
+        }
+    }
+    for v in &mut values {
+        v.sort_by(f64::total_cmp);
+    }
+    Curves {
+        instances: count,
+        solvers: solvers.into_iter().zip(values).collect(),
+    }
+}
+
+/// Each solver's performance ratio (value / best value on the instance) on every instance.
+pub fn performance_ratios(observations: &[Observation], objective: &str) -> Curves {
+    curves(observations, objective, |v, _, best| {
+        if best > 0.0 {
+            v / best
+        } else if v == best {
+            1.0
+        } else {
+            f64::INFINITY
+        }
+    })
+}
+
+/// Each solver's gap (%) to the oracle's proven optimum, or else to the best value, on every
+/// instance.
+pub fn reference_gaps(observations: &[Observation], objective: &str) -> Curves {
+    curves(observations, objective, |v, by_solver, best| {
+        let reference = by_solver
+            .get(ORACLE)
+            .filter(|o| o.status == "optimal")
+            .and_then(|o| o.value)
+            .unwrap_or(best);
+        if reference > 0.0 {
+            100.0 * (v - reference) / reference
+        } else {
+            0.0
+        }
+    })
+}
+
+/// The share of `sorted` values ≤ x, as a step curve from `start` to `end`.
+pub fn step_points(sorted: &[f64], total: usize, start: f64, end: f64) -> Vec<(f64, f64)> {
+    let share = |x: f64| sorted.iter().filter(|&&v| v <= x).count() as f64 / total.max(1) as f64;
+    let mut points = vec![(start, share(start))];
+    let mut last = share(start);
+    for &v in sorted
+        .iter()
+        .filter(|v| v.is_finite() && **v > start && **v <= end)
+    {
+        let now = share(v);
+        if now != last {
+            points.push((v, last));
+            points.push((v, now));
+            last = now;
+        }
+    }
+    points.push((end, last));
+    points
+}
+
+/// How to draw one step chart.
+pub struct StepChart<'a> {
+    pub title: &'a str,
+    pub x_desc: &'a str,
+    pub curves: &'a Curves,
+    /// Where the x axis starts (1 for ratios, 0 for gaps).
+    pub start: f64,
+    pub log_x: bool,
+}
+
+fn draw_steps<DB>(root: DrawingArea<DB, Shift>, chart: &StepChart<'_>) -> anyhow::Result<()>
+where
+    DB: DrawingBackend,
+    DB::ErrorType: 'static,
+{
+    let finite_max = chart
+        .curves
+        .solvers
+        .iter()
+        .flat_map(|(_, v)| v.iter().copied().filter(|x| x.is_finite()))
+        .fold(chart.start, f64::max);
+    let end = if chart.log_x {
+        (finite_max * 1.1).max(chart.start * 2.0)
+    } else {
+        (finite_max * 1.05).max(chart.start + 1.0)
+    };
+    root.fill(&WHITE).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let caption = format!("{} ({} instances)", chart.title, chart.curves.instances);
+    let mut builder = ChartBuilder::on(&root);
+    builder
+        .caption(caption, ("sans-serif", 20))
+        .margin(16)
+        .x_label_area_size(56)
+        .y_label_area_size(70);
+    macro_rules! body {
+        ($plot:expr) => {{
+            let mut plot = $plot.map_err(|e| anyhow::anyhow!("chart layout: {e}"))?;
+            plot.configure_mesh()
+                .x_desc(chart.x_desc)
+                .y_desc("Share of instances")
+                .axis_desc_style(("sans-serif", 18))
+                .label_style(("sans-serif", 15))
+                .x_label_formatter(&|v| tick_label(*v))
+                .y_label_formatter(&|v| tick_label(*v))
+                .light_line_style(RGBColor(238, 238, 238))
+                .draw()
+                .map_err(|e| anyhow::anyhow!("chart mesh: {e}"))?;
+            for (i, (solver, values)) in chart.curves.solvers.iter().enumerate() {
+                let color = COLORS[i % COLORS.len()];
+                let points = step_points(values, chart.curves.instances, chart.start, end);
+                plot.draw_series(LineSeries::new(points, color.stroke_width(2)))
+                    .map_err(|e| anyhow::anyhow!("chart series: {e}"))?
+                    .label(solver.to_uppercase())
+                    .legend(move |(x, y)| {
+                        Rectangle::new([(x, y - 5), (x + 18, y + 5)], color.filled())
+                    });
+            }
+            plot.configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .label_font(("sans-serif", 15))
+                .position(SeriesLabelPosition::LowerRight)
+                .draw()
+                .map_err(|e| anyhow::anyhow!("chart legend: {e}"))?;
+        }};
+    }
+    if chart.log_x {
+        body!(builder.build_cartesian_2d((chart.start..end).log_scale(), 0.0..1.05));
+    } else {
+        body!(builder.build_cartesian_2d(chart.start..end, 0.0..1.05));
+    }
+    root.present().map_err(|e| anyhow::anyhow!("{e}"))?;
+    Ok(())
+}
+
+/// Draw `chart` into `dir/<stem>.png` and `.svg`, each written whole or not at all.
+pub fn draw_step_chart(chart: &StepChart<'_>, dir: &Path, stem: &str) -> anyhow::Result<()> {
+    register_fonts()?;
+    anyhow::ensure!(chart.curves.instances > 0, "{stem}: no instance to draw");
+    let size = PANEL_SIZE;
+    let png = dir.join(format!("{stem}.png"));
+    let tmp = tempfile::Builder::new()
+        .suffix(".png")
+        .tempfile_in(dir)
+        .with_context(|| format!("writing {}", png.display()))?;
+    draw_steps(
+        BitMapBackend::new(tmp.path(), size).into_drawing_area(),
+        chart,
+    )
+    .with_context(|| format!("drawing {}", png.display()))?;
+    tmp.persist(&png)
+        .map_err(|e| e.error)
+        .with_context(|| format!("writing {}", png.display()))?;
+    let mut svg = String::new();
+    draw_steps(
+        SVGBackend::with_string(&mut svg, size).into_drawing_area(),
+        chart,
+    )?;
+    write_atomic(&dir.join(format!("{stem}.svg")), svg.as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn obs(rep: usize, solver: &str, status: &str, value: Option<f64>) -> Observation {
+        Observation {
+            cell: 0,
+            rep,
+            seed: rep as u64,
+            solver: solver.into(),
+            objective: "mission-time".into(),
+            status: status.into(),
+            value,
+        }
+    }
+
+    #[test]
+    fn ratios_gaps_and_steps_by_hand() {
+        let o = vec![
+            obs(0, "ptcfa", "heuristic", Some(120.0)),
+            obs(0, "pso", "heuristic", Some(100.0)),
+            obs(0, ORACLE, "optimal", Some(80.0)),
+            obs(1, "ptcfa", "heuristic", Some(50.0)),
+            obs(1, "pso", "needs-full-knowledge", None),
+            obs(1, ORACLE, "budget-exceeded", Some(60.0)),
+        ];
+        let r = performance_ratios(&o, "mission-time");
+        assert_eq!(r.instances, 2);
+        assert_eq!(r.solvers[0], ("ptcfa".to_string(), vec![1.0, 1.5]));
+        assert_eq!(r.solvers[1].1, vec![1.25, f64::INFINITY]);
+        let g = reference_gaps(&o, "mission-time");
+        // Instance 0 against the oracle's optimum (80); instance 1 against the best (50).
+        assert_eq!(g.solvers[0].1, vec![0.0, 50.0]);
+        assert_eq!(g.solvers[2].1, vec![0.0, 20.0]);
+        let steps = step_points(&r.solvers[1].1, 2, 1.0, 2.0);
+        assert_eq!(
+            steps,
+            vec![(1.0, 0.0), (1.25, 0.0), (1.25, 0.5), (2.0, 0.5)]
+        );
+    }
+
+    #[test]
+    fn charts_are_written_whole() {
+        let o = vec![
+            obs(0, "ptcfa", "heuristic", Some(120.0)),
+            obs(0, "pso", "heuristic", Some(100.0)),
+        ];
+        let dir = tempfile::tempdir().unwrap();
+        let curves = performance_ratios(&o, "mission-time");
+        let chart = StepChart {
+            title: "Performance profile",
+            x_desc: "τ",
+            curves: &curves,
+            start: 1.0,
+            log_x: true,
+        };
+        draw_step_chart(&chart, dir.path(), "profile").unwrap();
+        let png = std::fs::read(dir.path().join("profile.png")).unwrap();
+        assert_eq!(&png[1..4], b"PNG");
+        let svg = std::fs::read_to_string(dir.path().join("profile.svg")).unwrap();
+        assert!(svg.contains("PTCFA") && svg.contains("<svg"));
+        assert_eq!(
+            std::fs::read_dir(dir.path()).unwrap().count(),
+            2,
+            "no temporary left"
+        );
+    }
+}
