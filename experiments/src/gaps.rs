@@ -5,6 +5,7 @@ use crate::frames::{mean_std_ci, write_string_table};
 use crate::manifest::{Experiment, ORACLE};
 use crate::output::{column_names, fmt};
 use crate::runner::{ResultRow, BOUND};
+use crate::stats::median;
 use std::collections::BTreeMap;
 use std::path::Path;
 use uav_coalitions::Objective;
@@ -84,15 +85,6 @@ pub fn gap_table_rows(stats: &[CellGaps]) -> (Vec<String>, Vec<Vec<String>>) {
         "gap_bound_mean_pct",
         "gap_bound_max_pct",
     ]);
-    let median = |v: &[f64]| {
-        let mut v = v.to_vec();
-        v.sort_by(f64::total_cmp);
-        match v.len() {
-            0 => f64::NAN,
-            n if n % 2 == 1 => v[n / 2],
-            n => (v[n / 2 - 1] + v[n / 2]) / 2.0,
-        }
-    };
     let max = |v: &[f64]| v.iter().copied().fold(f64::NAN, f64::max);
     let min = |v: &[f64]| v.iter().copied().fold(f64::NAN, f64::min);
     let rows = stats

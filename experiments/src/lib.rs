@@ -3,7 +3,8 @@
 //! The experiment side of uav-coalitions, usable as a library: TOML manifests
 //! ([`manifest::parse`] → [`Experiment`]), the sweep runner with its crash-safe journal, resume
 //! and shards ([`runner`]), polars tables ([`frames`]), plotters charts ([`charts`]), the
-//! paper's embedded manifests and comparison tables ([`paper`]), and the `uavc` command line
+//! paper's embedded manifests and comparison tables ([`paper`]), paired solver comparisons and
+//! performance profiles ([`compare`], [`stats`], [`profiles`]), and the `uavc` command line
 //! ([`cli::main`]).
 //!
 //! Every solver comes from a [`Registry`]: a binary of your own can register its solvers beside
