@@ -229,6 +229,13 @@ fn merged_shards_equal_a_single_run() {
         table_without_compute(&single)
     );
     assert!(merged.join("small_mission_time.png").exists());
+    // A merged folder compares like a single run's.
+    let compared = |d: &Path| {
+        let o = uavc(&["compare", d.to_str().unwrap(), "--json"]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        o.stdout
+    };
+    assert_eq!(compared(&merged), compared(&single));
     // Missing shards are refused.
     let o = uavc(&[
         "merge",

@@ -12,7 +12,8 @@
 //!   their typed options ([`options`], declared with [`solver_options!`]).
 //!
 //! A new solver is one module that implements [`Solver`] and declares a `descriptor()`, plus
-//! one line in [`Registry::builtin`] (or [`Registry::register`] from a user's own crate).
+//! its name in the `builtin_solvers!` line of this file (or [`Registry::register`] from a
+//! user's own crate).
 //!
 //! ```
 //! use uav_coalitions::{generate, GeneratorSettings, Objective, SolveContext, Status};
@@ -27,12 +28,24 @@
 
 pub mod bound;
 pub mod descriptor;
-pub mod ocfa;
 pub mod options;
-pub mod oracle;
-pub mod pso;
-pub mod ptcfa;
 pub mod registry;
+
+/// Declares the built-in solvers: each name is a module with a `descriptor()`, and
+/// [`Registry::builtin`] lists them in this order.
+macro_rules! builtin_solvers {
+    ($($module:ident),* $(,)?) => {
+        $(pub mod $module;)*
+
+        /// The descriptors of the built-in solvers, in registry order.
+        pub(crate) fn builtin_descriptors() -> Vec<SolverDescriptor> {
+            vec![$($module::descriptor()),*]
+        }
+    };
+}
+
+// A new built-in solver is one module in this folder and its name here.
+builtin_solvers!(ptcfa, ocfa, pso, oracle);
 
 pub use bound::{mission_time_lower_bound, LowerBound};
 pub use descriptor::{RegistryError, SolverDescriptor, SolverInfo, SolverKind};

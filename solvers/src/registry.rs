@@ -21,7 +21,6 @@
 pub use crate::descriptor::{
     ParameterValues, RegistryError, SolverDescriptor, SolverInfo, SolverKind,
 };
-use crate::{ocfa, oracle, pso, ptcfa};
 use uav_coalitions::Solver;
 
 /// The registered solvers, in registration order.
@@ -36,15 +35,10 @@ impl Registry {
         Registry::default()
     }
 
-    /// The built-in solvers; a new built-in solver is one line here.
+    /// The built-in solvers (declared once, by `builtin_solvers!` in the crate root).
     pub fn builtin() -> Self {
         let mut registry = Registry::empty();
-        for descriptor in [
-            ptcfa::descriptor(),
-            ocfa::descriptor(),
-            pso::descriptor(),
-            oracle::descriptor(),
-        ] {
+        for descriptor in crate::builtin_descriptors() {
             // The built-in names are distinct and well formed (a test checks it).
             let _ = registry.register(descriptor);
         }

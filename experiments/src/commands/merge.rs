@@ -2,6 +2,7 @@
 
 use crate::error::{bad_input, read_input};
 use crate::manifest::parse_stored;
+use crate::output::write_atomic;
 use crate::pipeline::finish;
 use crate::runner::merge_rows;
 use clap::Args;
@@ -29,6 +30,9 @@ pub fn run(args: MergeArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
         .out
         .unwrap_or_else(|| PathBuf::from("merged").join(&experiment.name));
     finish(&experiment, &rows, &out)?;
+    // The merged folder is a results folder like a run's: `uavc compare` and a later merge
+    // read its manifest.
+    write_atomic(&out.join("manifest.toml"), experiment.source.as_bytes())?;
     eprintln!("merged {} rows into {}", rows.len(), out.display());
     Ok(())
 }
