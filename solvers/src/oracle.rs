@@ -45,10 +45,10 @@ crate::solver_options! {
 impl SolverOptions for OracleOptions {
     fn validate(&self) -> Result<(), ParameterError> {
         if let Some(s) = self.max_seconds {
-            if !s.is_finite() || s <= 0.0 {
+            if !s.is_finite() || s <= 0.0 || Duration::try_from_secs_f64(s).is_err() {
                 return Err(ParameterError::new(
                     "max_seconds",
-                    format!("must be a positive finite number, got {s}"),
+                    format!("must be a positive number of seconds that fits a duration, got {s}"),
                 ));
             }
         }
@@ -106,7 +106,11 @@ impl Oracle {
                 ),
             });
         }
-        let seconds = self.options.max_seconds.map(Duration::from_secs_f64);
+        // Checked by `validate`; a value that does not fit a Duration means no limit.
+        let seconds = self
+            .options
+            .max_seconds
+            .and_then(|s| Duration::try_from_secs_f64(s).ok());
         let mut search = Search {
             objective,
             options: &self.options,
@@ -367,6 +371,22 @@ mod tests {
             .unwrap();
         assert_eq!(report.status, Status::Optimal);
         assert!((report.mission_time - result.value).abs() < 1e-9);
+    }
+
+    #[test]
+    fn time_limits_are_checked() {
+        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY, 1e300] {
+            let options = OracleOptions {
+                max_seconds: Some(bad),
+                ..OracleOptions::default()
+            };
+            assert!(options.validate().is_err(), "{bad}");
+        }
+        let ok = Oracle::new(OracleOptions {
+            max_seconds: Some(30.0),
+            ..OracleOptions::default()
+        });
+        assert!(ok.is_ok());
     }
 
     #[test]

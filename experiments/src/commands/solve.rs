@@ -41,12 +41,14 @@ pub struct SolveArgs {
 
 pub fn run(args: SolveArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
     let time_limit = match args.time_limit {
-        Some(s) if s.is_finite() && s > 0.0 => Some(Duration::from_secs_f64(s)),
-        Some(s) => {
-            return bad_input(format!(
-                "--time-limit must be a positive number of seconds, got {s}"
-            ))
-        }
+        Some(s) => match Duration::try_from_secs_f64(s) {
+            Ok(d) if s > 0.0 => Some(d),
+            _ => {
+                return bad_input(format!(
+                    "--time-limit must be a positive number of seconds, got {s}"
+                ))
+            }
+        },
         None => None,
     };
     let descriptor = registry
