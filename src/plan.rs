@@ -13,6 +13,8 @@ use crate::flight::SearchRule;
 use crate::geometry::Pose;
 use crate::scenario::Scenario;
 use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
 
 /// One coalition of a plan.
 #[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -74,11 +76,43 @@ pub struct PlannedUav {
     pub remaining: Vec<u32>,
 }
 
+/// Formations already computed, shared by a simulator and its clones (opt-in, see
+/// [`PlanSimulator::with_formation_cache`]).
+///
+/// A formation is a pure function of the location and each member's state (free time, pose,
+/// resources): the formation instant and the poses at that instant follow from them. The key
+/// holds all of it to the bit, so a hit returns exactly what [`form_coalition`] would compute.
+#[derive(Debug, Default)]
+pub struct FormationCache {
+    map: Mutex<HashMap<Vec<u64>, Result<Formation, FormationError>>>,
+    capacity: usize,
+}
+
+impl FormationCache {
+    /// A cache that stops growing at `capacity` entries.
+    pub fn new(capacity: usize) -> Self {
+        FormationCache {
+            map: Mutex::default(),
+            capacity,
+        }
+    }
+
+    /// Entries held.
+    pub fn len(&self) -> usize {
+        self.map.lock().map_or(0, |m| m.len())
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
 /// Grows a plan one coalition at a time under full knowledge (see the module docs).
 #[derive(Debug, Clone)]
 pub struct PlanSimulator<'s> {
     scenario: &'s Scenario,
     search: SearchRule,
+    cache: Option<Arc<FormationCache>>,
     uavs: Vec<PlannedUav>,
     leaders: Vec<usize>,
     served: Vec<bool>,
@@ -100,6 +134,7 @@ impl<'s> PlanSimulator<'s> {
             .collect();
         Some(PlanSimulator {
             scenario,
+            cache: None,
             search: SearchRule {
                 low,
                 high,
@@ -121,6 +156,19 @@ impl<'s> PlanSimulator<'s> {
             mission_time: 0.0,
             total_coalition_time: 0.0,
         })
+    }
+
+    /// Keep the formations this simulator and its clones compute (up to `capacity`), so that
+    /// planners that preview the same coalition from the same states many times (PSO's
+    /// particles) compute its geometry once. Results are unchanged.
+    pub fn with_formation_cache(mut self, capacity: usize) -> Self {
+        self.cache = Some(Arc::new(FormationCache::new(capacity)));
+        self
+    }
+
+    /// The formation cache, if any.
+    pub fn formation_cache(&self) -> Option<&FormationCache> {
+        self.cache.as_deref()
     }
 
     pub fn scenario(&self) -> &'s Scenario {
@@ -186,6 +234,36 @@ impl<'s> PlanSimulator<'s> {
 
     /// The formation `members` would make for `location` next, without committing it.
     pub fn preview(&self, location: usize, members: &[usize]) -> Result<Formation, FormationError> {
+        let Some(cache) = &self.cache else {
+            return self.form(location, members);
+        };
+        let mut key = Vec::with_capacity(1 + members.len() * 5);
+        key.push(location as u64);
+        for &k in members {
+            let u = &self.uavs[k];
+            key.extend([
+                k as u64,
+                u.free_at.to_bits(),
+                u.pose.position.x.to_bits(),
+                u.pose.position.y.to_bits(),
+                u.pose.heading.to_bits(),
+            ]);
+            key.extend(u.remaining.iter().map(|&r| r as u64));
+        }
+        if let Some(hit) = cache.map.lock().ok().and_then(|m| m.get(&key).cloned()) {
+            return hit;
+        }
+        let formation = self.form(location, members);
+        if let Ok(mut map) = cache.map.lock() {
+            if map.len() < cache.capacity {
+                map.insert(key, formation.clone());
+            }
+        }
+        formation
+    }
+
+    /// The formation `members` would make for `location` next, computed.
+    fn form(&self, location: usize, members: &[usize]) -> Result<Formation, FormationError> {
         let t = self.formation_time(members);
         let poses: Vec<Pose> = members.iter().map(|&k| self.pose_at(k, t)).collect();
         let joining: Vec<Joining> = members
@@ -266,6 +344,36 @@ mod tests {
             simulated.sort_by_key(|r| r.location);
             assert_eq!(engine, simulated, "seed {seed}");
         }
+    }
+
+    #[test]
+    fn the_formation_cache_changes_nothing() {
+        let s = generate(&GeneratorSettings::new(5, 6).unwrap(), 3).unwrap();
+        let plain = PlanSimulator::new(&s).unwrap();
+        let cached = PlanSimulator::new(&s).unwrap().with_formation_cache(1_000);
+        // The same coalitions grown twice on clones: the second time every preview is a hit.
+        for _ in 0..2 {
+            let (mut a, mut b) = (plain.clone(), cached.clone());
+            for j in 0..s.locations.len() {
+                let members: Vec<usize> = (0..s.uavs.len()).filter(|k| (k + j) % 2 == 0).collect();
+                assert_eq!(a.preview(j, &members), b.preview(j, &members));
+                let (ra, rb) = (
+                    a.push(j, &members).ok().cloned(),
+                    b.push(j, &members).ok().cloned(),
+                );
+                assert_eq!(ra, rb);
+            }
+            assert_eq!(a.records(), b.records());
+        }
+        let held = cached.formation_cache().unwrap().len();
+        assert!(held > 0 && held <= 2 * s.locations.len(), "{held}");
+        // A full cache stops growing but still answers.
+        let tiny = PlanSimulator::new(&s).unwrap().with_formation_cache(1);
+        let mut c = tiny.clone();
+        for j in 0..3 {
+            let _ = c.push(j, &[0, 1, 2, 3, 4]);
+        }
+        assert_eq!(tiny.formation_cache().unwrap().len(), 1);
     }
 
     #[test]

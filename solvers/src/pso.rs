@@ -22,6 +22,9 @@ use uav_coalitions::{
     MissionReport, Objective, Plan, Scenario, SolveContext, SolveError, Solver, Status,
 };
 
+/// Formations PSO keeps per solve (under 1 KB each, so at most about 20 MB).
+pub const FORMATION_CACHE_ENTRIES: usize = 20_000;
+
 /// Fitness offset of a plan that leaves locations unserved; larger than any mission's objective.
 pub const UNSERVED_PENALTY: f64 = 1e9;
 
@@ -165,9 +168,12 @@ impl Pso {
         seed: u64,
     ) -> Result<(Plan, f64), SolveError> {
         scenario.validate()?;
-        let start = PlanSimulator::new(scenario).ok_or_else(|| SolveError::NeedsFullKnowledge {
-            solver: "pso".into(),
-        })?;
+        let start = PlanSimulator::new(scenario)
+            .ok_or_else(|| SolveError::NeedsFullKnowledge {
+                solver: "pso".into(),
+            })?
+            // Particles preview the same coalitions from the same states over and over.
+            .with_formation_cache(FORMATION_CACHE_ENTRIES);
         let dims = scenario.uavs.len() * scenario.locations.len();
         let m = scenario.locations.len() as f64;
         let backend = |e: argmin::core::Error| SolveError::Backend {
