@@ -265,8 +265,8 @@ pub fn compare(
         let parameters = names.iter().map(|n| (n.clone(), f64::NAN)).collect();
         rows.push(pair_row(None, parameters, solver, &baseline, &all));
     }
-    for (range, family) in [(0..per_cell, 0), (per_cell..rows.len(), 1)] {
-        let _ = family;
+    // Two Holm families: the per-cell rows, then the all-cells rows.
+    for range in [0..per_cell, per_cell..rows.len()] {
         let adjusted = holm(
             &rows[range.clone()]
                 .iter()

@@ -66,12 +66,13 @@ impl SignedRank {
     }
 }
 
-/// Average ranks (1-based) of `values`, and whether any two are equal.
-fn average_ranks(values: &[f64]) -> (Vec<f64>, bool) {
+/// Average ranks (1-based) of `values`, and Σ (t³ − t) over groups of t equal values (zero
+/// when no two are equal).
+fn average_ranks(values: &[f64]) -> (Vec<f64>, f64) {
     let mut order: Vec<usize> = (0..values.len()).collect();
     order.sort_by(|&a, &b| values[a].total_cmp(&values[b]));
     let mut ranks = vec![0.0; values.len()];
-    let mut ties = false;
+    let mut tie_sum = 0.0;
     let mut i = 0;
     while i < order.len() {
         let mut j = i + 1;
@@ -82,28 +83,11 @@ fn average_ranks(values: &[f64]) -> (Vec<f64>, bool) {
         for &k in &order[i..j] {
             ranks[k] = average;
         }
-        ties |= j - i > 1;
-        i = j;
-    }
-    (ranks, ties)
-}
-
-/// Σ (t³ − t) over groups of equal values.
-fn tie_sum(values: &[f64]) -> f64 {
-    let mut sorted = values.to_vec();
-    sorted.sort_by(f64::total_cmp);
-    let mut sum = 0.0;
-    let mut i = 0;
-    while i < sorted.len() {
-        let mut j = i + 1;
-        while j < sorted.len() && sorted[j] == sorted[i] {
-            j += 1;
-        }
         let t = (j - i) as f64;
-        sum += t * t * t - t;
+        tie_sum += t * t * t - t;
         i = j;
     }
-    sum
+    (ranks, tie_sum)
 }
 
 /// Counts of each value of R+ under the null for `n` untied ranks: entry k is the number of
@@ -127,7 +111,8 @@ pub fn wilcoxon(x: &[f64], y: &[f64]) -> SignedRank {
     let nonzero: Vec<f64> = d.iter().copied().filter(|&v| v != 0.0).collect();
     let zeros = n - nonzero.len();
     let magnitudes: Vec<f64> = nonzero.iter().map(|v| v.abs()).collect();
-    let (ranks, ties) = average_ranks(&magnitudes);
+    let (ranks, tie_sum) = average_ranks(&magnitudes);
+    let ties = tie_sum > 0.0;
     let r_plus: f64 = nonzero
         .iter()
         .zip(&ranks)
@@ -185,8 +170,7 @@ pub fn wilcoxon(x: &[f64], y: &[f64]) -> SignedRank {
     } else {
         let count = m as f64;
         let mean = count * (count + 1.0) / 4.0;
-        let variance =
-            (count * (count + 1.0) * (2.0 * count + 1.0) - tie_sum(&magnitudes) / 2.0) / 24.0;
+        let variance = (count * (count + 1.0) * (2.0 * count + 1.0) - tie_sum / 2.0) / 24.0;
         let z = (r_plus - mean) / variance.sqrt();
         let normal = Normal::standard();
         let p = 2.0 * normal.cdf(z).min(normal.sf(z));
