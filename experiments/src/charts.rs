@@ -5,7 +5,7 @@
 //! plotters' `ab_glyph` backend), so charts need no system fonts.
 
 use crate::frames::SummaryRow;
-use crate::manifest::ChartSpec;
+use crate::manifest::{ChartSpec, METRICS};
 use anyhow::Context;
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::coord::Shift;
@@ -113,23 +113,37 @@ fn panels(spec: &ChartSpec, summary: &[SummaryRow], objective: &str) -> Vec<Pane
         .iter()
         .filter(|s| s.objective == objective)
         .collect();
-    let mut panel_values: Vec<Option<f64>> = Vec::new();
+    // `panel` names one swept parameter, or several separated by commas (one panel per
+    // combination, e.g. "uavs,locations").
+    let panel_keys: Vec<&str> = spec
+        .panel
+        .as_deref()
+        .map(|p| p.split(',').map(str::trim).collect())
+        .unwrap_or_default();
+    let panel_of = |r: &SummaryRow| -> Vec<Option<f64>> {
+        panel_keys.iter().map(|p| r.parameter(p)).collect()
+    };
+    let mut panel_values: Vec<Vec<Option<f64>>> = Vec::new();
     for r in &rows {
-        let v = spec.panel.as_ref().and_then(|p| r.parameter(p));
+        let v = panel_of(r);
         if !panel_values.contains(&v) {
             panel_values.push(v);
         }
     }
-    panel_values.sort_by(|a, b| a.unwrap_or(0.0).total_cmp(&b.unwrap_or(0.0)));
-    let letters = "abcdefghijklmnopqrstuvwxyz";
+    panel_values.sort_by(|a, b| {
+        let key = |v: &Vec<Option<f64>>| v.iter().map(|x| x.unwrap_or(0.0)).collect::<Vec<_>>();
+        key(a)
+            .iter()
+            .zip(&key(b))
+            .map(|(x, y)| x.total_cmp(y))
+            .find(|o| o.is_ne())
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
     panel_values
         .iter()
         .enumerate()
         .map(|(i, pv)| {
-            let in_panel: Vec<&&SummaryRow> = rows
-                .iter()
-                .filter(|r| spec.panel.as_ref().and_then(|p| r.parameter(p)) == *pv)
-                .collect();
+            let in_panel: Vec<&&SummaryRow> = rows.iter().filter(|r| panel_of(r) == *pv).collect();
             let mut keys: Vec<String> = Vec::new();
             let series_key = |r: &SummaryRow| match spec.series.as_str() {
                 "solver" => r.solver.clone(),
@@ -149,7 +163,17 @@ fn panels(spec: &ChartSpec, summary: &[SummaryRow], objective: &str) -> Vec<Pane
                         .iter()
                         .filter(|r| series_key(r) == *k)
                         .filter_map(|r| {
-                            let x = r.parameter(&spec.x)?;
+                            let x = if METRICS.contains(&spec.x.as_str()) {
+                                r.metric(&spec.x)?.0
+                            } else {
+                                r.parameter(&spec.x)?
+                            };
+                            // A log axis is drawn as log10 of x (see `draw_panel`).
+                            let x = if spec.log_x {
+                                (x > 0.0).then(|| x.log10())?
+                            } else {
+                                x
+                            };
                             let (mean, _, ci) = r.metric(&spec.y)?;
                             mean.is_finite().then_some((
                                 x,
@@ -165,19 +189,27 @@ fn panels(spec: &ChartSpec, summary: &[SummaryRow], objective: &str) -> Vec<Pane
                     }
                 })
                 .collect();
-            let title = match (&spec.panel, pv) {
-                (Some(p), Some(v)) if panel_values.len() > 1 => {
-                    format!(
-                        "({}) {}",
-                        &letters[i..i + 1],
-                        series_label(p, &format_value(*v))
-                    )
-                }
-                _ => String::new(),
+            let title = if panel_keys.is_empty() || panel_values.len() < 2 {
+                String::new()
+            } else {
+                let labels: Vec<String> = panel_keys
+                    .iter()
+                    .zip(pv)
+                    .filter_map(|(p, v)| v.map(|v| series_label(p, &format_value(v))))
+                    .collect();
+                format!("({}) {}", panel_letter(i), labels.join(", "))
             };
             Panel { title, series }
         })
         .collect()
+}
+
+/// "a" to "z", then "27", "28", … (panels beyond the alphabet keep a unique tag).
+fn panel_letter(index: usize) -> String {
+    match u8::try_from(index) {
+        Ok(i) if i < 26 => char::from(b'a' + i).to_string(),
+        _ => (index + 1).to_string(),
+    }
 }
 
 pub(crate) const COLORS: [RGBColor; 8] = [
@@ -225,7 +257,9 @@ where
         .label_style(("sans-serif", 16))
         .x_label_formatter(&|v| {
             // Integer parameters (counts) get integer ticks only.
-            if integer_x && v.fract() != 0.0 {
+            if spec.log_x {
+                tick_label(10f64.powf(*v))
+            } else if integer_x && v.fract() != 0.0 {
                 String::new()
             } else {
                 format_value(*v)
@@ -301,7 +335,11 @@ where
     let (x_min, x_max) = all_x.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
         (a.min(x), b.max(x))
     });
-    let pad = ((x_max - x_min) * 0.05).max(0.5);
+    let pad = if spec.log_x {
+        ((x_max - x_min) * 0.05).max(0.05)
+    } else {
+        ((x_max - x_min) * 0.05).max(0.5)
+    };
     for (panel, area) in panels.iter().zip(&areas) {
         let ys = panel
             .series

@@ -13,7 +13,7 @@ use uav_coalitions::SolveContext;
 use uav_coalitions_solvers::Registry;
 
 /// The paper's manifests, in the order `uavc paper` runs them.
-pub const MANIFESTS: [(&str, &str); 9] = [
+pub const MANIFESTS: [(&str, &str); 10] = [
     ("energy", include_str!("../manifests/energy.toml")),
     ("table2", include_str!("../manifests/table2.toml")),
     (
@@ -35,6 +35,7 @@ pub const MANIFESTS: [(&str, &str); 9] = [
     ),
     ("gap", include_str!("../manifests/gap.toml")),
     ("pso_budget", include_str!("../manifests/pso_budget.toml")),
+    ("anytime", include_str!("../manifests/anytime.toml")),
 ];
 
 /// The figures the paper reports (a copy of `experiments/data/paper_numbers.toml`).
@@ -394,7 +395,7 @@ mod tests {
     #[test]
     fn embedded_manifests_and_paper_numbers_parse() {
         let experiments = paper_experiments(&Arc::new(Registry::builtin()), None).unwrap();
-        assert_eq!(experiments.len(), 9);
+        assert_eq!(experiments.len(), MANIFESTS.len());
         for (e, (name, _)) in experiments.iter().zip(MANIFESTS) {
             assert_eq!(e.name, name, "a manifest's name is its file's");
         }

@@ -259,27 +259,26 @@ fn solve_accepts_the_planners_and_gap_reports_every_solver() {
     let path = generate_file(dir.path(), "3", "3", "2");
     let mut oracle_time = None;
     let mut times = Vec::new();
-    for solver in ["ptcfa", "ocfa", "pso", "oracle"] {
-        let out = uavc(&[
-            "solve",
-            path.to_str().unwrap(),
-            "--solver",
-            solver,
-            "--json",
-            "--pso-iterations",
-            "20",
-        ]);
+    for solver in ["ptcfa", "ocfa", "pso", "oracle", "alns"] {
+        let budget = match solver {
+            "pso" => ["--set", "pso.iterations=20"],
+            "alns" => ["--set", "alns.evaluations=2000"],
+            _ => ["--objective", "mission-time"],
+        };
+        let mut args = vec!["solve", path.to_str().unwrap(), "--solver", solver, "--json"];
+        args.extend(budget);
+        let out = uavc(&args);
         assert!(out.status.success(), "{solver}: {}", stderr(&out));
         let r: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
         let t = r["mission_time"].as_f64().unwrap();
         if solver == "oracle" {
             assert_eq!(r["status"], "optimal");
             oracle_time = Some(t);
-        } else if solver == "pso" {
+        } else if solver == "pso" || solver == "alns" {
             times.push(t);
         }
     }
-    // PSO's plans lie in the oracle's plan space, so the optimum is no worse. (Online solvers
+    // PSO's and ALNS's plans lie in the oracle's plan space, so the optimum is no worse. (Online solvers
     // may let free UAVs wait, which plans do not, so they are not bounded by it.)
     let best = oracle_time.unwrap();
     assert!(
@@ -355,7 +354,7 @@ fn solvers_lists_every_solver_with_its_parameters() {
     assert!(out.status.success(), "{}", stderr(&out));
     let all: Vec<serde_json::Value> = serde_json::from_slice(&out.stdout).unwrap();
     let names: Vec<&str> = all.iter().map(|s| s["name"].as_str().unwrap()).collect();
-    assert_eq!(names, ["ptcfa", "ocfa", "pso", "oracle"]);
+    assert_eq!(names, ["ptcfa", "ocfa", "pso", "oracle", "alns"]);
     for s in &all {
         for key in [
             "kind",

@@ -5,12 +5,18 @@
 //!   and 300 m: median ≤ 1 ms (the paper's Table 1 reports 19–30 ms);
 //! - PSO on 20 × 20 with the default swarm: ≤ 2 s (the paper's Table 1: 50–90 s);
 //! - the oracle on 4 × 4, proven optimal: ≤ 1 s;
+//! - ALNS on 20 × 20 with its default budget: no slower than PSO's default on the same
+//!   instance (about 200 ms here), i.e. ≤ 250 ms;
+//! - ALNS plan evaluations at 20 × 20 (insertions scored incrementally): ≥ 50 000 per second,
+//!   measured as one 10 000-evaluation search (≤ 200 ms);
 //! - the LP lower bound on 20 × 20: no target, reported.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use uav_coalitions::{generate, GeneratorSettings, Objective, SolveContext, Solver};
-use uav_coalitions_solvers::{mission_time_lower_bound, Ocfa, Oracle, Pso, Ptcfa};
+use uav_coalitions_solvers::{
+    mission_time_lower_bound, Alns, AlnsOptions, Ocfa, Oracle, Pso, Ptcfa,
+};
 
 fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("mission_20x20");
@@ -57,6 +63,28 @@ fn bench(c: &mut Criterion) {
             mission_time_lower_bound(black_box(&big))
                 .unwrap()
                 .mission_time
+        })
+    });
+    group.bench_function("alns_default_20x20", |b| {
+        b.iter(|| {
+            Alns::default()
+                .solve(black_box(&big), &SolveContext::new(Objective::MissionTime))
+                .unwrap()
+                .mission_time
+        })
+    });
+    let ten_thousand = Alns::new(AlnsOptions {
+        evaluations: 10_000,
+        ..AlnsOptions::default()
+    })
+    .unwrap();
+    group.bench_function("alns_10k_plan_evaluations_20x20", |b| {
+        b.iter(|| {
+            let run = ten_thousand
+                .search(black_box(&big), Objective::MissionTime, 1, None)
+                .unwrap();
+            assert!(run.evaluations >= 10_000);
+            run.value
         })
     });
     let small: Vec<_> = (0..4)

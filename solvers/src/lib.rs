@@ -45,8 +45,9 @@ macro_rules! builtin_solvers {
 }
 
 // A new built-in solver is one module in this folder and its name here.
-builtin_solvers!(ptcfa, ocfa, pso, oracle);
+builtin_solvers!(ptcfa, ocfa, pso, oracle, alns);
 
+pub use alns::{Alns, AlnsOptions};
 pub use bound::{mission_time_lower_bound, LowerBound};
 pub use descriptor::{RegistryError, SolverDescriptor, SolverInfo, SolverKind};
 pub use ocfa::{Ocfa, OcfaRule};

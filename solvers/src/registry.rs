@@ -107,7 +107,7 @@ mod tests {
     #[test]
     fn every_builtin_registers_builds_and_solves() {
         let registry = Registry::builtin();
-        assert_eq!(registry.names(), ["ptcfa", "ocfa", "pso", "oracle"]);
+        assert_eq!(registry.names(), ["ptcfa", "ocfa", "pso", "oracle", "alns"]);
         let s = generate(&GeneratorSettings::new(3, 3).unwrap(), 2).unwrap();
         for d in registry.iter() {
             let report = registry

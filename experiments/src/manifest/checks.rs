@@ -191,14 +191,15 @@ pub(super) fn check_charts(
         let canonical =
             |p: &str| SweepKey::parse(&registry, p).map_or(p.to_string(), SweepKey::column);
         let param_ok = |p: &str| sweep_keys.contains(&canonical(p).as_str());
-        if !param_ok(&c.x) {
+        if !param_ok(&c.x) && !METRICS.contains(&c.x.as_str()) {
             return Err(cx.error(
                 chart.span(),
                 "chart.x",
                 format!(
-                    "'{}' is not a swept parameter (swept: {})",
+                    "'{}' is neither a swept parameter (swept: {}) nor a metric ({})",
                     c.x,
-                    sweep_keys.join(", ")
+                    sweep_keys.join(", "),
+                    METRICS.join(", ")
                 ),
             ));
         }
@@ -219,13 +220,15 @@ pub(super) fn check_charts(
                 ),
             ));
         }
-        if let Some(p) = &c.panel {
-            if !param_ok(p) {
-                return Err(cx.error(
-                    chart.span(),
-                    "chart.panel",
-                    format!("'{p}' is not a swept parameter"),
-                ));
+        if let Some(panel) = &c.panel {
+            for p in panel.split(',').map(str::trim) {
+                if !param_ok(p) {
+                    return Err(cx.error(
+                        chart.span(),
+                        "chart.panel",
+                        format!("'{p}' is not a swept parameter"),
+                    ));
+                }
             }
         }
         if let Some(o) = &c.objective {
@@ -233,11 +236,16 @@ pub(super) fn check_charts(
                 .map_err(|e| cx.error(chart.span(), "chart.objective", e))?;
         }
         let spec = &mut experiment.charts[index];
-        spec.x = canonical(&spec.x);
+        if !METRICS.contains(&spec.x.as_str()) {
+            spec.x = canonical(&spec.x);
+        }
         if !matches!(spec.series.as_str(), "solver" | "objective") {
             spec.series = canonical(&spec.series);
         }
-        spec.panel = spec.panel.as_deref().map(canonical);
+        spec.panel = spec.panel.as_deref().map(|panel| {
+            let keys: Vec<String> = panel.split(',').map(|p| canonical(p.trim())).collect();
+            keys.join(",")
+        });
     }
     Ok(())
 }

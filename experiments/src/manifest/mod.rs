@@ -77,7 +77,8 @@ pub struct ChartSpec {
     pub name: String,
     #[serde(default)]
     pub title: String,
-    /// A sweep parameter on the horizontal axis.
+    /// A sweep parameter on the horizontal axis, or a metric: then each point is one summary
+    /// row at (mean x metric, mean y metric), e.g. mission time against compute time.
     pub x: String,
     /// A metric (mission_time, coalition_time, coalition_path_length, compute_ms, …).
     pub y: String,
@@ -88,6 +89,9 @@ pub struct ChartSpec {
     pub panel: Option<String>,
     #[serde(default)]
     pub log_y: bool,
+    /// A logarithmic horizontal axis (positive x only).
+    #[serde(default)]
+    pub log_x: bool,
     /// Only rows of this objective (default: the first of the manifest).
     #[serde(default)]
     pub objective: Option<String>,

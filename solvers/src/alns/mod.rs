@@ -1,0 +1,471 @@
+//! ALNS, adaptive large-neighbourhood search over plans (Ropke & Pisinger 2006), a
+//! full-knowledge planner.
+//!
+//! - **Start**: the better of PTCFA's mission turned into a plan (its coalitions in formation
+//!   order) and a regret-2 construction from the empty plan.
+//! - **Each iteration** removes q locations (q uniform between the options' shares of M) with a
+//!   destroy operator — random, worst (latest arrivals), related (near in space or sharing
+//!   members), one UAV's queue — and puts them back with a repair operator — greedy cheapest
+//!   insertion, regret-2, random order with noisy member choice. An insertion tries every
+//!   position of the plan where the location's useful UAVs change state, picks members by
+//!   estimated arrival until the requirement is covered and drops the redundant ones.
+//! - **Acceptance** is simulated annealing: the start temperature accepts a plan
+//!   `start_worse` worse than the start with probability ½ and cools geometrically to
+//!   `cooling_end` of it over the budget.
+//! - **Adaptive weights**: operators are drawn by roulette wheel; every `segment` iterations
+//!   each weight moves towards its mean score (33 new best, 9 better, 13 accepted).
+//!
+//! Plans are scored by the plan simulator (the engine's own code), incrementally from the
+//! insertion point with its exact formation cache; the best plan is executed by the engine for
+//! the report. All draws come from a ChaCha8 generator seeded by the solve's seed, and the
+//! budget is a number of iterations and of plans scored, whichever ends first (the second
+//! gives small instances many iterations and large ones few), so results are reproducible bit
+//! for bit; a limit
+//! in seconds (`max_seconds`, or the solve's time limit) makes them depend on the machine.
+
+pub mod operators;
+pub mod schedule;
+
+use crate::descriptor::{SolverDescriptor, SolverInfo, SolverKind};
+use crate::options::{at_least_one, ParameterError, SolverOptions};
+use crate::{plan_report, Ptcfa};
+use operators::{destroy, repair, Destroy, Repair, Weights};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use schedule::Schedule;
+use std::time::{Duration, Instant};
+use uav_coalitions::plan::{PlanSimulator, PlannedCoalition};
+use uav_coalitions::{
+    MissionReport, Objective, Plan, Scenario, SolveContext, SolveError, Solver, Status,
+};
+
+/// Formations ALNS keeps per solve (under 1 KB each, so at most about 50 MB).
+pub const FORMATION_CACHE_ENTRIES: usize = 50_000;
+
+crate::solver_options! {
+    /// ALNS parameters. The seed comes with each solve call.
+    pub struct AlnsOptions {
+        /// Most destroy-and-repair iterations (a budget; reproducible).
+        pub iterations: u64 = 20_000,
+        /// Most plans scored (a budget; reproducible): it makes the budget scale with the
+        /// instance, many iterations on small ones, fewer on large ones.
+        pub evaluations: u64 = 40_000,
+        /// Wall-clock limit in seconds on top of the iterations (results then depend on the
+        /// machine); none for no limit.
+        pub max_seconds: Option<f64> = None,
+        /// Fewest locations removed per iteration, as a share of M (at least one).
+        pub min_removal: f64 = 0.1,
+        /// Most locations removed per iteration, as a share of M.
+        pub max_removal: f64 = 0.3,
+        /// Most locations removed per iteration is at least this many (or M): on small
+        /// instances whole re-plans are cheap and move resources between many coalitions.
+        pub max_removal_floor: usize = 4,
+        /// Member sets tried at each insertion position (at least one).
+        pub member_sets: usize = 4,
+        /// Reaction factor of the adaptive weights, in [0, 1].
+        pub reaction: f64 = 0.1,
+        /// Iterations per weight-update segment.
+        pub segment: u64 = 25,
+        /// Relative worsening accepted with probability ½ at the start temperature.
+        pub start_worse: f64 = 0.05,
+        /// Final temperature as a share of the start temperature, in (0, 1].
+        pub cooling_end: f64 = 0.01,
+    }
+}
+
+impl SolverOptions for AlnsOptions {
+    fn validate(&self) -> Result<(), ParameterError> {
+        at_least_one("iterations", self.iterations)?;
+        at_least_one("evaluations", self.evaluations)?;
+        at_least_one("segment", self.segment)?;
+        at_least_one("member_sets", self.member_sets as u64)?;
+        if let Some(s) = self.max_seconds {
+            if !s.is_finite() || s <= 0.0 || Duration::try_from_secs_f64(s).is_err() {
+                return Err(ParameterError::new(
+                    "max_seconds",
+                    format!("must be a positive number of seconds that fits a duration, got {s}"),
+                ));
+            }
+        }
+        let share = |name: &str, value: f64| {
+            if (0.0..=1.0).contains(&value) {
+                Ok(())
+            } else {
+                Err(ParameterError::new(
+                    name,
+                    format!("must be a share in [0, 1], got {value}"),
+                ))
+            }
+        };
+        share("min_removal", self.min_removal)?;
+        share("max_removal", self.max_removal)?;
+        if self.min_removal > self.max_removal {
+            return Err(ParameterError::new(
+                "min_removal",
+                format!(
+                    "must not exceed max_removal ({} > {})",
+                    self.min_removal, self.max_removal
+                ),
+            ));
+        }
+        share("reaction", self.reaction)?;
+        if !(self.start_worse.is_finite() && self.start_worse > 0.0) {
+            return Err(ParameterError::new(
+                "start_worse",
+                format!("must be a positive finite number, got {}", self.start_worse),
+            ));
+        }
+        if !(self.cooling_end > 0.0 && self.cooling_end <= 1.0) {
+            return Err(ParameterError::new(
+                "cooling_end",
+                format!("must be in (0, 1], got {}", self.cooling_end),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The ALNS planner as a [`Solver`]. Needs full knowledge.
+#[derive(Debug, Clone, Default)]
+pub struct Alns {
+    options: AlnsOptions,
+}
+
+/// ALNS's registry entry.
+pub fn descriptor() -> SolverDescriptor {
+    SolverDescriptor::new(
+        SolverInfo {
+            name: Alns::NAME,
+            description: "Adaptive large-neighbourhood search over plans (destroy/repair, \
+                          simulated annealing), started from PTCFA",
+            kind: SolverKind::Planner,
+            needs_full_knowledge: true,
+            seeded: true,
+        },
+        |options: AlnsOptions| Box::new(Alns { options }),
+    )
+}
+
+/// What a search did, besides its plan.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AlnsRun {
+    pub plan: Plan,
+    /// The best plan's objective as the plan simulator computes it (what the engine reports).
+    pub value: f64,
+    /// The start plan's objective.
+    pub start_value: f64,
+    pub iterations: u64,
+    /// Plans scored by the search after its start (each insertion tried is one whole plan,
+    /// evaluated incrementally).
+    pub evaluations: u64,
+    /// The final weights of the destroy and repair operators, in `Destroy::ALL` and
+    /// `Repair::ALL` order.
+    pub destroy_weights: Vec<f64>,
+    pub repair_weights: Vec<f64>,
+}
+
+impl Alns {
+    pub const NAME: &'static str = "alns";
+
+    pub fn new(options: AlnsOptions) -> Result<Self, ParameterError> {
+        options.validate()?;
+        Ok(Alns { options })
+    }
+
+    pub fn options(&self) -> &AlnsOptions {
+        &self.options
+    }
+
+    /// Search from `seed` within the iteration budget and the time limits.
+    pub fn search(
+        &self,
+        scenario: &Scenario,
+        objective: Objective,
+        seed: u64,
+        time_limit: Option<Duration>,
+    ) -> Result<AlnsRun, SolveError> {
+        scenario.validate()?;
+        let started = Instant::now();
+        let start = PlanSimulator::new(scenario)
+            .ok_or_else(|| SolveError::NeedsFullKnowledge {
+                solver: Alns::NAME.into(),
+            })?
+            .with_formation_cache(FORMATION_CACHE_ENTRIES);
+        let o = &self.options;
+        let deadline = [
+            o.max_seconds.and_then(|s| Duration::try_from_secs_f64(s).ok()),
+            time_limit,
+        ]
+        .into_iter()
+        .flatten()
+        .min();
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+
+        let mut current = initial_schedule(scenario, &start, objective, o.member_sets, &mut rng)?;
+        let mut current_cost = current.cost(objective);
+        let mut best = current.clone();
+        let mut best_cost = current_cost;
+        let start_value = objective_value(&current, objective);
+
+        let m = scenario.locations.len();
+        let removal = |share: f64| ((share * m as f64).round() as usize).clamp(1, m.max(1));
+        let fewest = removal(o.min_removal);
+        let most = removal(o.max_removal)
+            .max(o.max_removal_floor.min(m))
+            .max(fewest);
+        let start_temperature =
+            o.start_worse * current_cost.search_value().abs().max(1.0) / std::f64::consts::LN_2;
+
+        let mut destroy_weights = Weights::new(Destroy::ALL.len(), o.reaction);
+        let mut repair_weights = Weights::new(Repair::ALL.len(), o.reaction);
+        let mut iterations = 0;
+
+        let spent_at_start = current.evaluations();
+        while iterations < o.iterations && m > 0 {
+            let spent = current.evaluations() - spent_at_start;
+            if spent >= o.evaluations || deadline.is_some_and(|d| started.elapsed() >= d) {
+                break;
+            }
+            // Geometric cooling over whichever budget is used up faster.
+            let progress = (iterations as f64 / o.iterations as f64)
+                .max(spent as f64 / o.evaluations as f64);
+            let temperature = start_temperature * o.cooling_end.powf(progress);
+            iterations += 1;
+            let d = destroy_weights.draw(&mut rng);
+            let r = repair_weights.draw(&mut rng);
+            let count = rng.random_range(fewest..=most);
+            let removed = destroy(Destroy::ALL[d], &current, count, &mut rng);
+            let mut candidate = current.clone();
+            candidate.remove(&removed);
+            repair(Repair::ALL[r], &mut candidate, &removed, objective, &mut rng);
+            let cost = candidate.cost(objective);
+
+            let delta = cost.search_value() - current_cost.search_value();
+            let accepted =
+                delta < 0.0 || rng.random::<f64>() < (-delta / temperature.max(f64::MIN_POSITIVE)).exp();
+            let score = if cost.better_than(&best_cost) {
+                best = candidate.clone();
+                best_cost = cost;
+                operators::SCORE_NEW_BEST
+            } else if delta < 0.0 {
+                operators::SCORE_BETTER
+            } else if accepted && candidate.coalitions() != current.coalitions() {
+                operators::SCORE_ACCEPTED
+            } else {
+                0.0
+            };
+            if accepted {
+                current = candidate;
+                current_cost = cost;
+            }
+            destroy_weights.reward(d, score);
+            repair_weights.reward(r, score);
+            if iterations % o.segment == 0 {
+                destroy_weights.update();
+                repair_weights.update();
+            }
+        }
+        Ok(AlnsRun {
+            value: objective_value(&best, objective),
+            plan: best.plan(),
+            start_value,
+            iterations,
+            evaluations: current.evaluations() - spent_at_start,
+            destroy_weights: destroy_weights.weights().to_vec(),
+            repair_weights: repair_weights.weights().to_vec(),
+        })
+    }
+}
+
+/// The objective of a schedule's plan (infinite when it leaves locations unserved).
+fn objective_value(schedule: &Schedule<'_>, objective: Objective) -> f64 {
+    if !schedule.unserved().is_empty() {
+        return f64::INFINITY;
+    }
+    let last = schedule.last();
+    match objective {
+        Objective::MissionTime => last.mission_time(),
+        Objective::CoalitionTime => last.total_coalition_time(),
+    }
+}
+
+/// The better of PTCFA's mission as a plan and a regret-2 construction.
+fn initial_schedule<'s>(
+    scenario: &'s Scenario,
+    start: &PlanSimulator<'s>,
+    objective: Objective,
+    member_sets: usize,
+    rng: &mut ChaCha8Rng,
+) -> Result<Schedule<'s>, SolveError> {
+    let ptcfa = Ptcfa.solve(scenario, &SolveContext::new(objective))?;
+    let mut records = ptcfa.coalitions;
+    records.sort_by(|a, b| {
+        a.formed_at
+            .total_cmp(&b.formed_at)
+            .then(a.arrival.total_cmp(&b.arrival))
+            .then(a.location.cmp(&b.location))
+    });
+    let from_ptcfa = Schedule::new(
+        start,
+        records
+            .into_iter()
+            .map(|r| PlannedCoalition {
+                location: r.location,
+                members: r.members,
+            })
+            .collect(),
+        member_sets,
+    );
+    let mut constructed = Schedule::new(start, Vec::new(), member_sets);
+    repair(Repair::Regret2, &mut constructed, &[], objective, rng);
+    let mut starts = [from_ptcfa, constructed];
+    // A start that leaves locations unserved is first completed where possible.
+    for s in &mut starts {
+        if !s.unserved().is_empty() {
+            repair(Repair::Greedy, s, &[], objective, rng);
+        }
+    }
+    let [a, b] = starts;
+    Ok(if b.cost(objective).better_than(&a.cost(objective)) {
+        b
+    } else {
+        a
+    })
+}
+
+impl Solver for Alns {
+    fn solve(
+        &self,
+        scenario: &Scenario,
+        context: &SolveContext,
+    ) -> Result<MissionReport, SolveError> {
+        let started = Instant::now();
+        let run = self.search(scenario, context.objective, context.seed, context.time_limit)?;
+        plan_report(
+            Alns::NAME,
+            scenario,
+            context.objective,
+            &run.plan,
+            Status::Heuristic,
+            started,
+        )
+    }
+}
+
+#[cfg(test)]
+fn cost_of(scenario: &Scenario, plan: &Plan, objective: Objective) -> schedule::Cost {
+    let start = PlanSimulator::new(scenario).unwrap();
+    Schedule::new(&start, plan.coalitions.clone(), 1).cost(objective)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Oracle;
+    use uav_coalitions::{generate, GeneratorSettings};
+
+    fn settings(uavs: usize, locations: usize) -> GeneratorSettings {
+        GeneratorSettings {
+            sensor_range: 1500.0,
+            ..GeneratorSettings::new(uavs, locations).unwrap()
+        }
+    }
+
+    #[test]
+    fn never_below_the_oracle_and_finds_it_on_small_instances() {
+        let oracle = Oracle::default();
+        let alns = Alns::default();
+        let mut reached = 0;
+        let mut total = 0;
+        let mut gap_sum = 0.0;
+        for (uavs, locations) in [(3, 3), (4, 4), (5, 4)] {
+            for seed in 0..8 {
+                let s = generate(&settings(uavs, locations), seed).unwrap();
+                if !s.is_full_knowledge() {
+                    continue;
+                }
+                let optimum = oracle.search(&s, Objective::MissionTime, None).unwrap();
+                assert!(optimum.finished);
+                let run = alns.search(&s, Objective::MissionTime, seed, None).unwrap();
+                let report = alns
+                    .solve(&s, &SolveContext::new(Objective::MissionTime).with_seed(seed))
+                    .unwrap();
+                // The simulator's value is the engine's, and a plan cannot beat the optimum.
+                assert_eq!(report.mission_time, run.value);
+                assert!(run.value >= optimum.value - 1e-9, "{uavs}x{locations} seed {seed}");
+                assert!(run.value <= run.start_value);
+                total += 1;
+                gap_sum += run.value / optimum.value - 1.0;
+                if run.value <= optimum.value * (1.0 + 1e-9) {
+                    reached += 1;
+                }
+            }
+        }
+        assert!(total >= 20);
+        // Measured at the default budget: 24 instances, mean gap well under 1 %.
+        let mean_gap = gap_sum / total as f64;
+        assert!(reached * 4 >= total * 3, "optimum reached on {reached} of {total}");
+        assert!(mean_gap <= 0.01, "mean gap {:.2} %", 100.0 * mean_gap);
+    }
+
+    #[test]
+    fn deterministic_from_the_seed_and_both_objectives() {
+        let s = generate(&settings(8, 8), 4).unwrap();
+        let alns = Alns::new(AlnsOptions {
+            iterations: 60,
+            ..AlnsOptions::default()
+        })
+        .unwrap();
+        for objective in Objective::ALL {
+            let a = alns.search(&s, objective, 9, None).unwrap();
+            let b = alns.search(&s, objective, 9, None).unwrap();
+            assert_eq!(a, b);
+            assert!(a.value <= a.start_value);
+            assert_eq!(a.iterations, 60);
+            assert_eq!(cost_of(&s, &a.plan, objective).primary, a.value);
+        }
+    }
+
+    #[test]
+    fn refuses_limited_knowledge_and_bad_options() {
+        let limited = generate(
+            &GeneratorSettings {
+                sensor_range: 1.0,
+                ..GeneratorSettings::new(3, 3).unwrap()
+            },
+            1,
+        )
+        .unwrap();
+        let error = Alns::default()
+            .solve(&limited, &SolveContext::new(Objective::MissionTime))
+            .unwrap_err();
+        assert!(matches!(error, SolveError::NeedsFullKnowledge { .. }));
+        let bad = |o: AlnsOptions| Alns::new(o).unwrap_err().parameter;
+        let d = AlnsOptions::default;
+        assert_eq!(bad(AlnsOptions { iterations: 0, ..d() }), "iterations");
+        assert_eq!(bad(AlnsOptions { max_removal: 1.5, ..d() }), "max_removal");
+        assert_eq!(
+            bad(AlnsOptions { min_removal: 0.5, max_removal: 0.2, ..d() }),
+            "min_removal"
+        );
+        assert_eq!(bad(AlnsOptions { cooling_end: 0.0, ..d() }), "cooling_end");
+        assert_eq!(bad(AlnsOptions { max_seconds: Some(-1.0), ..d() }), "max_seconds");
+        assert_eq!(bad(AlnsOptions { start_worse: f64::NAN, ..d() }), "start_worse");
+    }
+
+    #[test]
+    fn a_time_limit_stops_the_search_early() {
+        let s = generate(&settings(10, 10), 2).unwrap();
+        let alns = Alns::new(AlnsOptions {
+            iterations: 1_000_000,
+            evaluations: u64::MAX,
+            ..AlnsOptions::default()
+        })
+        .unwrap();
+        let run = alns
+            .search(&s, Objective::MissionTime, 1, Some(Duration::from_millis(50)))
+            .unwrap();
+        assert!(run.iterations < 1_000_000);
+        assert!(run.value.is_finite());
+    }
+}
