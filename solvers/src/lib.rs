@@ -6,6 +6,8 @@
 //! - [`Ptcfa`] (paper §3.1) and [`Ocfa`] (§3.2, its second part an exact MILP in good_lp) —
 //!   online rules ([`PtcfaRule`], [`OcfaRule`]) that decide at every event;
 //! - [`Pso`] (§3.3) on argmin's particle swarm, a full-knowledge planner;
+//! - [`Alns`]: adaptive large-neighbourhood search over plans (destroy and repair operators,
+//!   simulated annealing), the strongest full-knowledge planner;
 //! - [`Oracle`]: exhaustive search over plans, proven optimal on small instances;
 //! - [`bound::mission_time_lower_bound`]: an LP lower bound (clarabel) for large ones;
 //! - [`registry`]: the [`Registry`] of [`SolverDescriptor`]s, the one list of solvers, with

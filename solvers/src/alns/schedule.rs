@@ -280,7 +280,7 @@ pub const EXHAUSTIVE_UP_TO: usize = 4;
 
 /// Candidate UAVs at most this many: every minimal covering set is enumerated; more: greedy
 /// sets by estimated arrival, each leaving out one of the earliest candidates.
-pub const ENUMERATE_UP_TO: usize = 10;
+pub const ENUMERATE_UP_TO: usize = 6;
 
 /// Member sets for `location` from `state`. With at most [`EXHAUSTIVE_UP_TO`] UAVs, every
 /// covering set. Otherwise up to `limit` minimal covers (no member can leave
