@@ -265,7 +265,13 @@ fn solve_accepts_the_planners_and_gap_reports_every_solver() {
             "alns" => ["--set", "alns.evaluations=2000"],
             _ => ["--objective", "mission-time"],
         };
-        let mut args = vec!["solve", path.to_str().unwrap(), "--solver", solver, "--json"];
+        let mut args = vec![
+            "solve",
+            path.to_str().unwrap(),
+            "--solver",
+            solver,
+            "--json",
+        ];
         args.extend(budget);
         let out = uavc(&args);
         assert!(out.status.success(), "{solver}: {}", stderr(&out));
