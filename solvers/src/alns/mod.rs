@@ -6,9 +6,10 @@
 //! - **Each iteration** removes q locations (q uniform between the options' shares of M) with a
 //!   destroy operator — random, worst (latest arrivals), related (near in space or sharing
 //!   members), one UAV's queue — and puts them back with a repair operator — greedy cheapest
-//!   insertion, regret-2, random order with noisy member choice. An insertion tries every
-//!   position of the plan where the location's useful UAVs change state, picks members by
-//!   estimated arrival until the requirement is covered and drops the redundant ones.
+//!   insertion, regret-2, random order with noisy costs and member choice. An insertion
+//!   tries every position of the plan where the location's useful UAVs change state, with
+//!   the member sets of [`schedule::member_options`] (every covering set with few UAVs,
+//!   minimal covers by estimated arrival otherwise, and the best cover plus one member).
 //! - **Acceptance** is simulated annealing: the start temperature accepts a plan
 //!   `start_worse` worse than the start with probability ½ and cools geometrically to
 //!   `cooling_end` of it over the budget.
