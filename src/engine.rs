@@ -189,13 +189,7 @@ fn run(
     options: EngineOptions,
 ) -> Result<MissionOutcome, EngineError> {
     scenario.validate()?;
-    let (low, high) = scenario.fly_zone();
-    let search = SearchRule {
-        low,
-        high,
-        turn_radius: scenario.min_turn_radius,
-        speed: scenario.speed,
-    };
+    let search = SearchRule::for_scenario(scenario);
     let m = scenario.locations.len();
     let mut mission = Mission {
         scenario,

@@ -190,6 +190,17 @@ pub struct SearchRule {
 }
 
 impl SearchRule {
+    /// The search flight of `scenario`'s UAVs.
+    pub fn for_scenario(scenario: &crate::Scenario) -> Self {
+        let (low, high) = scenario.fly_zone();
+        SearchRule {
+            low,
+            high,
+            turn_radius: scenario.min_turn_radius,
+            speed: scenario.speed,
+        }
+    }
+
     fn inside(&self, p: &Point2<f64>) -> bool {
         let lo = self.low - BOUNDARY_TOLERANCE;
         let hi = self.high + BOUNDARY_TOLERANCE;

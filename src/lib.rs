@@ -14,6 +14,8 @@
 //! - [`engine`]: the discrete-event mission engine, online ([`engine::CoalitionRule`]) or
 //!   executing a [`Plan`].
 //! - [`plan`]: plans and the full-knowledge [`plan::PlanSimulator`].
+//! - [`reach`]: a proven lower bound on when a free UAV can next arrive at a location
+//!   ([`reach::earliest_arrival_bound`]), the core of the model-aware mission-time bound.
 //! - [`report`]: [`MissionReport`], [`Objective`], [`Status`].
 //! - [`solver`]: the [`Solver`] trait, the [`SolveContext`] of each call, [`SolveError`].
 //!
@@ -33,6 +35,7 @@ pub mod flight;
 pub mod generator;
 pub mod geometry;
 pub mod plan;
+pub mod reach;
 pub mod report;
 pub mod scenario;
 pub mod solver;

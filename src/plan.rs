@@ -127,7 +127,6 @@ impl<'s> PlanSimulator<'s> {
         if !scenario.is_full_knowledge() {
             return None;
         }
-        let (low, high) = scenario.fly_zone();
         // Full knowledge: every location has a leader at t = 0.
         let leaders = (0..scenario.locations.len())
             .map(|j| scenario.initial_leader(j).unwrap_or(0))
@@ -135,12 +134,7 @@ impl<'s> PlanSimulator<'s> {
         Some(PlanSimulator {
             scenario,
             cache: None,
-            search: SearchRule {
-                low,
-                high,
-                turn_radius: scenario.min_turn_radius,
-                speed: scenario.speed,
-            },
+            search: SearchRule::for_scenario(scenario),
             uavs: scenario
                 .uavs
                 .iter()

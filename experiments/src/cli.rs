@@ -32,7 +32,9 @@ enum Command {
     Solve(commands::solve::SolveArgs),
     /// The registered solvers, their kinds and parameters.
     Solvers(commands::solvers::SolversArgs),
-    /// Solvers against the oracle's optimum or the LP lower bound on generated instances.
+    /// A proven lower bound on the mission time of every mission of one scenario.
+    Bound(commands::bound::BoundArgs),
+    /// Solvers against the oracle's optimum, the best known value and the proven lower bound.
     Gap(commands::gap::GapArgs),
     /// Run a sweep manifest (TOML).
     Run(commands::run::RunArgs),
@@ -99,6 +101,7 @@ where
         Command::Energy(args) => commands::energy::run(args),
         Command::Solve(args) => commands::solve::run(args, &registry),
         Command::Solvers(args) => commands::solvers::run(args, &registry),
+        Command::Bound(args) => commands::bound::run(args),
         Command::Gap(args) => commands::gap::run(args, &registry),
         Command::Run(args) => commands::run::run(args, &registry),
         Command::Merge(args) => commands::merge::run(args, &registry),

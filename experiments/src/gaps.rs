@@ -1,14 +1,17 @@
-//! Optimality gaps of a gap experiment: each solver against the oracle's proven optimum and the
-//! LP lower bound, per cell; shared by `uavc gap` and the `gap` table of a `kind = "gap"` run.
+//! Optimality gaps of a gap experiment, per cell: each solver against the oracle's proven optimum,
+//! the best known value and the proven lower bound ([`InstanceReferences`], [`CellGaps`]);
+//! shared by `uavc gap` and the `gap` table of a `kind = "gap"` run.
 
 use crate::frames::{mean_std_ci, write_string_table};
 use crate::manifest::{Experiment, ORACLE};
 use crate::output::{column_names, fmt};
+use crate::profiles::{draw_step_chart, Curves, StepChart};
 use crate::runner::{ResultRow, BOUND};
 use crate::stats::median;
 use std::collections::BTreeMap;
 use std::path::Path;
 use uav_coalitions::Objective;
+use uav_coalitions_solvers::BoundMethod;
 
 /// The value of `objective` in a row.
 pub fn objective_value(objective: Objective, row: &ResultRow) -> Option<f64> {
@@ -27,43 +30,101 @@ pub fn rows_by_instance(rows: &[ResultRow]) -> BTreeMap<(usize, usize), Vec<&Res
     by_instance
 }
 
-/// Gaps (%) of one solver in one cell: to the oracle's proven optimum and to the LP bound.
+/// The pseudo-solver of the gap tables whose value is each instance's best known objective.
+pub const BEST_KNOWN: &str = "best-known";
+
+/// One instance's references: the oracle's proven optimum, the best known value (the best of
+/// every complete solver row, the oracle's included) and the proven lower bound.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InstanceReferences {
+    pub oracle: Option<f64>,
+    pub best_known: Option<f64>,
+    /// Mission-time objective only: the bound is on mission time.
+    pub bound: Option<f64>,
+}
+
+impl InstanceReferences {
+    pub fn of(objective: Objective, instance: &[&ResultRow]) -> Self {
+        let of = |name: &str| instance.iter().find(|r| r.solver == name);
+        let oracle = of(ORACLE)
+            .filter(|r| r.status == "optimal" && r.objective == objective.as_str())
+            .and_then(|r| objective_value(objective, r));
+        let best_known = instance
+            .iter()
+            .filter(|r| r.solver != BOUND && r.objective == objective.as_str() && r.is_complete())
+            .filter_map(|r| objective_value(objective, r))
+            .min_by(f64::total_cmp);
+        let bound = of(BOUND)
+            .and_then(|r| r.mission_time)
+            .filter(|_| objective == Objective::MissionTime);
+        InstanceReferences {
+            oracle,
+            best_known,
+            bound,
+        }
+    }
+
+    /// (value − best known) / best known, %.
+    pub fn gap_to_best(&self, value: f64) -> Option<f64> {
+        self.best_known
+            .filter(|&b| b > 0.0)
+            .map(|b| 100.0 * (value - b) / b)
+    }
+
+    /// (value − bound) / value, %: how far above the optimum `value` can at most be, as a share
+    /// of itself (the optimum lies between the bound and any mission's value).
+    pub fn certified_gap(&self, value: f64) -> Option<f64> {
+        self.bound
+            .filter(|_| value > 0.0)
+            .map(|b| 100.0 * (value - b).max(0.0) / value)
+    }
+}
+
+/// Gaps (%) of one solver in one cell: to the oracle's proven optimum, to the best known value,
+/// and certified (to the bound, relative to the solver's value).
 pub struct CellGaps {
     pub uavs: usize,
     pub locations: usize,
     pub solver: String,
     pub to_oracle: Vec<f64>,
-    pub to_bound: Vec<f64>,
+    pub to_best: Vec<f64>,
+    pub certified: Vec<f64>,
 }
 
-/// Every solver's gaps, per cell, from the rows of a gap experiment.
+/// Every solver's gaps per cell from the rows of a gap experiment, and a [`BEST_KNOWN`] row per
+/// cell whose certified gap is the best known value's.
 pub fn gap_statistics(objective: Objective, rows: &[ResultRow]) -> Vec<CellGaps> {
     let mut gaps: BTreeMap<(usize, String), CellGaps> = BTreeMap::new();
     for ((cell, _), instance) in rows_by_instance(rows) {
-        let of = |name: &str| instance.iter().find(|r| r.solver == name);
-        let oracle = of(ORACLE)
-            .filter(|r| r.status == "optimal" && r.objective == objective.as_str())
-            .and_then(|r| objective_value(objective, r));
-        let bound = of(BOUND).and_then(|r| r.mission_time);
-        for r in &instance {
-            if r.solver == BOUND || r.solver == ORACLE || r.objective != objective.as_str() {
-                continue;
-            }
-            let Some(v) = objective_value(objective, r).filter(|_| r.is_complete()) else {
-                continue;
-            };
-            let entry = gaps.entry((cell, r.solver.clone())).or_insert(CellGaps {
-                uavs: r.uavs,
-                locations: r.locations,
-                solver: r.solver.clone(),
+        let refs = InstanceReferences::of(objective, &instance);
+        let mut values: Vec<(String, usize, usize, f64)> = instance
+            .iter()
+            .filter(|r| r.solver != BOUND && r.solver != ORACLE)
+            .filter(|r| r.objective == objective.as_str() && r.is_complete())
+            .filter_map(|r| {
+                objective_value(objective, r).map(|v| (r.solver.clone(), r.uavs, r.locations, v))
+            })
+            .collect();
+        if let (Some(best), Some(first)) = (refs.best_known, instance.first()) {
+            values.push((BEST_KNOWN.into(), first.uavs, first.locations, best));
+        }
+        for (solver, uavs, locations, v) in values {
+            let entry = gaps.entry((cell, solver.clone())).or_insert(CellGaps {
+                uavs,
+                locations,
+                solver,
                 to_oracle: Vec::new(),
-                to_bound: Vec::new(),
+                to_best: Vec::new(),
+                certified: Vec::new(),
             });
-            if let Some(o) = oracle.filter(|&o| o > 0.0) {
+            if let Some(o) = refs.oracle.filter(|&o| o > 0.0) {
                 entry.to_oracle.push(100.0 * (v - o) / o);
             }
-            if let Some(b) = bound.filter(|&b| b > 0.0 && objective == Objective::MissionTime) {
-                entry.to_bound.push(100.0 * (v - b) / b);
+            if let Some(g) = refs.gap_to_best(v) {
+                entry.to_best.push(g);
+            }
+            if let Some(g) = refs.certified_gap(v) {
+                entry.certified.push(g);
             }
         }
     }
@@ -81,9 +142,12 @@ pub fn gap_table_rows(stats: &[CellGaps]) -> (Vec<String>, Vec<Vec<String>>) {
         "gap_oracle_median_pct",
         "gap_oracle_max_pct",
         "gap_oracle_min_pct",
+        "n_best",
+        "gap_best_mean_pct",
+        "gap_best_max_pct",
         "n_bound",
-        "gap_bound_mean_pct",
-        "gap_bound_max_pct",
+        "certified_gap_mean_pct",
+        "certified_gap_max_pct",
     ]);
     let max = |v: &[f64]| v.iter().copied().fold(f64::NAN, f64::max);
     let min = |v: &[f64]| v.iter().copied().fold(f64::NAN, f64::min);
@@ -99,14 +163,24 @@ pub fn gap_table_rows(stats: &[CellGaps]) -> (Vec<String>, Vec<Vec<String>>) {
                 fmt(median(&g.to_oracle), 2),
                 fmt(max(&g.to_oracle), 2),
                 fmt(min(&g.to_oracle), 2),
-                g.to_bound.len().to_string(),
-                fmt(mean_std_ci(&g.to_bound).0, 2),
-                fmt(max(&g.to_bound), 2),
+                g.to_best.len().to_string(),
+                fmt(mean_std_ci(&g.to_best).0, 2),
+                fmt(max(&g.to_best), 2),
+                g.certified.len().to_string(),
+                fmt(mean_std_ci(&g.certified).0, 2),
+                fmt(max(&g.certified), 2),
             ]
         })
         .collect();
     (header, rows)
 }
+
+/// What the gap columns mean, for the tables' preambles.
+pub const GAP_COLUMNS: &str = "gap_oracle: (value − the oracle's proven optimum) / optimum. \
+     gap_best: (value − the instance's best known value, the best of every solver run on it) / \
+     best known. certified_gap: (value − the proven lower bound) / value, so the value is proven to \
+     be at most that share above the optimum; the best-known row's certified gap is the \
+     instance's.";
 
 /// "The oracle proved K of N instances optimal."
 pub fn oracle_sentence(rows: &[ResultRow]) -> String {
@@ -118,14 +192,108 @@ pub fn oracle_sentence(rows: &[ResultRow]) -> String {
     )
 }
 
+/// Each solver's certified gaps over every instance of every cell, sorted (the step chart's
+/// curves); `None` when no instance has a bound.
+pub fn certified_curves(stats: &[CellGaps]) -> Option<Curves> {
+    let mut by_solver: BTreeMap<&str, Vec<f64>> = BTreeMap::new();
+    for g in stats {
+        by_solver.entry(&g.solver).or_default().extend(&g.certified);
+    }
+    let instances = by_solver.get(BEST_KNOWN).map_or(0, Vec::len);
+    if instances == 0 {
+        return None;
+    }
+    // The best known first, then the solvers in name order.
+    let mut solvers: Vec<(String, Vec<f64>)> = Vec::new();
+    for (solver, mut values) in by_solver {
+        values.sort_by(f64::total_cmp);
+        solvers.push((solver.to_string(), values));
+    }
+    solvers.sort_by_key(|(s, _)| s != BEST_KNOWN);
+    Some(Curves { instances, solvers })
+}
+
+/// The `gap` table of a gap experiment, and the step chart of its certified gaps.
 pub fn gap_table(experiment: &Experiment, rows: &[ResultRow], dir: &Path) -> anyhow::Result<()> {
     let objective = experiment.objectives[0];
-    let (header, table) = gap_table_rows(&gap_statistics(objective, rows));
+    let stats = gap_statistics(objective, rows);
+    if let Some(curves) = certified_curves(&stats) {
+        let title = format!("Certified gap of {objective} (proven lower bound)");
+        let chart = StepChart {
+            title: &title,
+            x_desc: "Certified gap (%): (value − lower bound) / value",
+            curves: &curves,
+            start: 0.0,
+            log_x: false,
+        };
+        draw_step_chart(&chart, dir, &format!("{}_certified_gap", experiment.name))?;
+    }
+    let (header, table) = gap_table_rows(&stats);
     let preamble = format!(
-        "Gap (%) of each solver's {objective} to the oracle's proven optimum and to the LP lower bound. \
-         {} A negative gap to the oracle means an online rule let a free UAV wait, which the oracle's \
-         plans never do.\n\n",
+        "Gap (%) of each solver's {objective} to the oracle's proven optimum, to the best known value \
+         and to the proven lower bound ({}). {} {GAP_COLUMNS} A negative gap to the oracle means an \
+         online rule let a free UAV wait, which the oracle's plans never do.\n\n",
+        BoundMethod::default().as_str(),
         oracle_sentence(rows)
     );
     write_string_table(dir, "gap", &header, &table, &preamble)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(solver: &str, status: &str, mission_time: f64) -> ResultRow {
+        serde_json::from_value(serde_json::json!({
+            "experiment": "test", "unit": 0, "cell": 0, "rep": 0, "seed": 1,
+            "solver": solver, "objective": "mission-time", "uavs": 5, "locations": 5,
+            "resource_types": 3, "sensor_range": 1500.0, "side": 1000.0, "margin": 100.0,
+            "speed": 20.0, "min_turn_radius": 50.0, "requirement_max": 5, "capacity_max": 5,
+            "feasibility_filter": true, "status": status, "mission_time": mission_time,
+            "coalition_time": null, "coalition_path_length": null, "total_distance": null,
+            "member_path_length": null, "coalition_count": null, "mean_coalition_size": null,
+            "compute_ms": null, "unserved": 0, "version": "test"
+        }))
+        .unwrap()
+    }
+
+    #[test]
+    fn references_and_gaps_of_one_instance() {
+        let rows = vec![
+            row(ORACLE, "optimal", 100.0),
+            row(BOUND, "bound", 80.0),
+            row("ptcfa", "heuristic", 120.0),
+            row("alns", "heuristic", 100.0),
+        ];
+        let refs: Vec<&ResultRow> = rows.iter().collect();
+        let r = InstanceReferences::of(Objective::MissionTime, &refs);
+        assert_eq!(r.oracle, Some(100.0));
+        assert_eq!(r.best_known, Some(100.0));
+        assert_eq!(r.bound, Some(80.0));
+        assert!((r.gap_to_best(120.0).unwrap() - 20.0).abs() < 1e-12);
+        assert!((r.certified_gap(120.0).unwrap() - 100.0 / 3.0).abs() < 1e-12);
+        assert!((r.certified_gap(100.0).unwrap() - 20.0).abs() < 1e-12);
+        let stats = gap_statistics(Objective::MissionTime, &rows);
+        let best = stats.iter().find(|g| g.solver == BEST_KNOWN).unwrap();
+        assert_eq!(best.certified.len(), 1);
+        assert!((best.certified[0] - 20.0).abs() < 1e-12);
+        let curves = certified_curves(&stats).unwrap();
+        assert_eq!(curves.solvers[0].0, BEST_KNOWN);
+        assert_eq!(curves.instances, 1);
+    }
+
+    #[test]
+    fn an_incomplete_mission_is_not_the_best_known() {
+        let mut incomplete = row("pso", "incomplete", 50.0);
+        incomplete.unserved = 2;
+        let rows = [
+            row(BOUND, "bound", 80.0),
+            row("ptcfa", "heuristic", 120.0),
+            incomplete,
+        ];
+        let refs: Vec<&ResultRow> = rows.iter().collect();
+        let r = InstanceReferences::of(Objective::MissionTime, &refs);
+        assert_eq!(r.best_known, Some(120.0));
+        assert_eq!(r.oracle, None);
+    }
 }

@@ -13,7 +13,7 @@ use uav_coalitions::SolveContext;
 use uav_coalitions_solvers::Registry;
 
 /// The paper's manifests, in the order `uavc paper` runs them.
-pub const MANIFESTS: [(&str, &str); 10] = [
+pub const MANIFESTS: [(&str, &str); 11] = [
     ("energy", include_str!("../manifests/energy.toml")),
     ("table2", include_str!("../manifests/table2.toml")),
     (
@@ -36,6 +36,10 @@ pub const MANIFESTS: [(&str, &str); 10] = [
     ("gap", include_str!("../manifests/gap.toml")),
     ("pso_budget", include_str!("../manifests/pso_budget.toml")),
     ("anytime", include_str!("../manifests/anytime.toml")),
+    (
+        "certified_gap",
+        include_str!("../manifests/certified_gap.toml"),
+    ),
 ];
 
 /// The figures the paper reports (a copy of `experiments/data/paper_numbers.toml`).

@@ -330,6 +330,15 @@ fn solve_accepts_the_planners_and_gap_reports_every_solver() {
         assert!(bound <= oracle + 1e-9);
         assert!(oracle <= v["pso_mission_time"].as_f64().unwrap() + 1e-9);
         assert!(bound <= v["ptcfa_mission_time"].as_f64().unwrap() + 1e-9);
+        // The best known is the best of every solver, the oracle's optimum included.
+        let best = v["best_known"].as_f64().unwrap();
+        assert!((best - oracle).abs() < 1e-9, "{best} vs {oracle}");
+        let certified = v["certified_gap"].as_f64().unwrap();
+        assert!((certified - 100.0 * (best - bound) / best).abs() < 1e-6);
+        let ptcfa = v["ptcfa_mission_time"].as_f64().unwrap();
+        let to_best = v["ptcfa_gap_to_best"].as_f64().unwrap();
+        assert!((to_best - 100.0 * (ptcfa - best) / best).abs() < 1e-6);
+        assert!(v["pso_certified_gap"].as_f64().unwrap() >= certified - 1e-9);
     }
     let out = uavc(&[
         "gap",
@@ -435,4 +444,43 @@ fn set_reaches_the_solver_and_the_older_flags_are_aliases() {
         );
         assert_eq!(err.trim().lines().count(), 1, "{err}");
     }
+}
+
+#[test]
+fn bound_prints_each_method_and_refuses_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = generate_file(dir.path(), "4", "4", "3");
+    let path = path.to_str().unwrap();
+    let mut values = Vec::new();
+    for method in ["transport", "dlp-transport", "dlp-sequencing"] {
+        let out = uavc(&["bound", path, "--method", method, "--json"]);
+        assert!(out.status.success(), "{method}: {}", stderr(&out));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(v["method"], method);
+        assert!(v["compute_ms"].as_f64().unwrap() >= 0.0);
+        values.push(v["lower_bound"].as_f64().unwrap());
+    }
+    assert!(values.windows(2).all(|w| w[0] <= w[1]), "{values:?}");
+    let out = uavc(&["solve", path, "--solver", "oracle", "--json"]);
+    let optimum: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(values[2] <= optimum["mission_time"].as_f64().unwrap() + 1e-9);
+    // The default is the strongest method, and the text form says how it was found.
+    let out = uavc(&["bound", path]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("dlp-sequencing") && text.contains("sequencing MILP"),
+        "{text}"
+    );
+
+    let out = uavc(&["bound", path, "--method", "lp"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("--method"), "{}", stderr(&out));
+    let missing = dir.path().join("missing.json");
+    let out = uavc(&["bound", missing.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("missing.json"), "{}", stderr(&out));
+    let bad = write_scenario(dir.path(), "bad.json", "{\"side\": -1}");
+    let out = uavc(&["bound", &bad]);
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(stderr(&out).lines().count(), 1, "{}", stderr(&out));
 }

@@ -9,13 +9,16 @@
 //!   instance (about 200 ms here), i.e. ≤ 250 ms;
 //! - ALNS plan evaluations at 20 × 20 (insertions scored incrementally): ≥ 50 000 per second,
 //!   measured as one 10 000-evaluation search (≤ 200 ms);
-//! - the LP lower bound on 20 × 20: no target, reported.
+//! - the default lower bound (`dlp-transport`) on 20 × 20: ≤ 5 s per instance (about 0.1 s
+//!   here); the free-heading `transport` bound beside it, no target;
+//! - the oracle on 6 × 6, proven optimal: ≤ 10 s per instance (`oracle_6x6`, four instances in
+//!   turn; the mean is what the target is about).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use uav_coalitions::{generate, GeneratorSettings, Objective, SolveContext, Solver};
 use uav_coalitions_solvers::{
-    mission_time_lower_bound, Alns, AlnsOptions, Ocfa, Oracle, Pso, Ptcfa,
+    lower_bound, mission_time_lower_bound, Alns, AlnsOptions, BoundMethod, Ocfa, Oracle, Pso, Ptcfa,
 };
 
 fn bench(c: &mut Criterion) {
@@ -65,6 +68,13 @@ fn bench(c: &mut Criterion) {
                 .mission_time
         })
     });
+    group.bench_function("bound_transport_20x20", |b| {
+        b.iter(|| {
+            lower_bound(black_box(&big), BoundMethod::Transport)
+                .unwrap()
+                .mission_time
+        })
+    });
     group.bench_function("alns_default_20x20", |b| {
         b.iter(|| {
             Alns::default()
@@ -97,6 +107,23 @@ fn bench(c: &mut Criterion) {
             let r = Oracle::default()
                 .solve(
                     black_box(&small[i]),
+                    &SolveContext::new(Objective::MissionTime),
+                )
+                .unwrap();
+            assert_eq!(r.status.as_str(), "optimal");
+            r.mission_time
+        })
+    });
+    let six: Vec<_> = (0..4)
+        .map(|seed| generate(&GeneratorSettings::new(6, 6).unwrap(), seed).unwrap())
+        .collect();
+    let mut i = 0;
+    group.bench_function("oracle_6x6", |b| {
+        b.iter(|| {
+            i = (i + 1) % six.len();
+            let r = Oracle::default()
+                .solve(
+                    black_box(&six[i]),
                     &SolveContext::new(Objective::MissionTime),
                 )
                 .unwrap();

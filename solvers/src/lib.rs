@@ -9,7 +9,8 @@
 //! - [`Alns`]: adaptive large-neighbourhood search over plans (destroy and repair operators,
 //!   simulated annealing), the strongest full-knowledge planner;
 //! - [`Oracle`]: exhaustive search over plans, proven optimal on small instances;
-//! - [`bound::mission_time_lower_bound`]: an LP lower bound (clarabel) for large ones;
+//! - [`bound::lower_bound`]: proven lower bounds on mission time ([`BoundMethod`]: the
+//!   transportation LP with free-heading or Dubins-longest-path reach, clarabel) for large ones;
 //! - [`registry`]: the [`Registry`] of [`SolverDescriptor`]s, the one list of solvers, with
 //!   their typed options ([`options`], declared with [`solver_options!`]).
 //!
@@ -50,7 +51,7 @@ macro_rules! builtin_solvers {
 builtin_solvers!(ptcfa, ocfa, pso, oracle, alns);
 
 pub use alns::{Alns, AlnsOptions};
-pub use bound::{mission_time_lower_bound, LowerBound};
+pub use bound::{lower_bound, mission_time_lower_bound, BoundMethod, LowerBound};
 pub use descriptor::{RegistryError, SolverDescriptor, SolverInfo, SolverKind};
 pub use ocfa::{Ocfa, OcfaRule};
 pub use oracle::{Oracle, OracleOptions};
@@ -60,7 +61,23 @@ pub use registry::Registry;
 
 use std::time::Instant;
 use uav_coalitions::engine::{run_online, run_plan, CoalitionRule, EngineOptions};
+use uav_coalitions::plan::PlanSimulator;
 use uav_coalitions::{MissionReport, Objective, Plan, Scenario, SolveError, Status};
+
+/// The full-knowledge plan simulator of `scenario` for planner `solver`, with an exact formation
+/// cache of `cache_entries` (planners preview the same coalitions from the same states over and
+/// over); `NeedsFullKnowledge` when locations are not all known at t = 0.
+pub(crate) fn full_knowledge_simulator<'s>(
+    solver: &str,
+    scenario: &'s Scenario,
+    cache_entries: usize,
+) -> Result<PlanSimulator<'s>, SolveError> {
+    Ok(PlanSimulator::new(scenario)
+        .ok_or_else(|| SolveError::NeedsFullKnowledge {
+            solver: solver.into(),
+        })?
+        .with_formation_cache(cache_entries))
+}
 
 /// Execute a planner's plan through the engine (the one yardstick) and report it; the compute
 /// time runs from `started` (planning included). An incomplete execution is `incomplete`.

@@ -116,6 +116,21 @@ pub fn non_negative(parameter: &str, value: f64) -> Result<(), ParameterError> {
     }
 }
 
+/// Check that a wall-clock limit is a positive number of seconds that fits a `Duration`.
+pub fn positive_seconds(parameter: &str, seconds: f64) -> Result<(), ParameterError> {
+    if seconds.is_finite()
+        && seconds > 0.0
+        && std::time::Duration::try_from_secs_f64(seconds).is_ok()
+    {
+        Ok(())
+    } else {
+        Err(ParameterError::new(
+            parameter,
+            format!("must be a positive number of seconds that fits a duration, got {seconds}"),
+        ))
+    }
+}
+
 /// Check that a count is at least one.
 pub fn at_least_one(parameter: &str, value: u64) -> Result<(), ParameterError> {
     if value >= 1 {

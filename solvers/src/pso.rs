@@ -168,12 +168,7 @@ impl Pso {
         seed: u64,
     ) -> Result<(Plan, f64), SolveError> {
         scenario.validate()?;
-        let start = PlanSimulator::new(scenario)
-            .ok_or_else(|| SolveError::NeedsFullKnowledge {
-                solver: "pso".into(),
-            })?
-            // Particles preview the same coalitions from the same states over and over.
-            .with_formation_cache(FORMATION_CACHE_ENTRIES);
+        let start = crate::full_knowledge_simulator("pso", scenario, FORMATION_CACHE_ENTRIES)?;
         let dims = scenario.uavs.len() * scenario.locations.len();
         let m = scenario.locations.len() as f64;
         let backend = |e: argmin::core::Error| SolveError::Backend {

@@ -29,6 +29,7 @@ pub use shortest::{dubins_pose_to_pose_length, shortest_distance_to_point};
 pub use stretch::{
     reachable_lengths, stretch_to_length, ReachableLengths, StretchedPath, STRETCH_TOLERANCE,
 };
+pub(crate) use two_segment::arc_then_tangent;
 pub use two_segment::{
     dlp_turn, dubins_longest_path, dubins_shortest_path, paper_exit_point, side_of, turning_center,
 };

@@ -1,5 +1,6 @@
-//! `uavc gap`: solvers against the oracle's optimum (small instances) or the LP lower bound, on
-//! generated instances. It is the `kind = "gap"` experiment with the same settings, run in
+//! `uavc gap`: solvers against the oracle's optimum (small instances), the best known value and
+//! the proven lower bound, on generated instances; `--json` gives each instance's `best_known`,
+//! `certified_gap` and `<solver>_gap_to_best`. It is the `kind = "gap"` experiment with the same settings, run in
 //! memory: the same instance seeds, units and statistics.
 
 use super::solve::parse_objective;
@@ -7,6 +8,7 @@ use super::SolverArgs;
 use crate::error::bad_input;
 use crate::gaps::{
     gap_statistics, gap_table_rows, objective_value, oracle_sentence, rows_by_instance,
+    InstanceReferences, GAP_COLUMNS,
 };
 use crate::manifest::{parse, ORACLE};
 use crate::output::Table;
@@ -16,7 +18,7 @@ use serde_json::json;
 use std::num::NonZeroUsize;
 use std::sync::Arc;
 use uav_coalitions::Objective;
-use uav_coalitions_solvers::Registry;
+use uav_coalitions_solvers::{BoundMethod, Registry};
 
 #[derive(Args, Debug)]
 pub struct GapArgs {
@@ -141,6 +143,7 @@ pub fn run(args: GapArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
             let first = instance[0];
             let oracle = instance.iter().find(|r| r.solver == ORACLE);
             let bound = instance.iter().find(|r| r.solver == BOUND);
+            let refs = InstanceReferences::of(objective, instance);
             let mut v = json!({
                 "seed": first.seed,
                 "uavs": first.uavs,
@@ -152,10 +155,19 @@ pub fn run(args: GapArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
                 "oracle_status": oracle.map_or("skipped", |o| o.status.as_str()),
                 "oracle_compute_ms": oracle.and_then(|o| o.compute_ms),
                 "lower_bound": bound.and_then(|b| b.mission_time),
+                "bound_method": BoundMethod::default().as_str(),
+                "bound_compute_ms": bound.and_then(|b| b.compute_ms),
+                "best_known": refs.best_known,
+                "certified_gap": refs.best_known.and_then(|b| refs.certified_gap(b)),
             });
             for r in instance.iter().filter(|r| args.solvers.contains(&r.solver)) {
+                let value = objective_value(objective, r).filter(|_| r.is_complete());
                 v[format!("{}_mission_time", r.solver)] = json!(r.mission_time);
                 v[format!("{}_objective", r.solver)] = json!(objective_value(objective, r));
+                v[format!("{}_gap_to_best", r.solver)] =
+                    json!(value.and_then(|x| refs.gap_to_best(x)));
+                v[format!("{}_certified_gap", r.solver)] =
+                    json!(value.and_then(|x| refs.certified_gap(x)));
                 v[format!("{}_status", r.solver)] = json!(r.status);
                 v[format!("{}_compute_ms", r.solver)] = json!(r.compute_ms);
             }
@@ -171,8 +183,9 @@ pub fn run(args: GapArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
     }
     println!(
         "Gap (%) of each solver's {objective} to the oracle's proven optimum (instances with at most \
-         {} UAVs) and to the LP lower bound. {}",
+         {} UAVs), to the best known value and to the proven lower bound ({}). {}\n{GAP_COLUMNS}",
         args.oracle_max_uavs,
+        BoundMethod::default().as_str(),
         oracle_sentence(&rows)
     );
     print!("{}", table.render());

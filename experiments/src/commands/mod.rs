@@ -1,6 +1,7 @@
 //! The `uavc` subcommands, one module each, and what they share: number checks, scenario and
 //! manifest loading, shards, and solver parameters from the command line.
 
+pub mod bound;
 pub mod compare;
 pub mod dubins;
 pub mod energy;

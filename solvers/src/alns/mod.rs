@@ -28,7 +28,7 @@ pub mod operators;
 pub mod schedule;
 
 use crate::descriptor::{SolverDescriptor, SolverInfo, SolverKind};
-use crate::options::{at_least_one, ParameterError, SolverOptions};
+use crate::options::{at_least_one, positive_seconds, ParameterError, SolverOptions};
 use crate::{plan_report, Ptcfa};
 use operators::{destroy, repair, Destroy, Repair, Weights};
 use rand::{RngExt, SeedableRng};
@@ -81,12 +81,7 @@ impl SolverOptions for AlnsOptions {
         at_least_one("segment", self.segment)?;
         at_least_one("member_sets", self.member_sets as u64)?;
         if let Some(s) = self.max_seconds {
-            if !s.is_finite() || s <= 0.0 || Duration::try_from_secs_f64(s).is_err() {
-                return Err(ParameterError::new(
-                    "max_seconds",
-                    format!("must be a positive number of seconds that fits a duration, got {s}"),
-                ));
-            }
+            positive_seconds("max_seconds", s)?;
         }
         let share = |name: &str, value: f64| {
             if (0.0..=1.0).contains(&value) {
@@ -187,11 +182,7 @@ impl Alns {
     ) -> Result<AlnsRun, SolveError> {
         scenario.validate()?;
         let started = Instant::now();
-        let start = PlanSimulator::new(scenario)
-            .ok_or_else(|| SolveError::NeedsFullKnowledge {
-                solver: Alns::NAME.into(),
-            })?
-            .with_formation_cache(FORMATION_CACHE_ENTRIES);
+        let start = crate::full_knowledge_simulator(Alns::NAME, scenario, FORMATION_CACHE_ENTRIES)?;
         let o = &self.options;
         let deadline = [
             o.max_seconds.and_then(|s| Duration::try_from_secs_f64(s).ok()),

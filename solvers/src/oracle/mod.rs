@@ -2,14 +2,17 @@
 //! (orderings of the locations × non-empty member subsets, each covering its location with the
 //! resources left by the coalitions before it), for small full-knowledge instances.
 //!
-//! Depth-first search with two prunings that keep it exact:
+//! Depth-first search with prunings that keep it exact:
 //! - **partial-order reduction**: adjacent coalitions with disjoint members commute (their
 //!   formation instants depend only on their own members), so of the two orders only the one
 //!   with the smaller location first is explored;
-//! - **branch and bound**: a prefix's arrivals are final, and every unserved location still needs
-//!   a UAV that holds something it requires to fly there, at least the free-heading shortest
-//!   distance from that UAV's pose when it became free (mission-time objective; for
-//!   coalition time only the prefix's sum is used, since waiting UAVs move).
+//! - **branch and bound** ([`CompletionBound`]): a prefix's arrivals are final, and every
+//!   unserved location still needs a covering coalition whose members can be there no earlier
+//!   than their Dubins-longest-path reach (mission-time objective; for coalition time only the
+//!   prefix's sum is used, since waiting UAVs move);
+//! - **a warm start**: ALNS's plan is the first incumbent (only a value to beat; the search still
+//!   proves it or finds better), and with the mission-time objective the search stops at once
+//!   when the incumbent meets the model-aware lower bound ([`crate::bound`]).
 //!
 //! A budget of previewed coalitions (and optionally seconds) turns an unfinished search into
 //! `budget-exceeded` with the best plan found.
@@ -20,12 +23,15 @@
 //! beat the oracle (a negative gap). The LP bound holds for every mission.
 
 use crate::descriptor::{SolverDescriptor, SolverInfo, SolverKind};
-use crate::options::{at_least_one, ParameterError, SolverOptions};
-use crate::plan_report;
+use crate::options::{at_least_one, positive_seconds, ParameterError, SolverOptions};
+use crate::bound::{lower_bound, BoundMethod};
+use crate::{plan_report, Alns};
 use std::time::{Duration, Instant};
 use uav_coalitions::coalition::covers;
-use uav_coalitions::geometry::shortest_distance_to_point;
 use uav_coalitions::plan::PlanSimulator;
+
+mod completion;
+pub use completion::CompletionBound;
 use uav_coalitions::{
     MissionReport, Objective, Plan, Scenario, SolveContext, SolveError, Solver, Status,
 };
@@ -39,18 +45,15 @@ crate::solver_options! {
         pub max_seconds: Option<f64> = None,
         /// Partial-order reduction and branch and bound; off only to check them.
         pub prune: bool = true,
+        /// Start from ALNS's plan as the incumbent (with `prune`); off only to check it.
+        pub warm_start: bool = true,
     }
 }
 
 impl SolverOptions for OracleOptions {
     fn validate(&self) -> Result<(), ParameterError> {
         if let Some(s) = self.max_seconds {
-            if !s.is_finite() || s <= 0.0 || Duration::try_from_secs_f64(s).is_err() {
-                return Err(ParameterError::new(
-                    "max_seconds",
-                    format!("must be a positive number of seconds that fits a duration, got {s}"),
-                ));
-            }
+            positive_seconds("max_seconds", s)?;
         }
         if let Some(m) = self.max_plans {
             at_least_one("max_plans", m)?;
@@ -94,9 +97,7 @@ impl Oracle {
         time_limit: Option<Duration>,
     ) -> Result<OracleResult, SolveError> {
         scenario.validate()?;
-        let start = PlanSimulator::new(scenario).ok_or_else(|| SolveError::NeedsFullKnowledge {
-            solver: "oracle".into(),
-        })?;
+        let start = crate::full_knowledge_simulator(Oracle::NAME, scenario, FORMATION_CACHE_ENTRIES)?;
         if scenario.uavs.len() > 24 {
             return Err(SolveError::InvalidParameter {
                 parameter: "uavs".into(),
@@ -123,8 +124,26 @@ impl Oracle {
             plans: 0,
             exhausted: false,
             started: Instant::now(),
+            completion: CompletionBound::new(scenario),
         };
-        search.dfs(&start, None);
+        if self.options.prune && self.options.warm_start {
+            let incumbent = Alns::default().search(scenario, objective, 0, time_limit)?;
+            if incumbent.plan.coalitions.len() == scenario.locations.len() {
+                search.best_value = incumbent.value;
+                search.best_plan = Some(incumbent.plan);
+            }
+        }
+        let proven_at_root = self.options.prune
+            && objective == Objective::MissionTime
+            && search.best_plan.is_some()
+            // The transportation bound: milliseconds, where the MILP would cost more than the
+            // search it might save on small instances.
+            && lower_bound(scenario, BoundMethod::DlpTransport)?
+                .mission_time
+                .is_some_and(|b| search.best_value <= b + TIE);
+        if !proven_at_root {
+            search.dfs(&start, None);
+        }
         Ok(OracleResult {
             plan: search.best_plan,
             value: search.best_value,
@@ -143,7 +162,12 @@ struct Search<'o> {
     plans: u64,
     exhausted: bool,
     started: Instant,
+    completion: CompletionBound<'o>,
 }
+
+/// Formations remembered across the search: the same coalition from the same member states recurs
+/// in many branches (the cache is exact, see [`PlanSimulator::with_formation_cache`]).
+const FORMATION_CACHE_ENTRIES: usize = 200_000;
 
 /// Values closer than this are equal for pruning (only one optimum is needed).
 const TIE: f64 = 1e-9;
@@ -153,50 +177,6 @@ fn objective_value(sim: &PlanSimulator<'_>, objective: Objective) -> f64 {
         Objective::MissionTime => sim.mission_time(),
         Objective::CoalitionTime => sim.total_coalition_time(),
     }
-}
-
-/// A lower bound on the objective of every completion of `sim` (see the module docs);
-/// infinity when no completion can cover the unserved locations.
-pub fn completion_bound(sim: &PlanSimulator<'_>, objective: Objective) -> f64 {
-    let scenario = sim.scenario();
-    let types = scenario.resource_types();
-    // Resources left must cover what is still required.
-    for t in 0..types {
-        let left: u64 = sim.uavs().iter().map(|u| u.remaining[t] as u64).sum();
-        let needed: u64 = (0..scenario.locations.len())
-            .filter(|&j| !sim.is_served(j))
-            .map(|j| scenario.locations[j].requirement[t] as u64)
-            .sum();
-        if left < needed {
-            return f64::INFINITY;
-        }
-    }
-    let mut bound = objective_value(sim, objective);
-    if objective == Objective::CoalitionTime {
-        return bound;
-    }
-    for (j, l) in scenario.locations.iter().enumerate() {
-        if sim.is_served(j) {
-            continue;
-        }
-        let needs_any = l.requirement.iter().any(|&r| r > 0);
-        let mut earliest = f64::INFINITY;
-        for u in sim.uavs() {
-            let useful = !needs_any
-                || l.requirement
-                    .iter()
-                    .zip(&u.remaining)
-                    .any(|(&r, &h)| r > 0 && h > 0);
-            if !useful {
-                continue;
-            }
-            let d = shortest_distance_to_point(&u.pose, &l.position, scenario.min_turn_radius)
-                .unwrap_or(0.0);
-            earliest = earliest.min(u.free_at + d / scenario.speed);
-        }
-        bound = bound.max(earliest);
-    }
-    bound
 }
 
 impl Search<'_> {
@@ -247,6 +227,16 @@ impl Search<'_> {
                 ) {
                     continue;
                 }
+                let cutoff = self.best_value - TIE;
+                let mission_time = self.objective == Objective::MissionTime;
+                if prune
+                    && mission_time
+                    && members.iter().any(|&k| {
+                        self.completion.first_arrival(&sim.uavs()[k], j, true) >= cutoff
+                    })
+                {
+                    continue; // a member cannot be there in time: no need to form it
+                }
                 if self.out_of_budget() {
                     return;
                 }
@@ -254,10 +244,13 @@ impl Search<'_> {
                 let Ok(formation) = sim.preview(j, &members) else {
                     continue;
                 };
+                if prune && mission_time && formation.arrival >= cutoff {
+                    continue;
+                }
                 let mut child = sim.clone();
                 child.commit(formation);
                 let key = if prune {
-                    let bound = completion_bound(&child, self.objective);
+                    let bound = self.completion.of(&child, self.objective, self.best_value - TIE);
                     if bound >= self.best_value - TIE {
                         continue;
                     }
@@ -330,7 +323,7 @@ mod tests {
     fn pruned_search_finds_the_plain_enumeration_optimum() {
         let mut compared = 0;
         for seed in 0..200u64 {
-            let (n, m) = [(2, 2), (3, 2), (2, 3), (3, 3)][(seed % 4) as usize];
+            let (n, m) = [(2, 2), (3, 2), (2, 3), (3, 3), (4, 3)][(seed % 5) as usize];
             let settings = GeneratorSettings {
                 capacity_max: Some(2),
                 ..GeneratorSettings::new(n, m).unwrap()
@@ -359,6 +352,30 @@ mod tests {
             }
         }
         assert!(compared >= 400); // 200 instances × 2 objectives
+    }
+
+    #[test]
+    fn the_warm_start_changes_the_work_not_the_optimum() {
+        for seed in 0..30 {
+            let s = generate(&GeneratorSettings::new(4, 4).unwrap(), seed).unwrap();
+            for objective in Objective::ALL {
+                let warm = Oracle::default().search(&s, objective, None).unwrap();
+                let cold = Oracle::new(OracleOptions {
+                    warm_start: false,
+                    ..OracleOptions::default()
+                })
+                .unwrap()
+                .search(&s, objective, None)
+                .unwrap();
+                assert!(warm.finished && cold.finished);
+                assert!(
+                    (warm.value - cold.value).abs() < 1e-9,
+                    "seed {seed} {objective}: {} vs {}",
+                    warm.value,
+                    cold.value
+                );
+            }
+        }
     }
 
     #[test]

@@ -1,0 +1,83 @@
+//! `uavc bound`: a proven lower bound on the mission time of every mission of one scenario, by
+//! one of the [`BoundMethod`]s, with how it was found.
+
+use super::load_scenario;
+use clap::Args;
+use serde_json::json;
+use std::path::PathBuf;
+use uav_coalitions_solvers::{lower_bound, BoundMethod};
+
+/// The method names, for clap (the list lives in the solvers crate).
+fn method_names() -> Vec<&'static str> {
+    BoundMethod::ALL.iter().map(|m| m.as_str()).collect()
+}
+
+#[derive(Args, Debug)]
+pub struct BoundArgs {
+    /// Scenario JSON.
+    scenario: PathBuf,
+    /// How UAVs' reach times are bounded.
+    #[arg(long, default_value_t = BoundMethod::default().as_str().to_string(),
+          value_parser = clap::builder::PossibleValuesParser::new(method_names()))]
+    method: String,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run(args: BoundArgs) -> anyhow::Result<()> {
+    let scenario = load_scenario(&args.scenario)?;
+    // Clap admits only the listed names.
+    let method: BoundMethod = args.method.parse().map_err(anyhow::Error::msg)?;
+    let bound = lower_bound(&scenario, method)?;
+    if args.json {
+        let value = json!({
+            "lower_bound": bound.mission_time,
+            "method": method.as_str(),
+            "compute_ms": bound.compute_ms,
+            "lp_solves": bound.lp_solves,
+            "candidates": bound.candidates,
+            "arrival_intervals": bound.arrival_intervals,
+            "milp_binaries": bound.milp_binaries,
+            "milp_nodes": bound.milp_nodes,
+            "milp_optimal": bound.milp_optimal,
+            "uavs": scenario.uavs.len(),
+            "locations": scenario.locations.len(),
+        });
+        println!("{}", serde_json::to_string_pretty(&value)?);
+        return Ok(());
+    }
+    match bound.mission_time {
+        Some(t) => println!("Lower bound on mission time: {t:.6} s"),
+        None => println!("No mission can serve every location: the capacities fall short."),
+    }
+    println!(
+        "  method            {} ({})",
+        method.as_str(),
+        method.about()
+    );
+    println!("  time              {:.3} ms", bound.compute_ms);
+    println!(
+        "  bisection         {} LPs over {} candidate times",
+        bound.lp_solves, bound.candidates
+    );
+    if let Some(binaries) = bound.milp_binaries {
+        println!(
+            "  sequencing MILP   {binaries} binaries, {} nodes, {}",
+            bound.milp_nodes,
+            if bound.milp_optimal {
+                "solved to optimality"
+            } else {
+                "node budget used up: its best proven bound"
+            }
+        );
+    }
+    if method != BoundMethod::Transport {
+        println!(
+            "  arrival searches  {} intervals over {} UAV–location pairs",
+            bound.arrival_intervals,
+            scenario.uavs.len() * scenario.locations.len()
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,426 @@
+//! Lower bounds on mission time, for instances too large for the oracle: [`lower_bound`] with a
+//! [`BoundMethod`], and [`mission_time_lower_bound`] with the default method.
+//!
+//! Both methods are the same transportation relaxation with a different notion of "UAV k can
+//! serve location j by time T" (`reach[k][j] ≤ T`):
+//!
+//! - [`BoundMethod::Transport`]: reach = d_kj / v, d_kj the free-heading shortest distance from
+//!   k's start pose to j (a lower bound on any flight there);
+//! - [`BoundMethod::DlpTransport`]: reach = the earliest instant any coalition of
+//!   k can arrive at j — its first coalition flies a Dubins longest path from wherever its search
+//!   flight has taken it ([`uav_coalitions::reach::earliest_arrival_bound`], proven), and a later
+//!   one follows an earlier arrival at some location i by at least the straight distance:
+//!   reach_kj = min(E_kj, min_i E_ki + |ij| / v), with E_kj also at least d_kj / v. Chains of
+//!   more than two visits are no shorter (triangle inequality).
+//!
+//! - [`BoundMethod::DlpSequencing`] (the default): `dlp-transport`, raised where the instance is
+//!   small ([`MAX_BINARIES`]) by the optimum of a MILP with the same reach times, one arrival
+//!   time per location shared by its members, and each UAV's coalitions in sequence
+//!   ([`sequencing`] module).
+//!
+//! For a given T the relaxation asks for flows f_kjc ≥ 0 of each type c from UAVs that reach j
+//! by T that meet every requirement without exceeding any capacity, and one such UAV for every
+//! location that requires nothing. A complete mission with mission time T makes the relaxation
+//! at T feasible (its members reach their locations by T and hand over at most what they hold),
+//! so the smallest candidate T (a reach value) at which it is feasible bounds every mission's
+//! time from below, online rules and plans alike; feasibility is monotone in T, so bisection
+//! finds it.
+//!
+//! The LP is solved with clarabel through good_lp, as a least-shortfall problem (slack s_jc on
+//! each requirement, minimise Σ s): its data are integers and it is a transportation problem per
+//! type, so the least shortfall is an integer, and "feasible" means "shortfall < 0.5" — robust to
+//! the interior-point solver's tolerances.
+
+mod sequencing;
+pub use sequencing::{MAX_BINARIES, NODE_LIMIT};
+
+use good_lp::{constraint, variable, Expression, ProblemVariables, Solution, SolverModel};
+use std::fmt;
+use std::str::FromStr;
+use std::time::Instant;
+use uav_coalitions::flight::SearchRule;
+use uav_coalitions::geometry::shortest_distance_to_point;
+use uav_coalitions::reach::earliest_arrival_bound;
+use uav_coalitions::{Scenario, SolveError};
+
+/// Declares the bound methods once: the enum, its names and its one-line descriptions.
+macro_rules! bound_methods {
+    ($($(#[$doc:meta])* $variant:ident = $name:literal, $about:literal;)*) => {
+        /// How the reach times of the relaxation are found (module docs).
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+        pub enum BoundMethod {
+            $($(#[$doc])* $variant,)*
+        }
+
+        impl BoundMethod {
+            /// Every method, in the order `uavc bound --help` lists them.
+            pub const ALL: &'static [BoundMethod] = &[$(BoundMethod::$variant),*];
+
+            pub fn as_str(self) -> &'static str {
+                match self { $(BoundMethod::$variant => $name,)* }
+            }
+
+            /// One line on what the method assumes.
+            pub fn about(self) -> &'static str {
+                match self { $(BoundMethod::$variant => $about,)* }
+            }
+        }
+    };
+}
+
+bound_methods! {
+    /// Free-heading shortest distances from the start poses.
+    Transport = "transport", "transportation LP, reach by the free-heading shortest distance from the start pose";
+    /// Dubins-longest-path first legs along the search flight, straight legs after.
+    DlpTransport = "dlp-transport", "transportation LP, reach by the DLP first leg along the search flight, straight legs after";
+    /// `dlp-transport`, and the sequencing MILP where the instance is small enough.
+    #[default]
+    DlpSequencing = "dlp-sequencing", "dlp-transport, raised by a MILP with shared arrival times and each UAV's coalitions in sequence where it is small";
+}
+
+impl fmt::Display for BoundMethod {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl FromStr for BoundMethod {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        BoundMethod::ALL
+            .iter()
+            .copied()
+            .find(|m| m.as_str() == s)
+            .ok_or_else(|| {
+                let names: Vec<&str> = BoundMethod::ALL.iter().map(|m| m.as_str()).collect();
+                format!("unknown bound method '{s}' (known: {})", names.join(", "))
+            })
+    }
+}
+
+/// The bound and how it was found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LowerBound {
+    /// Seconds; `None` when no mission can serve every location (capacities fall short).
+    pub mission_time: Option<f64>,
+    pub method: BoundMethod,
+    /// LPs solved during the bisection.
+    pub lp_solves: usize,
+    /// Distinct reach values, the bisection's candidates.
+    pub candidates: usize,
+    /// Time intervals the earliest-arrival searches examined (zero for `transport`).
+    pub arrival_intervals: usize,
+    /// Binary variables of the sequencing MILP, when it was solved (`dlp-sequencing` on a small
+    /// enough instance).
+    pub milp_binaries: Option<usize>,
+    /// Branch-and-bound nodes of the MILP, and whether it was solved to optimality (else its
+    /// best proven bound was used).
+    pub milp_nodes: u64,
+    pub milp_optimal: bool,
+    pub compute_ms: f64,
+}
+
+pub(crate) fn backend(reason: impl ToString) -> SolveError {
+    SolveError::Backend {
+        solver: "bound".into(),
+        reason: reason.to_string(),
+    }
+}
+
+/// Whether the relaxation is feasible when UAV k reaches location j iff `reach[k][j]`.
+fn relaxation_feasible(scenario: &Scenario, reach: &[Vec<bool>]) -> Result<bool, SolveError> {
+    let types = scenario.resource_types();
+    for (j, l) in scenario.locations.iter().enumerate() {
+        if l.requirement.iter().all(|&r| r == 0) && !reach.iter().any(|r| r[j]) {
+            return Ok(false);
+        }
+    }
+    let mut vars = ProblemVariables::new();
+    let mut supply: Vec<Vec<Expression>> =
+        vec![vec![Expression::default(); types]; scenario.locations.len()];
+    let mut usage: Vec<Vec<Expression>> =
+        vec![vec![Expression::default(); types]; scenario.uavs.len()];
+    for (k, u) in scenario.uavs.iter().enumerate() {
+        for (j, l) in scenario.locations.iter().enumerate() {
+            if !reach[k][j] {
+                continue;
+            }
+            for (c, (&required, &capacity)) in l.requirement.iter().zip(&u.capacity).enumerate() {
+                if required > 0 && capacity > 0 {
+                    let f = vars.add(variable().min(0.0));
+                    supply[j][c] += f;
+                    usage[k][c] += f;
+                }
+            }
+        }
+    }
+    let mut slacks = Vec::new();
+    let mut rows = Vec::new();
+    for (l, supplied) in scenario.locations.iter().zip(&supply) {
+        for (&r, expression) in l.requirement.iter().zip(supplied) {
+            if r == 0 {
+                continue;
+            }
+            let s = vars.add(variable().min(0.0));
+            slacks.push(s);
+            rows.push(constraint!(expression.clone() + s >= r as f64));
+        }
+    }
+    if slacks.is_empty() {
+        return Ok(true);
+    }
+    let total_slack: Expression = slacks.iter().copied().sum();
+    let mut model = vars.minimise(total_slack.clone()).using(good_lp::clarabel);
+    for row in rows {
+        model = model.with(row);
+    }
+    for (u, used) in scenario.uavs.iter().zip(&usage) {
+        for (&capacity, expression) in u.capacity.iter().zip(used) {
+            if capacity > 0 {
+                model = model.with(constraint!(expression.clone() <= capacity as f64));
+            }
+        }
+    }
+    let solution = model.solve().map_err(backend)?;
+    Ok(solution.eval(&total_slack) < 0.5)
+}
+
+/// The lower bound by the default method ([`BoundMethod::DlpTransport`]).
+pub fn mission_time_lower_bound(scenario: &Scenario) -> Result<LowerBound, SolveError> {
+    lower_bound(scenario, BoundMethod::default())
+}
+
+/// Reach times (seconds) by UAV and location, and the arrival-search intervals they took.
+fn reach_times(
+    scenario: &Scenario,
+    method: BoundMethod,
+) -> Result<(Vec<Vec<f64>>, usize), SolveError> {
+    let v = scenario.speed;
+    let radius = scenario.min_turn_radius;
+    let search = SearchRule::for_scenario(scenario);
+    let mut intervals = 0;
+    let mut times = Vec::with_capacity(scenario.uavs.len());
+    for u in &scenario.uavs {
+        let mut row = Vec::with_capacity(scenario.locations.len());
+        let mut shortest_row = Vec::with_capacity(scenario.locations.len());
+        for l in &scenario.locations {
+            let shortest =
+                shortest_distance_to_point(&u.pose, &l.position, radius).map_err(backend)? / v;
+            let first = match method {
+                BoundMethod::Transport => shortest,
+                BoundMethod::DlpTransport | BoundMethod::DlpSequencing => {
+                    let arrival =
+                        earliest_arrival_bound(&search, &u.pose, 0.0, &l.position, radius)
+                            .map_err(backend)?;
+                    intervals += arrival.intervals;
+                    arrival.time.max(shortest)
+                }
+            };
+            row.push(first);
+            shortest_row.push(shortest);
+        }
+        if method != BoundMethod::Transport {
+            // A later coalition follows an earlier arrival by at least the straight distance;
+            // and any flight from the start pose is at least the free-heading shortest one.
+            let first = row.clone();
+            for (j, l) in scenario.locations.iter().enumerate() {
+                for (i, k) in scenario.locations.iter().enumerate() {
+                    row[j] = row[j].min(first[i] + (l.position - k.position).norm() / v);
+                }
+                row[j] = row[j].max(shortest_row[j]);
+            }
+        }
+        times.push(row);
+    }
+    Ok((times, intervals))
+}
+
+/// The lower bound on the mission time of every complete mission of `scenario` by `method`.
+pub fn lower_bound(scenario: &Scenario, method: BoundMethod) -> Result<LowerBound, SolveError> {
+    scenario.validate()?;
+    let started = Instant::now();
+    let (times, arrival_intervals) = reach_times(scenario, method)?;
+    let mut candidates: Vec<f64> = times.iter().flatten().copied().collect();
+    candidates.sort_by(f64::total_cmp);
+    candidates.dedup();
+    let lp_solves = std::cell::Cell::new(0);
+    let feasible_at = |t: f64| -> Result<bool, SolveError> {
+        lp_solves.set(lp_solves.get() + 1);
+        let reach: Vec<Vec<bool>> = times
+            .iter()
+            .map(|row| row.iter().map(|&d| d <= t).collect())
+            .collect();
+        relaxation_feasible(scenario, &reach)
+    };
+    let last = candidates.len() - 1;
+    let found = |mission_time: Option<f64>, milp_binaries: Option<usize>| LowerBound {
+        mission_time,
+        method,
+        lp_solves: lp_solves.get(),
+        candidates: candidates.len(),
+        arrival_intervals,
+        milp_binaries,
+        milp_nodes: 0,
+        milp_optimal: false,
+        compute_ms: started.elapsed().as_secs_f64() * 1e3,
+    };
+    if !feasible_at(candidates[last])? {
+        return Ok(found(None, None));
+    }
+    // Invariant: infeasible below `low` (or low = 0), feasible at `high`.
+    let (mut low, mut high) = (0usize, last);
+    while low < high {
+        let mid = (low + high) / 2;
+        if feasible_at(candidates[mid])? {
+            high = mid;
+        } else {
+            low = mid + 1;
+        }
+    }
+    let transport = candidates[high];
+    if method == BoundMethod::DlpSequencing {
+        if let Some(milp) = sequencing::sequencing_bound(scenario, &times)? {
+            // Shaded by the LP solver's tolerances.
+            let value = milp.value * (1.0 - 1e-9) - 1e-7;
+            let mut bound = found(
+                Some(transport.max(value)),
+                Some(sequencing::binaries(scenario)),
+            );
+            bound.milp_nodes = milp.nodes;
+            bound.milp_optimal = milp.optimal;
+            return Ok(bound);
+        }
+    }
+    Ok(found(Some(transport), None))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Alns, Ocfa, Oracle, Ptcfa};
+    use uav_coalitions::{generate, GeneratorSettings, Objective, SolveContext, Solver, Status};
+
+    #[test]
+    fn method_names_round_trip() {
+        for &m in BoundMethod::ALL {
+            assert_eq!(m.as_str().parse::<BoundMethod>().unwrap(), m);
+        }
+        let err = "lp".parse::<BoundMethod>().unwrap_err();
+        assert!(err.contains("dlp-transport"), "{err}");
+    }
+
+    /// Every method on 500 small instances: never above the proven optimum, and each method at
+    /// least as strong as the one before it.
+    #[test]
+    fn never_above_the_oracle_optimum_on_500_instances() {
+        let mut checked = 0;
+        let mut milp_optimal = 0;
+        for (uavs, locations, seeds) in [(2, 2, 100), (3, 3, 200), (4, 3, 100), (3, 4, 100)] {
+            for seed in 0..seeds {
+                let s = generate(&GeneratorSettings::new(uavs, locations).unwrap(), seed).unwrap();
+                let r = Oracle::default()
+                    .solve(&s, &SolveContext::new(Objective::MissionTime))
+                    .unwrap();
+                assert_eq!(r.status, Status::Optimal);
+                let bounds: Vec<LowerBound> = BoundMethod::ALL
+                    .iter()
+                    .map(|&m| lower_bound(&s, m).unwrap())
+                    .collect();
+                let values: Vec<f64> = bounds.iter().map(|b| b.mission_time.unwrap()).collect();
+                for (b, v) in bounds.iter().zip(&values) {
+                    assert!(
+                        *v <= r.mission_time + 1e-9,
+                        "{uavs}x{locations} seed {seed} {}: {v} > {}",
+                        b.method,
+                        r.mission_time
+                    );
+                }
+                assert!(values.windows(2).all(|w| w[0] <= w[1]), "{values:?}");
+                assert!(bounds[2].milp_binaries.is_some());
+                milp_optimal += usize::from(bounds[2].milp_optimal);
+                checked += 1;
+            }
+        }
+        assert_eq!(checked, 500);
+        assert!(
+            milp_optimal > 250,
+            "the MILP was solved on only {milp_optimal} instances"
+        );
+    }
+
+    #[test]
+    fn the_sequencing_bound_is_below_every_solver_at_5x5() {
+        for seed in 0..10 {
+            let s = generate(&GeneratorSettings::new(5, 5).unwrap(), seed).unwrap();
+            let bound = mission_time_lower_bound(&s).unwrap();
+            assert_eq!(bound.method, BoundMethod::DlpSequencing);
+            assert!(bound.milp_binaries.is_some());
+            let b = bound.mission_time.unwrap();
+            for solver in [
+                &Ptcfa as &dyn Solver,
+                &Ocfa,
+                &Alns::default(),
+                &Oracle::default(),
+            ] {
+                let r = solver
+                    .solve(&s, &SolveContext::new(Objective::MissionTime))
+                    .unwrap();
+                assert!(
+                    b <= r.mission_time + 1e-9,
+                    "seed {seed}: {b} > {}",
+                    r.mission_time
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn never_above_the_oracle_optimum() {
+        for seed in 0..40 {
+            let s = generate(&GeneratorSettings::new(3, 3).unwrap(), seed).unwrap();
+            let bound = lower_bound(&s, BoundMethod::Transport)
+                .unwrap()
+                .mission_time
+                .unwrap();
+            let r = Oracle::default()
+                .solve(&s, &SolveContext::new(Objective::MissionTime))
+                .unwrap();
+            assert_eq!(r.status, Status::Optimal);
+            assert!(
+                bound <= r.mission_time + 1e-9,
+                "seed {seed}: {bound} > {}",
+                r.mission_time
+            );
+            assert!(bound > 0.0);
+        }
+    }
+
+    #[test]
+    fn never_above_any_solver_on_larger_instances() {
+        for seed in 0..20 {
+            let s = generate(&GeneratorSettings::new(15, 15).unwrap(), seed).unwrap();
+            let bound = mission_time_lower_bound(&s).unwrap().mission_time.unwrap();
+            for solver in [&Ptcfa as &dyn Solver, &Ocfa, &Alns::default()] {
+                let r = solver
+                    .solve(&s, &SolveContext::new(Objective::MissionTime))
+                    .unwrap();
+                assert!(bound <= r.mission_time + 1e-9);
+            }
+        }
+    }
+
+    #[test]
+    fn short_capacity_has_no_bound() {
+        let settings = GeneratorSettings {
+            feasibility_filter: false,
+            capacity_max: Some(0),
+            ..GeneratorSettings::new(3, 3).unwrap()
+        };
+        let s = (0..20)
+            .map(|seed| generate(&settings, seed).unwrap())
+            .find(|s| !s.has_enough_capacity())
+            .unwrap();
+        assert_eq!(mission_time_lower_bound(&s).unwrap().mission_time, None);
+    }
+}

@@ -1,0 +1,425 @@
+//! A proven lower bound on when a free UAV can arrive at a location as a coalition member:
+//! [`earliest_arrival_bound`], the geometric core of the model-aware mission-time bound.
+//!
+//! A UAV that is free at time t₀ with pose P₀ flies search flight (deterministic, see
+//! [`SearchRule`]) until its next coalition forms at some instant t ≥ t₀; it then flies its
+//! Dubins longest path (DLP), stretched to the coalition's common length D* ≥ L(pose(t), r_min),
+//! and arrives at t + D*/v. So every arrival of its next coalition at location j is at least
+//!
+//! > E = inf over t ≥ t₀ of F(t),  F(t) = t + L(pose(t), j) / v,
+//!
+//! where L is the DLP length at r_min. E is what this module bounds from below, with a proof:
+//!
+//! - **Pointing instants.** L jumps *down* where the heading points exactly at j (the DLP flies
+//!   straight there; a hair off, it turns away through almost a full loop). On a straight piece
+//!   the heading is fixed, so j is on the forward ray for the whole piece or never; on a
+//!   counter-clockwise arc it points at j once per loop, at the tangent point of j's tangent to
+//!   the circle. These instants are found in closed form and F is evaluated there exactly.
+//! - **Everywhere else**, F equals F̃ = t + L̃/v where L̃ is the DLP length with a full loop at
+//!   the pointing instants (the turn's length as the target approaches the heading line from
+//!   either side; both sides agree, mirror images, as they do when j is exactly behind). F̃ is
+//!   continuous and, per unit of flown length s, |dL̃/ds| ≤ rκ + (1 + rκ)(1 + g(ρ)), with κ the
+//!   piece's curvature, r the DLP radius, ρ a lower bound on the UAV's distance to j and
+//!   g(T) = (2r² + T²) / (T √(T² + r²)). Proof sketch: L̃ = rω + T with T = √(D² − r²) the
+//!   tangent length and D the distance from the DLP's centre c to j; the centre moves by
+//!   |dc| ≤ (1 + rκ) ds; the exit heading ψ ± asin(r/D) turns by at most |dc|/D + r|dD|/(DT);
+//!   ω turns by that plus κ ds; dT = (D/T) dD; and since c lies on the side of the heading line
+//!   away from j, D² ≥ ρ² + r², so T ≥ ρ, r/D ≤ 1, and g is decreasing in T. Hence
+//!   dF̃/dt ≥ 1 − K, and on an interval of half-width h around m, F̃ ≥ F̃(m) − max(0, K − 1) h.
+//!   Independently, any flight to j is at least the straight distance, so F ≥ t + |p(t) − j|/v.
+//! - A best-first branch and bound over time intervals (split at the search pieces' ends)
+//!   combines both: it stops when no interval's lower bound is below the best sampled F by more
+//!   than the tolerance, and reports the smallest lower bound left, never a sampled value. Times
+//!   t ≥ the best sampled F need no search (F(t) ≥ t).
+//!
+//! ```
+//! use uav_coalitions::flight::SearchRule;
+//! use uav_coalitions::geometry::{dubins_longest_path, Pose};
+//! use uav_coalitions::reach::earliest_arrival_bound;
+//! use nalgebra::Point2;
+//!
+//! let search = SearchRule { low: 100.0, high: 900.0, turn_radius: 50.0, speed: 20.0 };
+//! let pose = Pose::new(500.0, 500.0, 0.0);
+//! let target = Point2::new(700.0, 520.0); // a little left of the heading: the DLP loops
+//! let bound = earliest_arrival_bound(&search, &pose, 0.0, &target, 50.0).unwrap();
+//! let now = dubins_longest_path(&pose, &target, 50.0).unwrap().length / 20.0;
+//! let straight = (target - pose.position).norm() / 20.0;
+//! assert!(bound.time <= now && bound.time > straight);
+//! ```
+
+use crate::flight::{Motion, Piece, SearchRule};
+use crate::geometry::{
+    angle_of, arc_then_tangent, check_inputs, dlp_turn, normalize_angle, GeometryError, Pose, Turn,
+};
+use nalgebra::Point2;
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+use std::f64::consts::TAU;
+
+/// Intervals examined before the search stops with the (still valid) smallest bound left.
+pub const MAX_INTERVALS: usize = 20_000;
+
+/// The bound and how much work it took.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ArrivalBound {
+    /// Seconds: no next coalition of this UAV arrives at the target earlier.
+    pub time: f64,
+    /// The smallest F sampled (an arrival the model can realise, up to the search's resolution):
+    /// `time` is within the tolerance of it unless `exhausted`.
+    pub sampled: f64,
+    /// Intervals examined.
+    pub intervals: usize,
+    /// Whether the interval budget stopped the search (the bound is valid but looser).
+    pub exhausted: bool,
+}
+
+/// DLP length with the loop at pointing instants (L̃ of the module docs); `None` only when the
+/// UAV is on the target.
+fn loop_length(pose: &Pose, target: &Point2<f64>, radius: f64) -> Option<f64> {
+    let turn = match dlp_turn(pose, target) {
+        Turn::Straight => Turn::Left,
+        turn => turn,
+    };
+    arc_then_tangent(pose, target, radius, turn).map(|p| p.length)
+}
+
+/// The model's DLP length (straight when exactly ahead).
+fn dlp_length(pose: &Pose, target: &Point2<f64>, radius: f64) -> f64 {
+    match arc_then_tangent(pose, target, radius, dlp_turn(pose, target)) {
+        Some(path) => path.length,
+        // Only a target on the UAV's own position is not outside the turning-away circle.
+        None => (target - pose.position).norm(),
+    }
+}
+
+/// g(T) of the module docs, for T > 0.
+fn g(tangent: f64, radius: f64) -> f64 {
+    (2.0 * radius * radius + tangent * tangent)
+        / (tangent * (tangent * tangent + radius * radius).sqrt())
+}
+
+struct Interval {
+    low: f64,
+    high: f64,
+    piece: usize,
+    bound: f64,
+}
+
+impl PartialEq for Interval {
+    fn eq(&self, other: &Self) -> bool {
+        self.bound == other.bound
+    }
+}
+impl Eq for Interval {}
+impl PartialOrd for Interval {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Interval {
+    // Smallest bound first in a max-heap.
+    fn cmp(&self, other: &Self) -> Ordering {
+        other.bound.total_cmp(&self.bound)
+    }
+}
+
+struct Problem<'a> {
+    pieces: Vec<Piece>,
+    target: &'a Point2<f64>,
+    radius: f64,
+    turn_radius: f64,
+    speed: f64,
+    best: f64,
+}
+
+impl Problem<'_> {
+    /// Samples F at the interval's midpoint (updating `best`) and returns the interval's bound.
+    fn interval(&mut self, piece: usize, low: f64, high: f64) -> Interval {
+        let mid = 0.5 * (low + high);
+        let half = 0.5 * (high - low);
+        let pose = self.pieces[piece].pose_at(mid);
+        let distance = (self.target - pose.position).norm();
+        self.best = self
+            .best
+            .min(mid + dlp_length(&pose, self.target, self.radius) / self.speed);
+        let nearest = distance - self.speed * half;
+        // Any flight to the target is at least the straight distance.
+        let mut bound = low + nearest.max(0.0) / self.speed;
+        if nearest > 0.0 {
+            if let Some(length) = loop_length(&pose, self.target, self.radius) {
+                let curvature = match self.pieces[piece].motion {
+                    Motion::Line { .. } => 0.0,
+                    Motion::Arc { .. } => self.radius / self.turn_radius,
+                };
+                let lipschitz = curvature + (1.0 + curvature) * (1.0 + g(nearest, self.radius));
+                bound = bound.max(mid + length / self.speed - (lipschitz - 1.0).max(0.0) * half);
+            }
+        }
+        Interval {
+            low,
+            high,
+            piece,
+            bound,
+        }
+    }
+
+    /// F at the piece's pointing instant, if the heading points exactly at the target during it.
+    fn pointing(&self, piece: &Piece, from: f64) -> Option<f64> {
+        let target = self.target;
+        match piece.motion {
+            Motion::Line { .. } => {
+                let pose = piece.pose_at(from);
+                let to = target - pose.position;
+                let ahead = to.dot(&pose.direction());
+                let side = pose.direction().perp(&to);
+                // A tolerance only adds candidates, which can only lower the bound.
+                (ahead >= 0.0 && side.abs() <= 1e-9 * to.norm().max(1.0))
+                    .then(|| from + to.norm() / self.speed)
+            }
+            Motion::Arc {
+                center,
+                radius,
+                start_angle,
+                ..
+            } => {
+                let to = target - center;
+                let d = to.norm();
+                if d < radius * (1.0 - 1e-12) {
+                    return None; // inside the circle: a tangent never points at it
+                }
+                let angle = angle_of(to) - (radius / d).min(1.0).acos();
+                let sweep = (normalize_angle(angle - start_angle)).rem_euclid(TAU);
+                let mut t = piece.start_time + sweep * radius / self.speed;
+                if t < from {
+                    t += TAU * radius / self.speed;
+                }
+                (t <= piece.end_time).then(|| {
+                    let p = piece.pose_at(t);
+                    t + (target - p.position).norm() / self.speed
+                })
+            }
+        }
+    }
+}
+
+/// Relative and absolute tolerance (seconds) of the search.
+const TOLERANCE_REL: f64 = 1e-6;
+const TOLERANCE_ABS: f64 = 1e-3;
+
+/// A proven lower bound on the arrival at `target` of the next coalition of a UAV that is free at
+/// `start_time` with pose `start` and flies search flight by `search` until then (module docs);
+/// `radius` is the DLP's minimum turn radius.
+pub fn earliest_arrival_bound(
+    search: &SearchRule,
+    start: &Pose,
+    start_time: f64,
+    target: &Point2<f64>,
+    radius: f64,
+) -> Result<ArrivalBound, GeometryError> {
+    earliest_arrival_bound_within(search, start, start_time, target, radius, MAX_INTERVALS)
+}
+
+/// [`earliest_arrival_bound`] examining at most `max_intervals` intervals: as valid, looser when
+/// the budget stops it (a quick bound for a search that needs millions of them).
+pub fn earliest_arrival_bound_within(
+    search: &SearchRule,
+    start: &Pose,
+    start_time: f64,
+    target: &Point2<f64>,
+    radius: f64,
+    max_intervals: usize,
+) -> Result<ArrivalBound, GeometryError> {
+    check_inputs(start, target, radius)?;
+    crate::geometry::check_finite("start time", start_time)?;
+    let now = start_time + dlp_length(start, target, radius) / search.speed;
+    let mut problem = Problem {
+        pieces: Vec::new(),
+        target,
+        radius,
+        turn_radius: search.turn_radius,
+        speed: search.speed,
+        best: now,
+    };
+    // The search pieces that start before `now`; later instants t have F(t) ≥ t ≥ now.
+    let mut piece = search.piece_from(start, start_time);
+    let mut pointing = f64::INFINITY;
+    loop {
+        let from = piece.start_time.max(start_time);
+        if let Some(f) = problem.pointing(&piece, from) {
+            pointing = pointing.min(f);
+        }
+        problem.pieces.push(piece);
+        if piece.end_time >= problem.best.min(pointing) || problem.pieces.len() > 10_000 {
+            break;
+        }
+        piece = search.piece_from(&piece.end_pose(), piece.end_time);
+    }
+    problem.best = problem.best.min(pointing);
+    let mut heap = BinaryHeap::new();
+    for index in 0..problem.pieces.len() {
+        let low = problem.pieces[index].start_time.max(start_time);
+        let high = problem.pieces[index].end_time.min(problem.best);
+        if high > low {
+            let interval = problem.interval(index, low, high);
+            heap.push(interval);
+        } else if high == low {
+            heap.push(problem.interval(index, low, low));
+        }
+    }
+    let mut intervals = heap.len();
+    let mut exhausted = false;
+    let floor = loop {
+        let Some(next) = heap.pop() else {
+            break problem.best;
+        };
+        let tolerance = TOLERANCE_ABS + TOLERANCE_REL * problem.best.abs();
+        if next.bound >= problem.best - tolerance || next.low >= problem.best {
+            break next.bound.min(problem.best);
+        }
+        if intervals >= max_intervals || next.high - next.low <= 1e-12 * next.high.abs().max(1.0) {
+            exhausted = intervals >= max_intervals;
+            break next.bound.min(problem.best);
+        }
+        let mid = 0.5 * (next.low + next.high);
+        for (low, high) in [(next.low, mid), (mid, next.high)] {
+            if low < problem.best {
+                heap.push(problem.interval(next.piece, low, high.min(problem.best)));
+                intervals += 1;
+            }
+        }
+    };
+    // Guard against rounding in the geometry: a bound is never reported above a sampled value
+    // and is shaded by a relative hair.
+    let time = floor.min(problem.best) * (1.0 - 1e-12) - 1e-9;
+    Ok(ArrivalBound {
+        time: time.max(start_time),
+        sampled: problem.best,
+        intervals,
+        exhausted,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Point2;
+
+    fn search() -> SearchRule {
+        SearchRule {
+            low: 100.0,
+            high: 1900.0,
+            turn_radius: 50.0,
+            speed: 20.0,
+        }
+    }
+
+    /// F sampled densely along the search flight (t, pose) — each sample is an arrival the model
+    /// can realise, so the bound must not exceed any of them.
+    fn dense_minimum(start: &Pose, target: &Point2<f64>, horizon: f64, steps: usize) -> f64 {
+        let rule = search();
+        let mut best = f64::INFINITY;
+        for i in 0..=steps {
+            let t = horizon * i as f64 / steps as f64;
+            let (pose, _) = rule.advance(start, 0.0, t);
+            best = best.min(t + dlp_length(&pose, target, 50.0) / rule.speed);
+        }
+        best
+    }
+
+    #[test]
+    fn never_above_dense_sampling_and_close_to_it() {
+        let mut state = 12345u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..300 {
+            let start = Pose::new(
+                100.0 + 1800.0 * next(),
+                100.0 + 1800.0 * next(),
+                TAU * next(),
+            );
+            let target = Point2::new(2000.0 * next(), 2000.0 * next());
+            let bound = earliest_arrival_bound(&search(), &start, 0.0, &target, 50.0).unwrap();
+            let dense = dense_minimum(&start, &target, bound.sampled + 1.0, 4000);
+            assert!(bound.time <= dense + 1e-9, "{bound:?} above dense {dense}");
+            assert!(bound.time <= bound.sampled);
+            if bound.exhausted || bound.intervals > 500 {
+                eprintln!("{start:?} {target:?} {bound:?}");
+            }
+            assert!(!bound.exhausted);
+            assert!(bound.sampled - bound.time < 1e-2, "{bound:?}");
+            let straight = (target - start.position).norm() / 20.0;
+            assert!(bound.time >= straight - 1e-6);
+        }
+    }
+
+    #[test]
+    fn a_target_slightly_left_costs_a_loop_unless_waiting_pays() {
+        // Heading +x, target 200 m ahead and 1 m to the left: the DLP loops now; flying on
+        // moves the target further left, so waiting lowers F, but never to the straight time.
+        let start = Pose::new(500.0, 500.0, 0.0);
+        let target = Point2::new(700.0, 501.0);
+        let bound = earliest_arrival_bound(&search(), &start, 0.0, &target, 50.0).unwrap();
+        let now = dlp_length(&start, &target, 50.0) / 20.0;
+        assert!(bound.time < now);
+        assert!(bound.time > 200.0 / 20.0 + 5.0, "{bound:?}");
+    }
+
+    #[test]
+    fn a_target_exactly_ahead_is_reached_straight() {
+        let start = Pose::new(500.0, 500.0, 0.0);
+        let target = Point2::new(700.0, 500.0);
+        let bound = earliest_arrival_bound(&search(), &start, 3.0, &target, 50.0).unwrap();
+        assert!(bound.time <= 13.0 && bound.time > 13.0 - 2e-3, "{bound:?}");
+    }
+
+    #[test]
+    fn on_a_boundary_turn_the_pointing_instant_counts() {
+        // Outside the zone the UAV turns counter-clockwise; its heading sweeps past the target.
+        let start = Pose::new(1950.0, 1000.0, 0.0);
+        let target = Point2::new(1000.0, 1300.0);
+        let bound = earliest_arrival_bound(&search(), &start, 0.0, &target, 50.0).unwrap();
+        let dense = dense_minimum(&start, &target, bound.sampled + 1.0, 20000);
+        // Dense sampling misses the single instant where the heading points at the target and
+        // the DLP flies straight: the bound is that instant's arrival, well below the loops.
+        assert!(bound.time < dense - 1.0, "{bound:?} vs {dense}");
+        let rule = search();
+        let pointing = (0..=200_000)
+            .map(|i| {
+                let t = bound.sampled * i as f64 / 200_000.0;
+                let (pose, _) = rule.advance(&start, 0.0, t);
+                let to = target - pose.position;
+                (
+                    pose.direction().perp(&to).abs() / to.norm(),
+                    t + to.norm() / 20.0,
+                )
+            })
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .unwrap();
+        assert!(
+            pointing.0 < 1e-4 && (pointing.1 - bound.sampled).abs() < 1e-2,
+            "{pointing:?}"
+        );
+    }
+
+    #[test]
+    fn on_the_target_the_bound_is_now() {
+        let start = Pose::new(500.0, 500.0, 1.0);
+        let bound =
+            earliest_arrival_bound(&search(), &start, 7.0, &start.position.clone(), 50.0).unwrap();
+        assert!((bound.time - 7.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn bad_inputs_are_errors() {
+        let start = Pose::new(500.0, 500.0, 1.0);
+        let target = Point2::new(f64::NAN, 0.0);
+        assert!(earliest_arrival_bound(&search(), &start, 0.0, &target, 50.0).is_err());
+        let target = Point2::new(0.0, 0.0);
+        assert!(earliest_arrival_bound(&search(), &start, f64::NAN, &target, 50.0).is_err());
+        assert!(earliest_arrival_bound(&search(), &start, 0.0, &target, -1.0).is_err());
+    }
+}
