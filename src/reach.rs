@@ -59,6 +59,9 @@ use std::f64::consts::TAU;
 /// Intervals examined before the search stops with the (still valid) smallest bound left.
 pub const MAX_INTERVALS: usize = 20_000;
 
+/// Search pieces followed before the remaining instants are bounded by their start alone.
+const MAX_PIECES: usize = 10_000;
+
 /// The bound and how much work it took.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ArrivalBound {
@@ -69,7 +72,7 @@ pub struct ArrivalBound {
     pub sampled: f64,
     /// Intervals examined.
     pub intervals: usize,
-    /// Whether the interval budget stopped the search (the bound is valid but looser).
+    /// Whether the interval or piece budget stopped the search (the bound is valid but looser).
     pub exhausted: bool,
 }
 
@@ -243,13 +246,20 @@ pub fn earliest_arrival_bound_within(
     // The search pieces that start before `now`; later instants t have F(t) ≥ t ≥ now.
     let mut piece = search.piece_from(start, start_time);
     let mut pointing = f64::INFINITY;
+    // Where the pieces stop short of `best` (a flight of very many pieces), later instants t
+    // still have F(t) ≥ t ≥ this.
+    let mut unexamined_from = f64::INFINITY;
     loop {
         let from = piece.start_time.max(start_time);
         if let Some(f) = problem.pointing(&piece, from) {
             pointing = pointing.min(f);
         }
         problem.pieces.push(piece);
-        if piece.end_time >= problem.best.min(pointing) || problem.pieces.len() > 10_000 {
+        if piece.end_time >= problem.best.min(pointing) {
+            break;
+        }
+        if problem.pieces.len() >= MAX_PIECES {
+            unexamined_from = piece.end_time;
             break;
         }
         piece = search.piece_from(&piece.end_pose(), piece.end_time);
@@ -290,12 +300,12 @@ pub fn earliest_arrival_bound_within(
     };
     // Guard against rounding in the geometry: a bound is never reported above a sampled value
     // and is shaded by a relative hair.
-    let time = floor.min(problem.best) * (1.0 - 1e-12) - 1e-9;
+    let time = floor.min(problem.best).min(unexamined_from) * (1.0 - 1e-12) - 1e-9;
     Ok(ArrivalBound {
         time: time.max(start_time),
         sampled: problem.best,
         intervals,
-        exhausted,
+        exhausted: exhausted || unexamined_from.is_finite(),
     })
 }
 
@@ -346,9 +356,6 @@ mod tests {
             let dense = dense_minimum(&start, &target, bound.sampled + 1.0, 4000);
             assert!(bound.time <= dense + 1e-9, "{bound:?} above dense {dense}");
             assert!(bound.time <= bound.sampled);
-            if bound.exhausted || bound.intervals > 500 {
-                eprintln!("{start:?} {target:?} {bound:?}");
-            }
             assert!(!bound.exhausted);
             assert!(bound.sampled - bound.time < 1e-2, "{bound:?}");
             let straight = (target - start.position).norm() / 20.0;

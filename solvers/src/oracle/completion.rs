@@ -45,7 +45,6 @@ pub struct CompletionBound<'s> {
     scenario: &'s Scenario,
     search: SearchRule,
     arrivals: RefCell<FxHashMap<ArrivalKey, Arrival>>,
-    dlp_searches: std::cell::Cell<u64>,
 }
 
 impl<'s> CompletionBound<'s> {
@@ -54,13 +53,7 @@ impl<'s> CompletionBound<'s> {
             scenario,
             search: SearchRule::for_scenario(scenario),
             arrivals: RefCell::new(FxHashMap::default()),
-            dlp_searches: std::cell::Cell::new(0),
         }
-    }
-
-    /// Earliest-arrival searches run so far.
-    pub fn arrival_searches(&self) -> u64 {
-        self.dlp_searches.get()
     }
 
     /// No coalition with `u` arrives at location `j` before this (its first coalition from `u`'s
@@ -91,7 +84,6 @@ impl<'s> CompletionBound<'s> {
         }
         let shortest = entry.shortest;
         *entry.dlp.get_or_insert_with(|| {
-            self.dlp_searches.set(self.dlp_searches.get() + 1);
             earliest_arrival_bound_within(
                 &self.search,
                 p,

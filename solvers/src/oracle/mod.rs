@@ -20,18 +20,18 @@
 //! The optimum is over *plans*, in which a coalition forms as soon as its members are free.
 //! PSO's plans lie in that space, so the oracle bounds PSO; the online rules (PTCFA, OCFA) may
 //! keep a free UAV waiting for a later event, which no plan does, so on rare instances they can
-//! beat the oracle (a negative gap). The LP bound holds for every mission.
+//! beat the oracle (a negative gap). The lower bounds of [`crate::bound`] hold for every mission.
 
+mod completion;
+pub use completion::CompletionBound;
+
+use crate::bound::{lower_bound, BoundMethod};
 use crate::descriptor::{SolverDescriptor, SolverInfo, SolverKind};
 use crate::options::{at_least_one, positive_seconds, ParameterError, SolverOptions};
-use crate::bound::{lower_bound, BoundMethod};
 use crate::{plan_report, Alns};
 use std::time::{Duration, Instant};
 use uav_coalitions::coalition::covers;
 use uav_coalitions::plan::PlanSimulator;
-
-mod completion;
-pub use completion::CompletionBound;
 use uav_coalitions::{
     MissionReport, Objective, Plan, Scenario, SolveContext, SolveError, Solver, Status,
 };
