@@ -31,7 +31,7 @@
 //! type, so the least shortfall is an integer, and "feasible" means "shortfall < 0.5" — robust to
 //! the interior-point solver's tolerances.
 
-mod sequencing;
+pub mod sequencing;
 pub use sequencing::{MAX_BINARIES, NODE_LIMIT};
 
 use good_lp::{constraint, variable, Expression, ProblemVariables, Solution, SolverModel};

@@ -42,8 +42,8 @@ pub struct SequencingBound {
     pub nodes: u64,
 }
 
-/// Binaries the MILP would have for `scenario`: a y per UAV–location pair where the UAV holds
-/// something required, an order bit per UAV and pair of such locations.
+/// Whether UAV k can hand location j something it requires (any UAV, for a location that
+/// requires nothing), by `[k][j]`.
 fn useful(scenario: &Scenario) -> Vec<Vec<bool>> {
     scenario
         .uavs
@@ -65,6 +65,8 @@ fn useful(scenario: &Scenario) -> Vec<Vec<bool>> {
         .collect()
 }
 
+/// Binaries the MILP would have for `scenario`: a y per UAV–location pair where the UAV holds
+/// something required, an order bit per UAV and pair of such locations.
 pub fn binaries(scenario: &Scenario) -> usize {
     useful(scenario)
         .iter()
