@@ -207,6 +207,7 @@ impl Search<'_> {
         let scenario = sim.scenario();
         let n = scenario.uavs.len();
         let prune = self.options.prune;
+        let mission_time = self.objective == Objective::MissionTime;
         let mut children = Vec::new();
         for (j, l) in scenario.locations.iter().enumerate() {
             if sim.is_served(j) {
@@ -227,8 +228,8 @@ impl Search<'_> {
                 ) {
                     continue;
                 }
+                // The incumbent does not change while children are generated.
                 let cutoff = self.best_value - TIE;
-                let mission_time = self.objective == Objective::MissionTime;
                 if prune
                     && mission_time
                     && members.iter().any(|&k| {
@@ -250,8 +251,8 @@ impl Search<'_> {
                 let mut child = sim.clone();
                 child.commit(formation);
                 let key = if prune {
-                    let bound = self.completion.of(&child, self.objective, self.best_value - TIE);
-                    if bound >= self.best_value - TIE {
+                    let bound = self.completion.of(&child, self.objective, cutoff);
+                    if bound >= cutoff {
                         continue;
                     }
                     bound
