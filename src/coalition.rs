@@ -3,6 +3,7 @@
 //! hand-over. Shared by the event engine and the full-knowledge plan simulator, so every solver
 //! is measured by the same code.
 
+use crate::flight::FlightError;
 use crate::geometry::{
     dubins_longest_path, reachable_lengths, stretch_to_length, GeometryError, Pose, StretchedPath,
     STRETCH_TOLERANCE,
@@ -124,6 +125,8 @@ pub enum FormationError {
     },
     #[error("geometry: {0}")]
     Geometry(#[from] GeometryError),
+    #[error(transparent)]
+    Flight(#[from] FlightError),
 }
 
 /// Whether `resources` (summed per type over the given UAVs) covers `requirement`.

@@ -21,12 +21,22 @@ pub const SAME_INSTANT: f64 = 1e-9;
 /// Default horizon: a mission still unfinished at this time (seconds) is `incomplete`.
 pub const DEFAULT_HORIZON: f64 = 100_000.0;
 
+/// Default of [`EngineOptions::max_events`]. A mission of the largest allowed scenario within
+/// the default horizon takes far fewer; reaching it means pieces so short that time no longer
+/// advances.
+pub const MAX_EVENTS: usize = 10_000_000;
+
+/// Most pieces one UAV may end within one event instant ([`EngineError::PieceLimit`] past it).
+pub const MAX_PIECES_PER_INSTANT: usize = 1000;
+
 /// Engine settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EngineOptions {
     pub horizon: f64,
     /// Keep every UAV's flown pieces in the outcome (for checks and drawings).
     pub record_trajectories: bool,
+    /// Most event instants before the mission stops with [`EngineError::EventLimit`].
+    pub max_events: usize,
 }
 
 impl Default for EngineOptions {
@@ -34,6 +44,7 @@ impl Default for EngineOptions {
         EngineOptions {
             horizon: DEFAULT_HORIZON,
             record_trajectories: false,
+            max_events: MAX_EVENTS,
         }
     }
 }
@@ -93,6 +104,12 @@ pub enum EngineError {
     Formation(#[from] FormationError),
     #[error(transparent)]
     Geometry(#[from] GeometryError),
+    #[error("the mission took {events} event instants and stopped at t = {time} s before its horizon: its flight pieces are too short for time to advance")]
+    EventLimit { events: usize, time: f64 },
+    #[error("UAV {uav} ended {MAX_PIECES_PER_INSTANT} flight pieces within one instant at t = {time} s: its pieces have no duration")]
+    PieceLimit { uav: usize, time: f64 },
+    #[error("the simulation reached a non-finite time after t = {time} s")]
+    NonFiniteTime { time: f64 },
 }
 
 /// What happened in one mission.
@@ -241,15 +258,21 @@ fn run(
                 d.min(u.piece.end_time())
             })
             .fold(f64::INFINITY, f64::min);
-        if next > options.horizon || next.is_nan() || events >= 10_000_000 {
-            t = t.max(options.horizon.min(next));
+        if next.is_nan() {
+            return Err(EngineError::NonFiniteTime { time: t });
+        }
+        if next > options.horizon {
+            t = t.max(options.horizon);
             break;
+        }
+        if events >= options.max_events {
+            return Err(EngineError::EventLimit { events, time: t });
         }
         t = next;
         events += 1;
         let group = t + SAME_INSTANT;
         let detected_any = mission.apply_detections(group);
-        let released_any = mission.apply_piece_ends(group);
+        let released_any = mission.apply_piece_ends(group)?;
         complete = mission.served.iter().all(|&s| s);
         if !complete && (detected_any || released_any) {
             mission.decide(&mut mode, t)?;
@@ -342,14 +365,18 @@ impl Mission<'_> {
         true
     }
 
-    fn apply_piece_ends(&mut self, group: f64) -> bool {
+    fn apply_piece_ends(&mut self, group: f64) -> Result<bool, EngineError> {
         let mut released = false;
         for k in 0..self.uavs.len() {
-            let mut changed = false;
-            let mut guard = 0;
-            while self.uavs[k].piece.end_time() <= group && guard < 1000 {
-                guard += 1;
-                changed = true;
+            let mut ended = 0;
+            while self.uavs[k].piece.end_time() <= group {
+                if ended == MAX_PIECES_PER_INSTANT {
+                    return Err(EngineError::PieceLimit {
+                        uav: k,
+                        time: group - SAME_INSTANT,
+                    });
+                }
+                ended += 1;
                 let u = &mut self.uavs[k];
                 let end = u.piece.end_time();
                 if let Some(next) = u.upcoming.pop_front() {
@@ -375,11 +402,11 @@ impl Mission<'_> {
                     self.trajectories[k].push((u.piece, kind));
                 }
             }
-            if changed {
+            if ended > 0 {
                 self.update_detection(k);
             }
         }
-        released
+        Ok(released)
     }
 
     fn arrive(&mut self, coalition: usize) {

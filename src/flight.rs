@@ -8,6 +8,18 @@ use std::f64::consts::{PI, TAU};
 /// Distance tolerance for "on the boundary", metres.
 const BOUNDARY_TOLERANCE: f64 = 1e-7;
 
+/// Most search pieces [`SearchRule::advance`] follows. Each piece of a flight that re-enters
+/// the zone is at least a fraction of the zone long, so a mission within the engine's horizon
+/// needs far fewer; past it [`FlightError::PieceLimit`] says so.
+pub const MAX_ADVANCE_PIECES: usize = 1_000_000;
+
+/// Why a search flight could not be followed.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum FlightError {
+    #[error("search flight from t = {from} s needed more than {MAX_ADVANCE_PIECES} pieces to reach t = {to} s")]
+    PieceLimit { from: f64, to: f64 },
+}
+
 /// The geometric part of a piece.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Motion {
@@ -311,17 +323,24 @@ impl SearchRule {
 
     /// Pose after flying search flight for `duration` seconds from `pose` at time `t`, and the
     /// piece containing that instant.
-    pub fn advance(&self, pose: &Pose, t: f64, duration: f64) -> (Pose, Piece) {
+    pub fn advance(
+        &self,
+        pose: &Pose,
+        t: f64,
+        duration: f64,
+    ) -> Result<(Pose, Piece), FlightError> {
         let end = t + duration;
         let mut piece = self.piece_from(pose, t);
-        // Bounded: each piece of a re-entering flight is at least a fraction of the zone long.
-        for _ in 0..1_000_000 {
+        for _ in 0..MAX_ADVANCE_PIECES {
             if piece.end_time() >= end {
-                break;
+                return Ok((piece.pose_at(end), piece));
             }
             piece = self.piece_from(&piece.end_pose(), piece.end_time());
         }
-        (piece.pose_at(end), piece)
+        if piece.end_time() >= end {
+            return Ok((piece.pose_at(end), piece));
+        }
+        Err(FlightError::PieceLimit { from: t, to: end })
     }
 }
 

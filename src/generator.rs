@@ -7,7 +7,8 @@
 use crate::geometry::Pose;
 use crate::scenario::{
     Location, Scenario, ScenarioError, Uav, DEFAULT_MARGIN, DEFAULT_MIN_TURN_RADIUS,
-    DEFAULT_SENSOR_RANGE, DEFAULT_SIDE, DEFAULT_SPEED,
+    DEFAULT_SENSOR_RANGE, DEFAULT_SIDE, DEFAULT_SPEED, MAX_LENGTH, MAX_LOCATIONS,
+    MAX_RESOURCE_TYPES, MAX_SPEED, MAX_UAVS,
 };
 use nalgebra::Point2;
 use rand::{RngExt, SeedableRng};
@@ -104,6 +105,15 @@ pub enum GeneratorError {
 /// Below this exact pass probability the feasibility filter is not attempted.
 pub const HOPELESS_PASS_PROBABILITY: f64 = 1e-6;
 
+/// The feasibility filter is not attempted when a pass would take more amounts drawn than
+/// this in expectation (uavs · resource_types per draw, divided by the pass probability).
+pub const MAX_EXPECTED_AMOUNTS_DRAWN: f64 = 1e9;
+
+/// Largest `requirement_max` or `capacity_max`: the generator's amounts stay within what a
+/// scenario allows and the exact feasibility check (a distribution over `count · max + 1`
+/// sums) stays small.
+pub const MAX_DRAWN_AMOUNT: u32 = 1000;
+
 impl GeneratorSettings {
     /// Settings for N UAVs and M locations, all else at the paper's defaults.
     pub fn new(uavs: usize, locations: usize) -> Result<Self, GeneratorError> {
@@ -137,14 +147,37 @@ impl GeneratorSettings {
                 "at least one resource type is required".into(),
             );
         }
-        for (field, v) in [
-            ("side", self.side),
-            ("speed", self.speed),
-            ("min_turn_radius", self.min_turn_radius),
-            ("sensor_range", self.sensor_range),
+        for (field, count, limit) in [
+            ("uavs", self.uavs, MAX_UAVS),
+            ("locations", self.locations, MAX_LOCATIONS),
+            ("resource_types", self.resource_types, MAX_RESOURCE_TYPES),
+        ] {
+            if count > limit {
+                return bad(field, format!("must be at most {limit}, got {count}"));
+            }
+        }
+        for (field, amount) in [
+            ("requirement_max", Some(self.requirement_max)),
+            ("capacity_max", self.capacity_max),
+        ] {
+            if let Some(amount) = amount.filter(|&a| a > MAX_DRAWN_AMOUNT) {
+                return bad(
+                    field,
+                    format!("must be at most {MAX_DRAWN_AMOUNT}, got {amount}"),
+                );
+            }
+        }
+        for (field, v, limit) in [
+            ("side", self.side, MAX_LENGTH),
+            ("speed", self.speed, MAX_SPEED),
+            ("min_turn_radius", self.min_turn_radius, MAX_LENGTH),
+            ("sensor_range", self.sensor_range, MAX_LENGTH),
         ] {
             if !v.is_finite() || v <= 0.0 {
                 return bad(field, format!("must be a positive finite number, got {v}"));
+            }
+            if v > limit {
+                return bad(field, format!("must be at most {limit:e}, got {v:e}"));
             }
         }
         if !self.margin.is_finite() || self.margin < 0.0 || self.margin >= self.side / 2.0 {
@@ -175,7 +208,12 @@ pub fn generate(settings: &GeneratorSettings, seed: u64) -> Result<Scenario, Gen
     if settings.feasibility_filter {
         // Fail fast, before millions of redraws, where the filter (almost) never passes.
         let pass_probability = 1.0 - exact_failure_probability(settings);
-        if pass_probability < HOPELESS_PASS_PROBABILITY {
+        // The expected number of amounts drawn before a pass, bounded so the filter finishes
+        // in seconds even for the largest scenarios.
+        let draw_size = (settings.uavs * settings.resource_types) as f64;
+        if pass_probability < HOPELESS_PASS_PROBABILITY
+            || draw_size > pass_probability * MAX_EXPECTED_AMOUNTS_DRAWN
+        {
             return Err(GeneratorError::FilterHopeless {
                 pass_probability,
                 uavs: settings.uavs,
@@ -273,15 +311,25 @@ pub fn generate(settings: &GeneratorSettings, seed: u64) -> Result<Scenario, Gen
 }
 
 /// Probability mass function of the sum of `count` independent uniform integers on `0..=max`.
+///
+/// Each step convolves with the uniform box through a running window sum, so the cost is
+/// `count² · max` rather than `count² · max²`.
 pub fn uniform_sum_pmf(count: usize, max: u32) -> Vec<f64> {
-    let single = vec![1.0 / (max as f64 + 1.0); max as usize + 1];
+    let width = max as usize + 1;
+    let weight = 1.0 / width as f64;
     let mut pmf = vec![1.0];
     for _ in 0..count {
-        let mut next = vec![0.0; pmf.len() + single.len() - 1];
-        for (i, &a) in pmf.iter().enumerate() {
-            for (j, &b) in single.iter().enumerate() {
-                next[i + j] += a * b;
+        let mut next = Vec::with_capacity(pmf.len() + width - 1);
+        let mut window = 0.0;
+        for k in 0..pmf.len() + width - 1 {
+            if let Some(&entering) = pmf.get(k) {
+                window += entering;
             }
+            if k >= width {
+                window -= pmf[k - width];
+            }
+            // Rounding in the running sum may leave a hair below zero in the far tail.
+            next.push((window * weight).max(0.0));
         }
         pmf = next;
     }

@@ -4,7 +4,8 @@
 //! "a coalition model with a Dubins longest path" and the three coalition-formation algorithms
 //! of Manathara, Sujit & Beard (2011). This crate is the core: it does no I/O.
 //!
-//! - [`scenario`]: [`Scenario`], [`Uav`], [`Location`]; JSON form and validation.
+//! - [`scenario`]: [`Scenario`], [`Uav`], [`Location`]; JSON form and validation, with the
+//!   model's size limits ([`scenario::MAX_UAVS`] and its neighbours).
 //! - [`generator`]: the paper's random instances ([`GeneratorSettings`], [`generate`]) and the
 //!   energy-savings statistic ([`generator::energy_statistic`]).
 //! - [`geometry`]: the Dubins longest path ([`geometry::dubins_longest_path`]), the shortest

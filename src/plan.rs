@@ -9,7 +9,7 @@
 use crate::coalition::{
     form_coalition, hand_over, CoalitionRecord, Formation, FormationError, Joining,
 };
-use crate::flight::SearchRule;
+use crate::flight::{FlightError, SearchRule};
 use crate::geometry::Pose;
 use crate::scenario::Scenario;
 use serde::{Deserialize, Serialize};
@@ -210,12 +210,12 @@ impl<'s> PlanSimulator<'s> {
     }
 
     /// Pose of UAV k at time t ≥ its free time (search flight since then).
-    pub fn pose_at(&self, k: usize, t: f64) -> Pose {
+    pub fn pose_at(&self, k: usize, t: f64) -> Result<Pose, FlightError> {
         let u = &self.uavs[k];
         if t <= u.free_at {
-            return u.pose;
+            return Ok(u.pose);
         }
-        self.search.advance(&u.pose, u.free_at, t - u.free_at).0
+        Ok(self.search.advance(&u.pose, u.free_at, t - u.free_at)?.0)
     }
 
     /// When a coalition of `members` would form next: the latest free time.
@@ -259,7 +259,10 @@ impl<'s> PlanSimulator<'s> {
     /// The formation `members` would make for `location` next, computed.
     fn form(&self, location: usize, members: &[usize]) -> Result<Formation, FormationError> {
         let t = self.formation_time(members);
-        let poses: Vec<Pose> = members.iter().map(|&k| self.pose_at(k, t)).collect();
+        let poses = members
+            .iter()
+            .map(|&k| self.pose_at(k, t))
+            .collect::<Result<Vec<Pose>, _>>()?;
         let joining: Vec<Joining> = members
             .iter()
             .zip(poses)

@@ -330,7 +330,7 @@ mod tests {
         let mut best = f64::INFINITY;
         for i in 0..=steps {
             let t = horizon * i as f64 / steps as f64;
-            let (pose, _) = rule.advance(start, 0.0, t);
+            let (pose, _) = rule.advance(start, 0.0, t).unwrap();
             best = best.min(t + dlp_length(&pose, target, 50.0) / rule.speed);
         }
         best
@@ -397,7 +397,7 @@ mod tests {
         let pointing = (0..=200_000)
             .map(|i| {
                 let t = bound.sampled * i as f64 / 200_000.0;
-                let (pose, _) = rule.advance(&start, 0.0, t);
+                let (pose, _) = rule.advance(&start, 0.0, t).unwrap();
                 let to = target - pose.position;
                 (
                     pose.direction().perp(&to).abs() / to.norm(),

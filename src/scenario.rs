@@ -18,6 +18,21 @@ pub const DEFAULT_MIN_TURN_RADIUS: f64 = 50.0;
 /// Default sensor range, metres: covers the whole default area (full knowledge).
 pub const DEFAULT_SENSOR_RANGE: f64 = 1500.0;
 
+/// Most UAVs a scenario may have. Every solver's work grows at least quadratically in the
+/// counts; past these limits a run would exhaust memory or time rather than answer.
+pub const MAX_UAVS: usize = 1000;
+/// Most locations a scenario may have.
+pub const MAX_LOCATIONS: usize = 1000;
+/// Most resource types a scenario may have.
+pub const MAX_RESOURCE_TYPES: usize = 64;
+/// Largest capacity or requirement of one resource type, units.
+pub const MAX_AMOUNT: u32 = 1_000_000;
+/// Largest side, margin, turning radius or sensor range, metres (10,000 km): beyond it the
+/// search flight's times lose the precision that separates events.
+pub const MAX_LENGTH: f64 = 1e7;
+/// Largest UAV speed, m/s: beyond it consecutive event instants round to the same time.
+pub const MAX_SPEED: f64 = 1e5;
+
 /// A UAV: its start pose and its capacity per resource type.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Uav {
@@ -81,6 +96,40 @@ fn positive(field: &str, value: f64) -> Result<(), ScenarioError> {
     }
 }
 
+/// A positive finite value at most `limit`.
+fn positive_at_most(field: &str, value: f64, limit: f64) -> Result<(), ScenarioError> {
+    positive(field, value)?;
+    if value <= limit {
+        Ok(())
+    } else {
+        Err(invalid(
+            field,
+            format!("must be at most {limit:e}, got {value:e}"),
+        ))
+    }
+}
+
+fn count_at_most(field: &str, count: usize, limit: usize) -> Result<(), ScenarioError> {
+    if count <= limit {
+        Ok(())
+    } else {
+        Err(invalid(
+            field,
+            format!("at most {limit} are allowed, got {count}"),
+        ))
+    }
+}
+
+fn amounts_at_most(field: &str, amounts: &[u32]) -> Result<(), ScenarioError> {
+    match amounts.iter().position(|&a| a > MAX_AMOUNT) {
+        None => Ok(()),
+        Some(t) => Err(invalid(
+            format!("{field}[{t}]"),
+            format!("must be at most {MAX_AMOUNT}, got {}", amounts[t]),
+        )),
+    }
+}
+
 impl Scenario {
     /// A validated scenario with the default area, speed, radius and sensor range.
     pub fn new(uavs: Vec<Uav>, locations: Vec<Location>) -> Result<Self, ScenarioError> {
@@ -113,7 +162,7 @@ impl Scenario {
 
     /// Check every rule of the model; the error names the first offending field.
     pub fn validate(&self) -> Result<(), ScenarioError> {
-        positive("side", self.side)?;
+        positive_at_most("side", self.side, MAX_LENGTH)?;
         finite("margin", self.margin)?;
         if self.margin < 0.0 {
             return Err(invalid(
@@ -131,16 +180,19 @@ impl Scenario {
                 ),
             ));
         }
-        positive("speed", self.speed)?;
-        positive("min_turn_radius", self.min_turn_radius)?;
-        positive("sensor_range", self.sensor_range)?;
+        positive_at_most("speed", self.speed, MAX_SPEED)?;
+        positive_at_most("min_turn_radius", self.min_turn_radius, MAX_LENGTH)?;
+        positive_at_most("sensor_range", self.sensor_range, MAX_LENGTH)?;
         if self.uavs.is_empty() {
             return Err(invalid("uavs", "at least one UAV is required"));
         }
         if self.locations.is_empty() {
             return Err(invalid("locations", "at least one location is required"));
         }
+        count_at_most("uavs", self.uavs.len(), MAX_UAVS)?;
+        count_at_most("locations", self.locations.len(), MAX_LOCATIONS)?;
         let types = self.resource_types();
+        count_at_most("resource types", types, MAX_RESOURCE_TYPES)?;
         let inside = |v: f64| (0.0..=self.side).contains(&v);
         for (i, uav) in self.uavs.iter().enumerate() {
             for (name, value) in [("x", uav.pose.position.x), ("y", uav.pose.position.y)] {
@@ -163,6 +215,7 @@ impl Scenario {
                     ),
                 ));
             }
+            amounts_at_most(&format!("uavs[{i}].capacity"), &uav.capacity)?;
         }
         for (j, location) in self.locations.iter().enumerate() {
             for (name, value) in [("x", location.position.x), ("y", location.position.y)] {
@@ -184,6 +237,10 @@ impl Scenario {
                     ),
                 ));
             }
+            amounts_at_most(
+                &format!("locations[{j}].requirement"),
+                &location.requirement,
+            )?;
         }
         Ok(())
     }

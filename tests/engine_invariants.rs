@@ -4,7 +4,7 @@
 use nalgebra::Point2;
 use std::f64::consts::{FRAC_PI_2, PI};
 use uav_coalitions::engine::{
-    run_online, Candidate, CoalitionRule, EngineOptions, FlightKind, MissionOutcome,
+    run_online, Candidate, CoalitionRule, EngineError, EngineOptions, FlightKind, MissionOutcome,
 };
 use uav_coalitions::geometry::Pose;
 use uav_coalitions::{
@@ -308,4 +308,30 @@ fn same_seed_gives_an_identical_report() {
         b.compute_ms = 0.0;
         assert_eq!(a.to_json(), b.to_json());
     }
+}
+
+/// A location no search flight ever detects, an unbounded horizon: the engine stops at its
+/// event limit with an error that says so, instead of a silent `incomplete`.
+#[test]
+fn the_event_limit_is_an_error_that_says_so() {
+    // The location sits in a corner of the margin, which search flight (the fly zone and the
+    // turns at most 2r = 100 m beyond it) never comes near, with a sensor range of 1 m.
+    let text = r#"{ "sensor_range": 1.0, "margin": 300.0, "uavs": [ { "x": 500.0, "y": 500.0, "capacity": [1] } ],
+        "locations": [ { "x": 1.0, "y": 1.0, "requirement": [1] } ] }"#;
+    let s = Scenario::from_json(text).unwrap();
+    let options = EngineOptions {
+        horizon: f64::INFINITY,
+        max_events: 500,
+        ..EngineOptions::default()
+    };
+    let mut rule = uav_coalitions_solvers::PtcfaRule;
+    match run_online(&s, &mut rule, options) {
+        Err(e @ EngineError::EventLimit { events: 500, .. }) => {
+            assert!(e.to_string().contains("500 event instants"), "{e}")
+        }
+        other => panic!("expected the event limit, got {other:?}"),
+    }
+    // Within the default horizon the same mission ends as an incomplete outcome.
+    let outcome = run_online(&s, &mut rule, EngineOptions::default()).unwrap();
+    assert!(!outcome.complete && outcome.unserved == vec![0]);
 }

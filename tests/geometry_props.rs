@@ -1,11 +1,13 @@
-//! Property tests of the Dubins geometry over many random poses.
+//! Property tests of the Dubins geometry: over many random poses, and over the degenerate
+//! families (targets at, on or a rounding error away from the UAV, its heading line and its
+//! turning circles; huge and tiny coordinates).
 
 use nalgebra::{Point2, Vector2};
 use proptest::prelude::*;
 use std::f64::consts::TAU;
 use uav_coalitions::geometry::{
-    dubins_longest_path, dubins_pose_to_pose_length, dubins_shortest_path,
-    shortest_distance_to_point, stretch_to_length, Pose, TwoSegmentPath,
+    dubins_longest_path, dubins_pose_to_pose_length, dubins_shortest_path, normalize_angle,
+    shortest_distance_to_point, stretch_to_length, GeometryError, Pose, TwoSegmentPath,
 };
 
 /// Fly the path by integration, independently of `pose_at`: the arc in small exact rotation
@@ -105,5 +107,185 @@ proptest! {
         prop_assert!(ours <= brute + 1e-6, "ours {ours} > brute force {brute}");
         // 0.1° of heading costs at most about r·0.0017·2 of length.
         prop_assert!(brute - ours <= 0.01 * r, "ours {ours} much below brute force {brute}");
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Degenerate geometry, family by family: targets at, on, or a rounding error away from the UAV,
+// its heading line and its two turning circles; huge and tiny coordinates and radii.
+
+/// A signed offset: exactly zero, or ±10^e for e in [low, high].
+fn tiny_offset(low: f64, high: f64) -> impl Strategy<Value = f64> {
+    prop_oneof![
+        Just(0.0),
+        (low..high, any::<bool>()).prop_map(|(e, negative)| {
+            let v = 10f64.powf(e);
+            if negative {
+                -v
+            } else {
+                v
+            }
+        }),
+    ]
+}
+
+/// Where the UAV is: near the origin, or far out (up to the geometry's coordinate limit).
+fn anywhere() -> impl Strategy<Value = (Pose, f64)> {
+    let scale = prop_oneof![Just(1.0), Just(1e6), Just(1e11)];
+    (scale, -1.0..1.0f64, -1.0..1.0f64, 0.0..TAU, -3.0..4.0f64)
+        .prop_map(|(s, x, y, h, log_r)| (Pose::new(s * x, s * y, h), 10f64.powf(log_r)))
+}
+
+/// A target a rounding error (or exactly nothing) away from the UAV itself.
+fn at_the_uav() -> impl Strategy<Value = (Pose, Point2<f64>, f64)> {
+    (anywhere(), tiny_offset(-20.0, -4.0), 0.0..TAU).prop_map(|((pose, r), d, phi)| {
+        let target = pose.position + d * Vector2::new(phi.cos(), phi.sin());
+        (pose, target, r)
+    })
+}
+
+/// A target on the heading line (ahead or behind), or a rounding error beside it.
+fn on_the_heading_line() -> impl Strategy<Value = (Pose, Point2<f64>, f64)> {
+    (
+        anywhere(),
+        -4.0..4.0f64,
+        any::<bool>(),
+        tiny_offset(-20.0, -5.0),
+    )
+        .prop_map(|((pose, r), log_s, behind, beside)| {
+            let along = if behind { -1.0 } else { 1.0 } * 10f64.powf(log_s);
+            let d = pose.direction();
+            let normal = Vector2::new(-d.y, d.x);
+            (pose, pose.position + along * d + beside * normal, r)
+        })
+}
+
+/// A target on either turning circle, or a relative rounding error off it.
+fn on_a_turning_circle() -> impl Strategy<Value = (Pose, Point2<f64>, f64)> {
+    (
+        anywhere(),
+        any::<bool>(),
+        0.0..TAU,
+        tiny_offset(-16.0, -5.0),
+    )
+        .prop_map(|((pose, r), left, phi, off)| {
+            let d = pose.direction();
+            let normal = if left {
+                Vector2::new(-d.y, d.x)
+            } else {
+                Vector2::new(d.y, -d.x)
+            };
+            let center = pose.position + r * normal;
+            let target = center + r * (1.0 + off) * Vector2::new(phi.cos(), phi.sin());
+            (pose, target, r)
+        })
+}
+
+fn degenerate() -> impl Strategy<Value = (Pose, Point2<f64>, f64)> {
+    prop_oneof![at_the_uav(), on_the_heading_line(), on_a_turning_circle()]
+}
+
+/// What every path must satisfy, whatever the input: finite, no shorter than the straight
+/// distance, no longer than one full turn plus the longest tangent, and flown to its target.
+/// The magnitude that rounding errors are relative to.
+fn scale_of(pose: &Pose, target: Point2<f64>, radius: f64) -> f64 {
+    1.0 + radius
+        + pose.position.x.abs().max(pose.position.y.abs())
+        + target.x.abs().max(target.y.abs())
+}
+
+fn check_two_segment(path: &TwoSegmentPath, target: Point2<f64>) -> Result<(), TestCaseError> {
+    let scale = scale_of(&path.start, target, path.radius);
+    let tolerance = 1e-9 * scale;
+    let euclid = (target - path.start.position).norm();
+    prop_assert!(path.length.is_finite() && path.omega.is_finite());
+    prop_assert!(
+        (0.0..=TAU + 1e-9).contains(&path.omega),
+        "omega {}",
+        path.omega
+    );
+    prop_assert!(
+        path.length >= euclid - tolerance,
+        "{} < {euclid}",
+        path.length
+    );
+    prop_assert!(path.length <= TAU * path.radius + 2.0 * path.radius + euclid + tolerance);
+    if let Some(center) = path.center {
+        prop_assert!(((path.exit - center).norm() - path.radius).abs() <= tolerance);
+    }
+    let end = path.pose_at(path.length).position;
+    prop_assert!(
+        (end - target).norm() <= 1e-6 * scale,
+        "ends {} away",
+        (end - target).norm()
+    );
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 50_000, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// Every construction answers on every degenerate family: a path or a typed refusal, never
+    /// a panic, and every path it gives is a real one.
+    #[test]
+    fn degenerate_targets_give_real_paths((pose, target, r) in degenerate(), extra in 0.0..3.0f64) {
+        let dlp = dubins_longest_path(&pose, &target, r).unwrap();
+        check_two_segment(&dlp, target)?;
+        if let Some(dsp) = dubins_shortest_path(&pose, &target, r).unwrap() {
+            check_two_segment(&dsp, target)?;
+        }
+        let shortest = shortest_distance_to_point(&pose, &target, r).unwrap();
+        let scale = scale_of(&pose, target, r);
+        prop_assert!(shortest.is_finite() && shortest <= dlp.length + 1e-9 * scale, "{shortest} > {}", dlp.length);
+        // Stretching by up to three radii: a stretched path of the asked length, or one of the
+        // typed refusals (a target exactly ahead has only its straight line and its loops).
+        let required = dlp.length + extra * r;
+        match stretch_to_length(&pose, &target, r, required) {
+            Ok(stretched) => {
+                check_two_segment(&stretched.path, target)?;
+                prop_assert!(stretched.radius >= r);
+                prop_assert!((stretched.path.length - required).abs() <= 1e-6 * (1.0 + required));
+            }
+            Err(e) => prop_assert!(
+                matches!(e, GeometryError::UnreachableLength { .. } | GeometryError::NoConvergence { .. }),
+                "{e}"
+            ),
+        }
+    }
+
+    /// An input past the geometry's range is refused with the field named, never computed.
+    #[test]
+    fn out_of_range_inputs_are_refused(
+        value in prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(-f64::INFINITY),
+                             (12.5..308.0f64).prop_map(|e| 10f64.powf(e)),
+                             (12.5..308.0f64).prop_map(|e| -(10f64.powf(e)))],
+        which in 0..5usize,
+    ) {
+        let mut inputs = [0.0, 0.0, 0.0, 300.0, 300.0];
+        inputs[which] = value;
+        let [x, y, heading, tx, ty] = inputs;
+        let result = dubins_longest_path(&Pose::new(x, y, heading), &Point2::new(tx, ty), 50.0);
+        let field = ["x", "y", "heading", "target x", "target y"][which];
+        match result {
+            Err(GeometryError::NotFinite { field: f, .. }) | Err(GeometryError::OutOfRange { field: f, .. }) => {
+                prop_assert_eq!(f, field)
+            }
+            // A huge heading is only an angle: it is reduced, not refused.
+            Ok(path) if which == 2 && value.is_finite() => check_two_segment(&path, Point2::new(tx, ty))?,
+            other => prop_assert!(false, "{field} = {value}: {other:?}"),
+        }
+    }
+
+    /// `normalize_angle` maps every finite angle into [0, 2π) and keeps it modulo 2π.
+    #[test]
+    fn normalize_angle_lands_in_range(
+        angle in prop_oneof![-1e3..1e3f64, -1e-300..1e-300f64, any::<f64>().prop_filter("finite", |a| a.is_finite()),
+                             Just(-0.0), Just(TAU), Just(-TAU), Just(-f64::MIN_POSITIVE), Just(TAU - 1e-16)],
+    ) {
+        let a = normalize_angle(angle);
+        prop_assert!((0.0..TAU).contains(&a), "{angle} ↦ {a}");
+        if angle.abs() < 1e6 {
+            prop_assert!(angle_diff(a, angle) <= 1e-9, "{angle} ↦ {a}");
+        }
     }
 }

@@ -38,13 +38,23 @@ pub(crate) fn register_fonts() -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Axis title with its unit, saying "log scale" exactly when the axis is logarithmic.
+pub fn axis_title(name: &str, log: bool) -> String {
+    let title = unit_title(name);
+    match (log, title.strip_suffix(')')) {
+        (false, _) => title,
+        (true, Some(open)) => format!("{open}, log scale)"),
+        (true, None) => format!("{title} (log scale)"),
+    }
+}
+
 /// Axis title with its unit.
-pub fn axis_title(name: &str) -> String {
+fn unit_title(name: &str) -> String {
     match name {
         "mission_time" => "Mission time (s)".into(),
         "coalition_time" => "Total coalition time (s)".into(),
         "coalition_path_length" => "Total coalition path length (m)".into(),
-        "compute_ms" => "Compute time (ms, log scale)".into(),
+        "compute_ms" => "Compute time (ms)".into(),
         "total_distance" => "Total distance flown (m)".into(),
         "member_path_length" => "Distance flown in coalitions (m)".into(),
         "coalition_count" => "Coalitions".into(),
@@ -251,8 +261,8 @@ where
         .map_err(|e| anyhow::anyhow!("chart layout: {e}"))?;
     chart
         .configure_mesh()
-        .x_desc(axis_title(&spec.x))
-        .y_desc(axis_title(&spec.y))
+        .x_desc(axis_title(&spec.x, spec.log_x))
+        .y_desc(axis_title(&spec.y, spec.log_y))
         .axis_desc_style(("sans-serif", 20))
         .label_style(("sans-serif", 16))
         .x_label_formatter(&|v| {
@@ -431,4 +441,23 @@ pub fn draw_chart(
         series: panels.iter().map(|p| p.series.len()).collect(),
         size,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_a_log_axis_says_log_scale() {
+        assert_eq!(axis_title("compute_ms", false), "Compute time (ms)");
+        assert_eq!(
+            axis_title("compute_ms", true),
+            "Compute time (ms, log scale)"
+        );
+        assert_eq!(
+            axis_title("coalition_count", true),
+            "Coalitions (log scale)"
+        );
+        assert!(!axis_title("mission_time", false).contains("log"));
+    }
 }

@@ -2,7 +2,7 @@
 //! codes (0 success, 2 bad input with one message naming the field, 1 any other failure).
 
 use crate::commands;
-use crate::error::BadInput;
+use crate::error::{is_broken_pipe, BadInput};
 use clap::builder::PossibleValuesParser;
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::process::ExitCode;
@@ -110,6 +110,8 @@ where
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        // The reader of our output went away (`uavc solvers | head`): nothing left to say.
+        Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
             if let Some(bad) = e.downcast_ref::<BadInput>() {
                 eprintln!("error: {bad}");

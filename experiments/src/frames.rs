@@ -1,6 +1,6 @@
 //! Tables with polars: the long-format results (Parquet and CSV) and the per-cell summary.
 
-use crate::manifest::{Experiment, ParameterColumn, METRICS};
+use crate::manifest::{ColumnType, Experiment, ParameterColumn, METRICS};
 use crate::output::{markdown, write_atomic};
 use crate::runner::ResultRow;
 use polars::prelude::*;
@@ -193,21 +193,33 @@ pub fn summarise(experiment: &Experiment, rows: &[ResultRow]) -> Vec<SummaryRow>
         .collect()
 }
 
-/// The summary as a polars frame.
-pub fn summary_frame(summary: &[SummaryRow]) -> PolarsResult<DataFrame> {
+/// The summary as a polars frame; each parameter column has its declared type (integer counts
+/// stay integers, as in the results table).
+pub fn summary_frame(experiment: &Experiment, summary: &[SummaryRow]) -> PolarsResult<DataFrame> {
     let mut columns = vec![Column::new(
         "cell".into(),
         summary.iter().map(|s| s.cell as u64).collect::<Vec<u64>>(),
     )];
     if let Some(first) = summary.first() {
         for (i, (name, _)) in first.parameters.iter().enumerate() {
-            columns.push(Column::new(
-                name.as_str().into(),
-                summary
-                    .iter()
-                    .map(|s| s.parameters[i].1)
-                    .collect::<Vec<f64>>(),
-            ));
+            let values = summary.iter().map(|s| s.parameters[i].1);
+            let name = name.as_str().into();
+            columns.push(match experiment.column_type(&first.parameters[i].0) {
+                // A parameter a solver leaves unset (NaN here) is missing, not a number.
+                ColumnType::Integer => Column::new(
+                    name,
+                    values
+                        .map(|v| v.is_finite().then_some(v as u64))
+                        .collect::<Vec<Option<u64>>>(),
+                ),
+                ColumnType::Flag => Column::new(
+                    name,
+                    values
+                        .map(|v| v.is_finite().then_some(v != 0.0))
+                        .collect::<Vec<Option<bool>>>(),
+                ),
+                ColumnType::Number => Column::new(name, values.collect::<Vec<f64>>()),
+            });
         }
     }
     columns.push(Column::new(
@@ -319,7 +331,10 @@ pub fn write_tables(
 ) -> anyhow::Result<Vec<SummaryRow>> {
     write_results(experiment, rows, dir)?;
     let summary = summarise(experiment, rows);
-    write_csv(&dir.join("summary.csv"), &mut summary_frame(&summary)?)?;
+    write_csv(
+        &dir.join("summary.csv"),
+        &mut summary_frame(experiment, &summary)?,
+    )?;
     Ok(summary)
 }
 

@@ -2,7 +2,8 @@
 //!
 //! The experiment side of uav-coalitions, usable as a library: TOML manifests
 //! ([`manifest::parse`] → [`Experiment`]), the sweep runner with its crash-safe journal, resume
-//! and shards ([`runner`]), polars tables ([`frames`]), plotters charts ([`charts`]), the
+//! and shards ([`runner`]), the versioned seed contract ([`seeds`]) and the run record each
+//! results folder keeps ([`record::RunRecord`]), polars tables ([`frames`]), plotters charts ([`charts`]), the
 //! paper's embedded manifests and comparison tables ([`paper`]), paired solver comparisons and
 //! performance profiles ([`compare`], [`stats`], [`profiles`]), and the `uavc` command line
 //! ([`cli::main`]).
@@ -33,11 +34,13 @@
 //! assert_eq!(cells[2].generator.uavs, 3);
 //! ```
 
+// First, so that its `outln!` and `out!` macros are in scope in every module after it.
+#[macro_use]
+pub mod error;
 pub mod charts;
 pub mod cli;
 pub mod commands;
 pub mod compare;
-pub mod error;
 pub mod frames;
 pub mod gaps;
 pub mod manifest;
@@ -45,7 +48,9 @@ pub mod output;
 pub mod paper;
 pub mod pipeline;
 pub mod profiles;
+pub mod record;
 pub mod runner;
+pub mod seeds;
 pub mod stats;
 
 pub use error::{bad_input, read_input, BadInput};

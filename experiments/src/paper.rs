@@ -1,9 +1,11 @@
 //! The paper: its manifests (embedded in the binary), its reported figures, and the tables that
 //! put ours beside them (Table 1, the Table 2 trace, the energy statistic).
 
+use crate::error::BadInput;
 use crate::frames::{write_string_table, SummaryRow};
 use crate::manifest::{parse, Experiment, Kind};
 use crate::output::{column_names, fmt, markdown, write_atomic};
+use crate::record::RunRecord;
 use serde::Deserialize;
 use std::path::Path;
 use std::sync::Arc;
@@ -253,7 +255,8 @@ pub fn energy(experiment: &Experiment, dir: &Path) -> anyhow::Result<()> {
         &dir.join("energy.json"),
         serde_json::to_string_pretty(&json)?.as_bytes(),
     )?;
-    write_atomic(&dir.join("manifest.toml"), experiment.source.as_bytes())
+    write_atomic(&dir.join("manifest.toml"), experiment.source.as_bytes())?;
+    RunRecord::of(experiment).write(dir)
 }
 
 pub fn trace(experiment: &Experiment, dir: &Path) -> anyhow::Result<()> {
@@ -366,7 +369,8 @@ pub fn trace(experiment: &Experiment, dir: &Path) -> anyhow::Result<()> {
     preamble.push_str(&markdown(&totals_header, &totals));
     preamble.push('\n');
     write_string_table(dir, "table2", &header, &rows, &preamble)?;
-    write_atomic(&dir.join("manifest.toml"), experiment.source.as_bytes())
+    write_atomic(&dir.join("manifest.toml"), experiment.source.as_bytes())?;
+    RunRecord::of(experiment).write(dir)
 }
 
 /// The embedded manifests, parsed, with an optional repetition override.
@@ -384,7 +388,8 @@ pub fn paper_experiments(
             )?;
             if let Some(r) = reps {
                 if e.kind != Kind::Trace {
-                    e.override_repetitions(r);
+                    e.override_repetitions(r)
+                        .map_err(|m| BadInput(format!("--reps: {m}")))?;
                 }
             }
             Ok(e)

@@ -7,6 +7,7 @@
 //! interruptions or sharding (compute-time columns aside).
 
 use crate::manifest::{Cell, Experiment, Kind, ORACLE};
+use crate::record::{RunRecord, RUN_RECORD};
 use anyhow::Context;
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, HashMap};
@@ -261,13 +262,8 @@ fn run_unit(
             row.unserved = cell.generator.locations;
             return Ok(row);
         }
-        Err(e) => {
-            return Err(anyhow::Error::new(e).context(format!(
-                "cell {} repetition {}",
-                cell.describe(),
-                unit.rep
-            )))
-        }
+        // The caller names the unit.
+        Err(e) => return Err(e.into()),
     };
     if unit.solver == BOUND {
         let bound = mission_time_lower_bound(&scenario)?;
@@ -303,14 +299,27 @@ fn run_unit(
     Ok(row)
 }
 
-/// Read the rows of a results folder, repairing a torn last line (a run killed mid-write).
+/// Read the rows of a results folder, never writing to it: a torn last line (a run killed
+/// mid-write, or a shard still writing) is left out, so its unit counts as not done.
 pub fn read_rows(dir: &Path) -> anyhow::Result<Vec<ResultRow>> {
-    let path = dir.join("rows.jsonl");
+    Ok(read_journal(&dir.join("rows.jsonl"))?.rows)
+}
+
+/// The rows of a journal file and, when its last line is torn, where the whole lines end.
+struct Journal {
+    rows: Vec<ResultRow>,
+    torn_after: Option<u64>,
+}
+
+fn read_journal(path: &Path) -> anyhow::Result<Journal> {
+    let mut journal = Journal {
+        rows: Vec::new(),
+        torn_after: None,
+    };
     if !path.exists() {
-        return Ok(Vec::new());
+        return Ok(journal);
     }
-    let file = std::fs::File::open(&path).with_context(|| format!("reading {}", path.display()))?;
-    let mut rows = Vec::new();
+    let file = std::fs::File::open(path).with_context(|| format!("reading {}", path.display()))?;
     let mut good_bytes = 0u64;
     let mut lines = std::io::BufReader::new(file).split(b'\n').peekable();
     while let Some(line) = lines.next() {
@@ -319,18 +328,13 @@ pub fn read_rows(dir: &Path) -> anyhow::Result<Vec<ResultRow>> {
         match serde_json::from_slice::<ResultRow>(&line) {
             Ok(row) => {
                 good_bytes += line.len() as u64 + 1;
-                rows.push(row);
+                journal.rows.push(row);
             }
-            Err(_) if is_last => {
-                // A torn final line: drop it so the unit runs again.
-                let f = std::fs::OpenOptions::new().write(true).open(&path)?;
-                f.set_len(good_bytes)?;
-                break;
-            }
+            Err(_) if is_last => journal.torn_after = Some(good_bytes),
             Err(e) => anyhow::bail!("{}: a corrupt row in the middle: {e}", path.display()),
         }
     }
-    Ok(rows)
+    Ok(journal)
 }
 
 /// How to run: threads, shard, resume, progress (default: all cores, no shard, a fresh run,
@@ -369,12 +373,24 @@ pub fn execute_units(
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(options.jobs.unwrap_or(0))
         .build()?;
-    let results: Vec<anyhow::Result<ResultRow>> = pool.install(|| {
+    // Collecting into a `Result` stops handing out units at the first failure; the rows
+    // finished before it are already in the journal.
+    let results: anyhow::Result<Vec<ResultRow>> = pool.install(|| {
         use rayon::prelude::*;
         units
             .par_iter()
             .map(|unit| {
-                let row = run_unit(experiment, &cells[unit.cell], unit, shared)?;
+                let row =
+                    run_unit(experiment, &cells[unit.cell], unit, shared).with_context(|| {
+                        format!(
+                            "unit {} (cell {}, repetition {}, solver {}, objective {})",
+                            unit.index,
+                            cells[unit.cell].describe(),
+                            unit.rep,
+                            unit.solver,
+                            unit.objective
+                        )
+                    })?;
                 on_row(&row)?;
                 progress.inc(1);
                 Ok(row)
@@ -382,7 +398,7 @@ pub fn execute_units(
             .collect()
     });
     progress.finish_and_clear();
-    results.into_iter().collect()
+    results
 }
 
 /// Run (or resume) an experiment's units into `dir`; returns every row of this shard, by unit.
@@ -395,6 +411,7 @@ pub fn run_units(
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let manifest_path = dir.join("manifest.toml");
     let rows_path = dir.join("rows.jsonl");
+    let record = RunRecord::of(experiment);
     if manifest_path.exists() {
         let previous = std::fs::read_to_string(&manifest_path)?;
         if previous != experiment.source {
@@ -412,14 +429,25 @@ pub fn run_units(
     } else {
         crate::output::write_atomic(&manifest_path, experiment.source.as_bytes())?;
     }
+    if rows_path.exists() {
+        // Resuming: the rows there must come from this very run.
+        record.check_against(RunRecord::read(dir)?.as_ref(), dir)?;
+    } else {
+        crate::output::write_atomic(&dir.join(RUN_RECORD), record.to_json().as_bytes())?;
+    }
     let cells = experiment.cells();
     let all = units(experiment, cells);
     let mine: Vec<&Unit> = all
         .iter()
         .filter(|u| options.shard.is_none_or(|(i, n)| u.index % n == i))
         .collect();
-    let done: BTreeMap<usize, ResultRow> =
-        read_rows(dir)?.into_iter().map(|r| (r.unit, r)).collect();
+    let journal = read_journal(&rows_path)?;
+    if let Some(whole) = journal.torn_after {
+        // This run owns the folder: drop the torn line so its unit runs again.
+        let f = std::fs::OpenOptions::new().write(true).open(&rows_path)?;
+        f.set_len(whole)?;
+    }
+    let done: BTreeMap<usize, ResultRow> = journal.rows.into_iter().map(|r| (r.unit, r)).collect();
     let pending: Vec<&Unit> = mine
         .iter()
         .copied()
@@ -459,9 +487,15 @@ pub fn run_units(
         .collect())
 }
 
-/// The rows of several shard folders, checked to be of one manifest and to cover every unit.
-pub fn merge_rows(experiment: &Experiment, dirs: &[PathBuf]) -> anyhow::Result<Vec<ResultRow>> {
+/// The rows of several shard folders, checked to be of one manifest and one run record and to
+/// cover every unit; returns them with that record. Reads only: a shard still running is left
+/// as it is (its torn last line, if any, is not counted).
+pub fn merge_rows(
+    experiment: &Experiment,
+    dirs: &[PathBuf],
+) -> anyhow::Result<(Vec<ResultRow>, RunRecord)> {
     let mut rows: BTreeMap<usize, ResultRow> = BTreeMap::new();
+    let mut first_record: Option<RunRecord> = None;
     for dir in dirs {
         let text = std::fs::read_to_string(dir.join("manifest.toml")).or_else(|e| {
             crate::error::bad_input(format!(
@@ -475,6 +509,25 @@ pub fn merge_rows(experiment: &Experiment, dirs: &[PathBuf]) -> anyhow::Result<V
                 dir.display()
             ));
         }
+        let found = RunRecord::read(dir)?;
+        match &first_record {
+            None => {
+                let Some(found) = found else {
+                    return Err(RunRecord::of(experiment)
+                        .check_against(None, dir)
+                        .err()
+                        .map_or_else(|| anyhow::anyhow!("no run record"), Into::into));
+                };
+                // The shards' own record (their build), checked against the manifest read.
+                let expected = RunRecord {
+                    tool_version: found.tool_version.clone(),
+                    ..RunRecord::of(experiment)
+                };
+                expected.check_against(Some(&found), dir)?;
+                first_record = Some(found);
+            }
+            Some(first) => first.check_against(found.as_ref(), dir)?,
+        }
         for r in read_rows(dir)? {
             rows.insert(r.unit, r);
         }
@@ -486,5 +539,6 @@ pub fn merge_rows(experiment: &Experiment, dirs: &[PathBuf]) -> anyhow::Result<V
             rows.len()
         ));
     }
-    Ok(rows.into_values().collect())
+    let record = first_record.ok_or_else(|| anyhow::anyhow!("no folder to merge"))?;
+    Ok((rows.into_values().collect(), record))
 }

@@ -484,3 +484,167 @@ fn bound_prints_each_method_and_refuses_bad_input() {
     assert_eq!(out.status.code(), Some(2));
     assert_eq!(stderr(&out).lines().count(), 1, "{}", stderr(&out));
 }
+
+/// Inputs that once crashed, aborted or hung `uavc`, and their neighbours: each is answered
+/// (exit 0) or refused with exit 2 and one line naming the field, within seconds.
+#[test]
+fn no_input_panics_aborts_or_hangs() {
+    let dir = tempfile::tempdir().unwrap();
+    // A target a rounding error from the UAV, on its turning circle: a path, not a panic.
+    for (tx, ty) in [
+        ("1e-9", "-1e-20"),
+        ("-1e-9", "0"),
+        ("0", "0"),
+        ("1e-300", "1e-300"),
+    ] {
+        let o = uavc(&[
+            "dubins",
+            "--x",
+            "0",
+            "--y",
+            "0",
+            "--heading-deg",
+            "0",
+            "--tx",
+            tx,
+            "--ty",
+            ty,
+            "--radius",
+            "50",
+            "--json",
+        ]);
+        assert!(o.status.success(), "({tx}, {ty}): {}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert!(v["length"].as_f64().unwrap().is_finite(), "{v}");
+    }
+    let refused: &[(&[&str], &str)] = &[
+        (
+            &[
+                "dubins",
+                "--x",
+                "1e300",
+                "--y",
+                "0",
+                "--heading-deg",
+                "0",
+                "--tx",
+                "1",
+                "--ty",
+                "1",
+                "--radius",
+                "50",
+            ],
+            "--x",
+        ),
+        (
+            &[
+                "dubins",
+                "--x",
+                "0",
+                "--y",
+                "0",
+                "--heading-deg",
+                "0",
+                "--tx",
+                "1",
+                "--ty",
+                "1",
+                "--radius",
+                "1e13",
+            ],
+            "--radius",
+        ),
+        (
+            &[
+                "generate",
+                "--uavs",
+                "3",
+                "--locations",
+                "3",
+                "--capacity-max",
+                "4294967295",
+            ],
+            "--capacity-max",
+        ),
+        (
+            &["generate", "--uavs", "100000000000", "--locations", "3"],
+            "--uavs",
+        ),
+        (
+            &["generate", "--uavs", "3", "--locations", "1001"],
+            "--locations",
+        ),
+    ];
+    for (args, field) in refused {
+        let started = std::time::Instant::now();
+        let o = uavc(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        let message = stderr(&o);
+        assert_eq!(message.trim().lines().count(), 1, "{message}");
+        assert!(message.contains(field), "{args:?}: {message}");
+        assert!(!message.contains("panicked"), "{message}");
+        assert!(
+            started.elapsed().as_secs() < 30,
+            "{args:?} took {:?}",
+            started.elapsed()
+        );
+    }
+    // Scenario files past the model's limits name the field.
+    let big = r#"{ "uavs": [ { "x": 120.0, "y": 300.0, "capacity": [2000000] } ],
+        "locations": [ { "x": 400.0, "y": 410.0, "requirement": [1] } ] }"#;
+    let path = write_scenario(dir.path(), "big.json", big);
+    let o = uavc(&["solve", &path, "--solver", "ptcfa"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("uavs[0].capacity[0]"), "{}", stderr(&o));
+    let far = big
+        .replace("\"uavs\"", "\"side\": 1e30, \"uavs\"")
+        .replace("2000000", "2");
+    let path = write_scenario(dir.path(), "far.json", &far);
+    let o = uavc(&["solve", &path, "--solver", "ptcfa"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("side"), "{}", stderr(&o));
+    // A trace draws one mission: more cells or repetitions are refused, not ignored.
+    let trace = "name = \"t\"\nkind = \"trace\"\nrepetitions = 1\nsolvers = [\"ptcfa\"]\n[sweep]\nuavs = [3, 4]\n";
+    let m = write_scenario(dir.path(), "t.toml", trace);
+    let o = uavc(&["run", &m, "--out", dir.path().join("t").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("one cell"), "{}", stderr(&o));
+    assert!(
+        !dir.path().join("t").exists(),
+        "nothing written for a refused manifest"
+    );
+}
+
+/// `uavc solvers | head -1`: the reader goes away; uavc ends quietly instead of panicking.
+#[test]
+fn a_closed_pipe_ends_uavc_quietly() {
+    use std::io::Read;
+    use std::process::Stdio;
+    // `solvers` as in the report; `generate` of 1000 UAVs writes more than a pipe holds, so
+    // its later writes surely meet the closed pipe.
+    let commands: [&[&str]; 2] = [
+        &["solvers"],
+        &["generate", "--uavs", "1000", "--locations", "50"],
+    ];
+    for args in commands {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_uavc"))
+            .args(args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        // Read one byte, then close the pipe while uavc still has lines to write.
+        let mut first = [0u8; 1];
+        let mut stdout = child.stdout.take().unwrap();
+        stdout.read_exact(&mut first).unwrap();
+        drop(stdout);
+        let out = child.wait_with_output().unwrap();
+        assert!(
+            out.status.success(),
+            "{args:?}: {:?}: {}",
+            out.status,
+            stderr(&out)
+        );
+        assert!(!stderr(&out).contains("panicked"), "{}", stderr(&out));
+    }
+}

@@ -247,6 +247,168 @@ fn merged_shards_equal_a_single_run() {
     assert!(stderr(&o).contains("units"), "{}", stderr(&o));
 }
 
+#[test]
+fn merge_reads_only_and_run_records_keep_runs_apart() {
+    let dir = tempfile::tempdir().unwrap();
+    let m = write_manifest(dir.path(), MANIFEST);
+    let shards: Vec<_> = (0..2)
+        .map(|i| {
+            let out = dir.path().join(format!("shard-{i}"));
+            run(&m, &out, &["--shard", &format!("{i}/2")]);
+            out
+        })
+        .collect();
+    let record = std::fs::read_to_string(shards[0].join("run.json")).unwrap();
+    for field in [
+        "manifest_hash",
+        "repetitions_override",
+        "seed_contract",
+        "tool_version",
+    ] {
+        assert!(record.contains(field), "{record}");
+    }
+    // A shard whose last line is torn (still running, or killed mid-write): merge counts
+    // its unit as missing and leaves the file exactly as it was.
+    let rows = shards[1].join("rows.jsonl");
+    let mut torn = std::fs::read(&rows).unwrap();
+    torn.extend_from_slice(b"{\"experiment\":\"sm");
+    std::fs::write(&rows, &torn).unwrap();
+    let merged = dir.path().join("merged");
+    let merge = |out: &Path| {
+        let mut args: Vec<String> = vec!["merge".into()];
+        args.extend(shards.iter().map(|s| s.to_string_lossy().into_owned()));
+        args.extend(["--out".into(), out.to_string_lossy().into_owned()]);
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        uavc(&args)
+    };
+    let o = merge(&merged);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read(&rows).unwrap(),
+        torn,
+        "merge modified a shard's journal"
+    );
+    assert!(merged.join("run.json").exists());
+    // Drop one whole row as well: now a unit is missing, the merge is refused, and still the
+    // shard is untouched.
+    let text = String::from_utf8(torn.clone()).unwrap();
+    let mut lines: Vec<&str> = text.split_inclusive('\n').collect();
+    lines.remove(0);
+    let shorter = lines.concat();
+    std::fs::write(&rows, &shorter).unwrap();
+    let o = merge(&dir.path().join("refused"));
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("units"), "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(&rows).unwrap(), shorter);
+    // Resuming the shard repairs its own journal and finishes it.
+    run(&m, &shards[1], &["--shard", "1/2", "--resume"]);
+    assert!(merge(&merged).status.success());
+
+    // A run record of another seed contract (or manifest, or build) is never mixed in.
+    let record_path = shards[0].join("run.json");
+    let other = record.replace("\"seed_contract\": 1", "\"seed_contract\": 0");
+    assert_ne!(other, record);
+    std::fs::write(&record_path, &other).unwrap();
+    for o in [
+        merge(&dir.path().join("mixed")),
+        uavc(&[
+            "run",
+            &m,
+            "--out",
+            shards[0].to_str().unwrap(),
+            "--shard",
+            "0/2",
+            "--resume",
+        ]),
+    ] {
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        assert!(stderr(&o).contains("seed_contract is 0"), "{}", stderr(&o));
+    }
+    // A malformed record is bad input too, named by its path.
+    std::fs::write(&record_path, "{").unwrap();
+    let o = merge(&dir.path().join("mixed"));
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("run.json"), "{}", stderr(&o));
+    // And a repetition override is part of the record.
+    std::fs::write(&record_path, &record).unwrap();
+    let o = uavc(&[
+        "run",
+        &m,
+        "--out",
+        shards[0].to_str().unwrap(),
+        "--shard",
+        "0/2",
+        "--resume",
+        "--reps",
+        "2",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}
+
+/// A solver that fails (as a backend would) on scenarios with more than four UAVs.
+struct FailsOnLarge;
+
+impl uav_coalitions::Solver for FailsOnLarge {
+    fn solve(
+        &self,
+        s: &uav_coalitions::Scenario,
+        cx: &uav_coalitions::SolveContext,
+    ) -> Result<uav_coalitions::MissionReport, uav_coalitions::SolveError> {
+        if s.uavs.len() > 4 {
+            return Err(uav_coalitions::SolveError::Backend {
+                solver: "fails-on-large".into(),
+                reason: "the backend gave up".into(),
+            });
+        }
+        uav_coalitions_solvers::run_online_solver(
+            "fails-on-large",
+            s,
+            cx.objective,
+            &mut uav_coalitions_solvers::PtcfaRule,
+        )
+    }
+}
+
+#[test]
+fn a_failing_unit_stops_the_run_naming_it_and_keeps_the_finished_rows() {
+    use std::sync::Arc;
+    use uav_coalitions_solvers::options::NoOptions;
+    use uav_coalitions_solvers::{SolverDescriptor, SolverInfo, SolverKind};
+    let mut registry = uav_coalitions_lab::Registry::builtin();
+    let info = SolverInfo {
+        name: "fails-on-large",
+        description: "fails on more than four UAVs (test)",
+        kind: SolverKind::OnlineRule,
+        needs_full_knowledge: false,
+        seeded: false,
+    };
+    registry
+        .register(SolverDescriptor::new(info, |_: NoOptions| {
+            Box::new(FailsOnLarge)
+        }))
+        .unwrap();
+    let text = "name = \"fails\"\nrepetitions = 30\nsolvers = [\"fails-on-large\"]\n[generator]\nlocations = 3\n[sweep]\nuavs = [4, 6]\n";
+    let experiment =
+        uav_coalitions_lab::manifest::parse("fails.toml", text, &Arc::new(registry)).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let options = uav_coalitions_lab::RunOptions {
+        jobs: Some(1),
+        ..Default::default()
+    };
+    let e = uav_coalitions_lab::execute(&experiment, &out, &options, None).unwrap_err();
+    let message = format!("{e:#}");
+    assert!(
+        message.contains("unit 30 (cell uavs=6, repetition 0, solver fails-on-large")
+            && message.contains("the backend gave up"),
+        "{message}"
+    );
+    // The first cell's rows were journaled before the failure, and no later unit ran.
+    let rows = std::fs::read_to_string(out.join("rows.jsonl")).unwrap();
+    assert_eq!(rows.lines().count(), 30, "{rows}");
+    assert!(!out.join("results.csv").exists(), "no partial table");
+}
+
 fn png_size(path: &Path) -> (u32, u32) {
     let bytes = std::fs::read(path).unwrap();
     assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "PNG signature");

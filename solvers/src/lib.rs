@@ -72,11 +72,32 @@ pub(crate) fn full_knowledge_simulator<'s>(
     scenario: &'s Scenario,
     cache_entries: usize,
 ) -> Result<PlanSimulator<'s>, SolveError> {
+    check_planner_size(solver, scenario)?;
     Ok(PlanSimulator::new(scenario)
         .ok_or_else(|| SolveError::NeedsFullKnowledge {
             solver: solver.into(),
         })?
         .with_formation_cache(cache_entries))
+}
+
+/// Largest N × M the planners (PSO, ALNS, the oracle) and the lower bound accept. Their work
+/// grows at least with (N · M) · M per plan scored (ALNS's regret construction, PSO's decoding)
+/// or per candidate time (the bound's reach times): at 200 × 200 a default ALNS solve takes
+/// minutes, beyond it hours. The online rules take any scenario the model allows.
+pub const MAX_PLANNER_SIZE: usize = 40_000;
+
+/// Refuse, naming the limit, a scenario larger than [`MAX_PLANNER_SIZE`].
+pub(crate) fn check_planner_size(solver: &str, scenario: &Scenario) -> Result<(), SolveError> {
+    let (n, m) = (scenario.uavs.len(), scenario.locations.len());
+    if n * m <= MAX_PLANNER_SIZE {
+        return Ok(());
+    }
+    Err(SolveError::InvalidParameter {
+        parameter: "uavs × locations".into(),
+        reason: format!(
+            "{solver} takes at most {MAX_PLANNER_SIZE} UAV–location pairs, got {n} × {m}; the online rules (ptcfa, ocfa) take larger scenarios"
+        ),
+    })
 }
 
 /// Execute a planner's plan through the engine (the one yardstick) and report it; the compute

@@ -131,6 +131,18 @@ pub fn positive_seconds(parameter: &str, seconds: f64) -> Result<(), ParameterEr
     }
 }
 
+/// Check that a count is at most `limit`.
+pub fn at_most(parameter: &str, value: u64, limit: u64) -> Result<(), ParameterError> {
+    if value <= limit {
+        Ok(())
+    } else {
+        Err(ParameterError::new(
+            parameter,
+            format!("must be at most {limit}, got {value}"),
+        ))
+    }
+}
+
 /// Check that a count is at least one.
 pub fn at_least_one(parameter: &str, value: u64) -> Result<(), ParameterError> {
     if value >= 1 {

@@ -5,11 +5,12 @@
 //! each unserved location j in index order, the UAVs whose step-s preference is j form a
 //! coalition if their remaining resources cover j. The fitness is the objective of the decoded
 //! plan, simulated exactly as the engine would; a plan that leaves locations unserved gets a
-//! penalty that still orders particles (fewer unserved locations and uncovered units first).
+//! penalty ([`Penalty`]) that orders particles lexicographically: every complete plan first,
+//! then fewer unserved locations, then fewer uncovered units, then the objective.
 //! The best particle's plan is executed by the engine for the report.
 
 use crate::descriptor::{SolverDescriptor, SolverInfo, SolverKind};
-use crate::options::{at_least_one, non_negative, ParameterError, SolverOptions};
+use crate::options::{at_least_one, at_most, non_negative, ParameterError, SolverOptions};
 use crate::plan_report;
 use argmin::core::{CostFunction, Executor, State};
 use argmin::solver::particleswarm::ParticleSwarm;
@@ -25,8 +26,61 @@ use uav_coalitions::{
 /// Formations PSO keeps per solve (under 1 KB each, so at most about 20 MB).
 pub const FORMATION_CACHE_ENTRIES: usize = 20_000;
 
-/// Fitness offset of a plan that leaves locations unserved; larger than any mission's objective.
+/// Most particles in a swarm.
+pub const MAX_SWARM_SIZE: usize = 100_000;
+
+/// Most particle coordinates a swarm may hold (swarm size × N × M): argmin keeps a position, a
+/// velocity and a best position of each, so this bounds the swarm to about 500 MB.
+pub const MAX_SWARM_VALUES: usize = 20_000_000;
+
+/// The least fitness offset of a plan that leaves locations unserved.
 pub const UNSERVED_PENALTY: f64 = 1e9;
+
+/// The weights of the fitness of a plan that leaves locations unserved:
+/// `offset + per_unserved · unserved + per_uncovered · uncovered + objective`.
+///
+/// Lexicographic by construction. Any (partial) plan's objective is below the scenario's
+/// bound `B = M · L / v`, where `L = 2πr + 2r + √2 (side + 2r)` bounds one coalition's
+/// stretched path (an arc of at most a turn, then a straight from a point of the search flight,
+/// which stays within `2r` of the area, to a location) and each of the M coalitions waits at
+/// most for the previous arrivals. So with `per_uncovered ≥ 2B`, `per_unserved ≥
+/// per_uncovered · (U + 1)` (U the scenario's total requirement) and `offset ≥ 2B`, one more
+/// unserved location outweighs any uncovered units and objective, and one more uncovered unit
+/// outweighs any objective. For scenarios where the fixed weights 10⁹, 10⁶ and 10⁴ already
+/// satisfy this, they are kept.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Penalty {
+    pub offset: f64,
+    pub per_unserved: f64,
+    pub per_uncovered: f64,
+}
+
+impl Penalty {
+    pub fn for_scenario(scenario: &Scenario) -> Penalty {
+        let r = scenario.min_turn_radius;
+        let path_bound = std::f64::consts::TAU * r
+            + 2.0 * r
+            + std::f64::consts::SQRT_2 * (scenario.side + 2.0 * r);
+        let objective_bound = scenario.locations.len() as f64 * path_bound / scenario.speed;
+        let total_requirement: f64 = scenario
+            .locations
+            .iter()
+            .flat_map(|l| &l.requirement)
+            .map(|&r| r as f64)
+            .sum();
+        let per_uncovered = 1e4f64.max(2.0 * objective_bound);
+        Penalty {
+            offset: UNSERVED_PENALTY.max(2.0 * objective_bound),
+            per_unserved: 1e6f64.max(per_uncovered * (total_requirement + 1.0)),
+            per_uncovered,
+        }
+    }
+
+    /// The fitness of a plan with `unserved` locations and `uncovered` units left.
+    pub fn fitness(&self, unserved: f64, uncovered: f64, objective: f64) -> f64 {
+        self.offset + self.per_unserved * unserved + self.per_uncovered * uncovered + objective
+    }
+}
 
 crate::solver_options! {
     /// PSO parameters. The factors default to argmin's: inertia 1/(2 ln 2) ≈ 0.721, cognitive
@@ -48,6 +102,7 @@ crate::solver_options! {
 impl SolverOptions for PsoOptions {
     fn validate(&self) -> Result<(), ParameterError> {
         at_least_one("swarm_size", self.swarm_size as u64)?;
+        at_most("swarm_size", self.swarm_size as u64, MAX_SWARM_SIZE as u64)?;
         at_least_one("iterations", self.iterations)?;
         non_negative("inertia", self.inertia)?;
         non_negative("cognitive", self.cognitive)?;
@@ -143,7 +198,7 @@ pub fn fitness(sim: &PlanSimulator<'_>, objective: Objective) -> f64 {
             uncovered += l.requirement.iter().map(|&r| r as f64).sum::<f64>();
         }
     }
-    UNSERVED_PENALTY + 1e6 * unserved + 1e4 * uncovered + value
+    Penalty::for_scenario(scenario).fitness(unserved, uncovered, value)
 }
 
 struct PlanCost<'a, 's> {
@@ -170,6 +225,15 @@ impl Pso {
         scenario.validate()?;
         let start = crate::full_knowledge_simulator("pso", scenario, FORMATION_CACHE_ENTRIES)?;
         let dims = scenario.uavs.len() * scenario.locations.len();
+        if dims.saturating_mul(self.options.swarm_size) > MAX_SWARM_VALUES {
+            return Err(SolveError::InvalidParameter {
+                parameter: "swarm_size".into(),
+                reason: format!(
+                    "{} particles × {dims} coordinates (N × M) exceed the limit of {MAX_SWARM_VALUES} values",
+                    self.options.swarm_size
+                ),
+            });
+        }
         let m = scenario.locations.len() as f64;
         let backend = |e: argmin::core::Error| SolveError::Backend {
             solver: "pso".into(),
@@ -272,6 +336,46 @@ mod tests {
         // An all-zero particle serves nothing: the penalty orders it after any complete plan.
         let empty = decode(&start, &[0.0; 6]);
         assert!(fitness(&empty, Objective::MissionTime) > UNSERVED_PENALTY);
+    }
+
+    #[test]
+    fn the_penalty_is_lexicographic_even_for_large_requirements() {
+        let mut s = generate(&GeneratorSettings::new(3, 3).unwrap(), 2).unwrap();
+        // A location that needs 150 units: the fixed weights would rank one unserved location
+        // of 150 units behind two unserved locations of one unit.
+        s.locations[0].requirement = vec![150, 0, 0];
+        let p = Penalty::for_scenario(&s);
+        let bound = p.per_uncovered / 2.0; // B
+        assert!(p.fitness(1.0, 150.0, bound) < p.fitness(2.0, 0.0, 0.0));
+        assert!(p.fitness(2.0, 3.0, bound) < p.fitness(2.0, 4.0, 0.0));
+        assert!(bound < p.fitness(0.0, 0.0, 0.0));
+        // Where the fixed weights are already lexicographic they stay.
+        let small = generate(&GeneratorSettings::new(3, 3).unwrap(), 2).unwrap();
+        let fixed = Penalty::for_scenario(&small);
+        assert_eq!(
+            (fixed.offset, fixed.per_unserved, fixed.per_uncovered),
+            (UNSERVED_PENALTY, 1e6, 1e4)
+        );
+    }
+
+    #[test]
+    fn every_decoded_plan_stays_below_the_penalty_bound() {
+        // The bound B the weights rest on, checked on random particles of random instances.
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        for seed in 0..40u64 {
+            let (n, m) = [(3, 3), (5, 8), (8, 5)][(seed % 3) as usize];
+            let s = generate(&GeneratorSettings::new(n, m).unwrap(), seed).unwrap();
+            let start = PlanSimulator::new(&s).unwrap();
+            let bound = Penalty::for_scenario(&s).per_uncovered / 2.0;
+            for _ in 0..20 {
+                let particle: Vec<f64> = (0..n * m)
+                    .map(|_| rng.random_range(0.0..=m as f64))
+                    .collect();
+                let sim = decode(&start, &particle);
+                assert!(sim.mission_time() < bound && sim.total_coalition_time() < bound);
+            }
+        }
     }
 
     #[test]

@@ -96,6 +96,12 @@ pub enum GeometryError {
     NotFinite { field: &'static str, value: f64 },
     #[error("radius must be positive, got {0}")]
     NonPositiveRadius(f64),
+    #[error("{field} must be within ±{limit:e}, got {value:e}")]
+    OutOfRange {
+        field: &'static str,
+        value: f64,
+        limit: f64,
+    },
     #[error(
         "required length {required} m is shorter than the path at the minimum radius ({minimum} m)"
     )]
@@ -198,17 +204,35 @@ pub(crate) fn check_finite(field: &'static str, value: f64) -> Result<(), Geomet
     }
 }
 
+/// Largest coordinate or radius magnitude the constructions accept, metres. Within it every
+/// difference and norm they form stays finite and well above the rounding of `f64`.
+pub const MAX_COORDINATE: f64 = 1e12;
+
+/// A finite value within ±[`MAX_COORDINATE`].
+pub(crate) fn check_coordinate(field: &'static str, value: f64) -> Result<(), GeometryError> {
+    check_finite(field, value)?;
+    if value.abs() <= MAX_COORDINATE {
+        Ok(())
+    } else {
+        Err(GeometryError::OutOfRange {
+            field,
+            value,
+            limit: MAX_COORDINATE,
+        })
+    }
+}
+
 pub(crate) fn check_inputs(
     pose: &Pose,
     target: &Point2<f64>,
     radius: f64,
 ) -> Result<(), GeometryError> {
-    check_finite("x", pose.position.x)?;
-    check_finite("y", pose.position.y)?;
+    check_coordinate("x", pose.position.x)?;
+    check_coordinate("y", pose.position.y)?;
     check_finite("heading", pose.heading)?;
-    check_finite("target x", target.x)?;
-    check_finite("target y", target.y)?;
-    check_finite("radius", radius)?;
+    check_coordinate("target x", target.x)?;
+    check_coordinate("target y", target.y)?;
+    check_coordinate("radius", radius)?;
     if radius <= 0.0 {
         return Err(GeometryError::NonPositiveRadius(radius));
     }

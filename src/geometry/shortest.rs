@@ -1,7 +1,7 @@
 //! The free-heading shortest distance from a pose to a point (CS or CC, Bui, Boissonnat,
 //! Souères & Laumond 1994) and full three-segment Dubins paths between poses.
 
-use super::two_segment::arc_then_tangent;
+use super::two_segment::{arc_then_tangent, turning_away_path};
 use super::{angle_of, check_inputs, dlp_turn, normalize_angle, turning_center};
 use super::{GeometryError, Pose, Turn};
 use nalgebra::{Point2, Vector2};
@@ -17,12 +17,20 @@ pub fn shortest_distance_to_point(
     radius: f64,
 ) -> Result<f64, GeometryError> {
     check_inputs(pose, target, radius)?;
+    let away = dlp_turn(pose, target);
     let mut best = f64::INFINITY;
-    if dlp_turn(pose, target) == Turn::Straight {
+    if away == Turn::Straight {
         best = (target - pose.position).norm();
     }
     for turn in [Turn::Left, Turn::Right] {
-        if let Some(path) = arc_then_tangent(pose, target, radius, turn) {
+        // The circle turning away from the target never contains it, so that CS path always
+        // exists, even where rounding puts the target on its circle; the other may not.
+        let path = if turn == away {
+            Some(turning_away_path(pose, target, radius, turn))
+        } else {
+            arc_then_tangent(pose, target, radius, turn)
+        };
+        if let Some(path) = path {
             best = best.min(path.length);
         }
         best = best.min(arc_arc_length(pose, target, radius, turn));

@@ -1,7 +1,7 @@
 //! Radius stretching: the radius whose Dubins longest path has a required length, so that a
 //! coalition's members arrive together.
 
-use super::two_segment::arc_then_tangent;
+use super::two_segment::turning_away_path;
 use super::{check_finite, dubins_longest_path, turning_center};
 use super::{GeometryError, Pose, Turn, TwoSegmentPath};
 use nalgebra::Point2;
@@ -112,11 +112,8 @@ pub fn stretch_to_length(
         });
     }
     let turn = base.turn;
-    let length_at = |r: f64| -> f64 {
-        arc_then_tangent(pose, target, r, turn)
-            .map(|p| p.length)
-            .unwrap_or(f64::INFINITY)
-    };
+    // The turn is the DLP's, away from the target: every radius has its path.
+    let length_at = |r: f64| -> f64 { turning_away_path(pose, target, r, turn).length };
     let mut low = min_radius;
     let mut high = min_radius * 2.0;
     let mut doublings = 0;
@@ -130,8 +127,7 @@ pub fn stretch_to_length(
     }
     let radius = brent_root(|r| length_at(r) - length, low, high)
         .ok_or(GeometryError::NoConvergence { required: length })?;
-    let path = arc_then_tangent(pose, target, radius, turn)
-        .ok_or(GeometryError::NoConvergence { required: length })?;
+    let path = turning_away_path(pose, target, radius, turn);
     if (path.length - length).abs() > 1e-6 {
         return Err(GeometryError::NoConvergence { required: length });
     }

@@ -89,6 +89,32 @@ pub(crate) fn arc_then_tangent(
     radius: f64,
     turn: Turn,
 ) -> Option<TwoSegmentPath> {
+    arc_then_tangent_with(pose, target, radius, turn, false)
+}
+
+/// The arc-then-tangent path that turns away from the target ([`dlp_turn`]'s side, or any side
+/// for a target exactly behind), at any radius. The target is never inside that circle: its
+/// centre lies on the far side of the heading line, so the distance from the centre exceeds
+/// the radius whenever the target is off the UAV's position. Rounding can still put a target
+/// within a hair of the UAV exactly on (or a hair inside) the circle; it is then taken as on
+/// it, where the tangent from the target is the radius's perpendicular, and the path exists.
+pub(crate) fn turning_away_path(
+    pose: &Pose,
+    target: &Point2<f64>,
+    radius: f64,
+    turn: Turn,
+) -> TwoSegmentPath {
+    arc_then_tangent_with(pose, target, radius, turn, true)
+        .expect("a path is built whenever a target on or inside the circle is taken as on it")
+}
+
+fn arc_then_tangent_with(
+    pose: &Pose,
+    target: &Point2<f64>,
+    radius: f64,
+    turn: Turn,
+    inside_is_on: bool,
+) -> Option<TwoSegmentPath> {
     if turn == Turn::Straight {
         let to = target - pose.position;
         let length = to.norm();
@@ -112,14 +138,21 @@ pub(crate) fn arc_then_tangent(
     let center = turning_center(pose, radius, turn);
     let to_target = target - center;
     let distance = to_target.norm();
-    if distance <= radius {
+    if distance <= radius && !inside_is_on {
         return None;
     }
     // α1 = atan2(target − centre) (eq. 35), β = asin(r / d) (eq. 36), α2 = α1 ± β (eqs 37–38):
     // computed as the unit vector of α1 rotated by ±β (sin β = r/d, cos β = √(1 − (r/d)²)),
     // which saves the asin and a sin_cos; α2 itself is that vector's angle.
-    let unit = to_target / distance;
-    let sin_beta = radius / distance;
+    let (unit, sin_beta) = if distance > radius {
+        (to_target / distance, radius / distance)
+    } else if distance > 0.0 {
+        (to_target / distance, 1.0)
+    } else {
+        // The target on the centre itself cannot come from a target off the turning-away
+        // side; take the direction from the centre to the start so the path stays defined.
+        ((pose.position - center) / radius, 1.0)
+    };
     let cos_beta = (1.0 - sin_beta * sin_beta).max(0.0).sqrt();
     let rotation = match turn {
         Turn::Left => sin_beta, // eq. 37: α2 = α1 + β
@@ -170,9 +203,12 @@ pub fn dubins_longest_path(
     radius: f64,
 ) -> Result<TwoSegmentPath, GeometryError> {
     check_inputs(pose, target, radius)?;
-    let turn = dlp_turn(pose, target);
-    Ok(arc_then_tangent(pose, target, radius, turn)
-        .expect("the target is strictly outside the turning circle that turns away from it"))
+    Ok(turning_away_path(
+        pose,
+        target,
+        radius,
+        dlp_turn(pose, target),
+    ))
 }
 
 /// The Dubins shortest two-segment path: turn *toward* the target, then straight. `None` when

@@ -2,9 +2,11 @@
 //! one of the [`BoundMethod`]s, with how it was found.
 
 use super::load_scenario;
+use crate::error::bad_input;
 use clap::Args;
 use serde_json::json;
 use std::path::PathBuf;
+use uav_coalitions::SolveError;
 use uav_coalitions_solvers::{lower_bound, BoundMethod};
 
 /// The method names, for clap (the list lives in the solvers crate).
@@ -29,7 +31,11 @@ pub fn run(args: BoundArgs) -> anyhow::Result<()> {
     let scenario = load_scenario(&args.scenario)?;
     // Clap admits only the listed names.
     let method: BoundMethod = args.method.parse().map_err(anyhow::Error::msg)?;
-    let bound = lower_bound(&scenario, method)?;
+    let bound = match lower_bound(&scenario, method) {
+        // A scenario past the bound's size limit: input the user can change.
+        Err(e @ SolveError::InvalidParameter { .. }) => return bad_input(e.to_string()),
+        other => other?,
+    };
     if args.json {
         let value = json!({
             "lower_bound": bound.mission_time,
@@ -44,25 +50,26 @@ pub fn run(args: BoundArgs) -> anyhow::Result<()> {
             "uavs": scenario.uavs.len(),
             "locations": scenario.locations.len(),
         });
-        println!("{}", serde_json::to_string_pretty(&value)?);
+        outln!("{}", serde_json::to_string_pretty(&value)?);
         return Ok(());
     }
     match bound.mission_time {
-        Some(t) => println!("Lower bound on mission time: {t:.6} s"),
-        None => println!("No mission can serve every location: the capacities fall short."),
+        Some(t) => outln!("Lower bound on mission time: {t:.6} s"),
+        None => outln!("No mission can serve every location: the capacities fall short."),
     }
-    println!(
+    outln!(
         "  method            {} ({})",
         method.as_str(),
         method.about()
     );
-    println!("  time              {:.3} ms", bound.compute_ms);
-    println!(
+    outln!("  time              {:.3} ms", bound.compute_ms);
+    outln!(
         "  bisection         {} LPs over {} candidate times",
-        bound.lp_solves, bound.candidates
+        bound.lp_solves,
+        bound.candidates
     );
     if let Some(binaries) = bound.milp_binaries {
-        println!(
+        outln!(
             "  sequencing MILP   {binaries} binaries, {} nodes, {}",
             bound.milp_nodes,
             if bound.milp_optimal {
@@ -73,7 +80,7 @@ pub fn run(args: BoundArgs) -> anyhow::Result<()> {
         );
     }
     if method != BoundMethod::Transport {
-        println!(
+        outln!(
             "  arrival searches  {} intervals over {} UAV–location pairs",
             bound.arrival_intervals,
             scenario.uavs.len() * scenario.locations.len()

@@ -145,11 +145,11 @@ pub fn run(args: CompareArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
     }
     if args.json {
         for row in comparison.json_rows() {
-            println!("{}", serde_json::to_string(&row)?);
+            outln!("{}", serde_json::to_string(&row)?);
         }
         return Ok(());
     }
-    println!(
+    outln!(
         "{}: {} ({}) of {} against {}.",
         experiment.name,
         comparison.metric,
@@ -163,7 +163,7 @@ pub fn run(args: CompareArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
     for r in rows {
         text.row(r);
     }
-    print!("{}", text.render());
-    println!("{METHOD_NOTE}");
+    out!("{}", text.render());
+    outln!("{METHOD_NOTE}");
     Ok(())
 }

@@ -1,14 +1,14 @@
 //! `uavc dubins`: one Dubins longest path, beside the shortest two-segment path, the free-heading
 //! shortest distance, Manathara's θ-based ETA and, with `--length`, the stretched radius.
 
-use super::{check_finite, check_positive};
-use crate::error::bad_input;
+use super::{check_coordinate, check_finite, check_positive};
+use crate::error::{bad_input, BadInput};
 use clap::Args;
 use nalgebra::Point2;
 use serde_json::json;
 use uav_coalitions::geometry::{
     dubins_longest_path, dubins_shortest_path, manathara_eta, shortest_distance_to_point,
-    stretch_to_length, Pose,
+    stretch_to_length, GeometryError, Pose,
 };
 
 #[derive(Args, Debug)]
@@ -43,22 +43,25 @@ pub fn run(args: DubinsArgs) -> anyhow::Result<()> {
     for (flag, v) in [
         ("--x", args.x),
         ("--y", args.y),
-        ("--heading-deg", args.heading_deg),
         ("--tx", args.tx),
         ("--ty", args.ty),
+        ("--radius", args.radius),
     ] {
-        check_finite(flag, v)?;
+        check_coordinate(flag, v)?;
     }
+    check_finite("--heading-deg", args.heading_deg)?;
     check_positive("--radius", args.radius)?;
     if let Some(l) = args.length {
         check_finite("--length", l)?;
     }
     let pose = Pose::new(args.x, args.y, args.heading_deg.to_radians());
     let target = Point2::new(args.tx, args.ty);
-    let dlp = dubins_longest_path(&pose, &target, args.radius)?;
-    let dsp = dubins_shortest_path(&pose, &target, args.radius)?;
-    let shortest = shortest_distance_to_point(&pose, &target, args.radius)?;
-    let manathara = manathara_eta(&pose, &target, args.radius)?;
+    // The flags were checked above; a geometry error left is still about this input.
+    let as_bad_input = |e: GeometryError| BadInput(e.to_string());
+    let dlp = dubins_longest_path(&pose, &target, args.radius).map_err(as_bad_input)?;
+    let dsp = dubins_shortest_path(&pose, &target, args.radius).map_err(as_bad_input)?;
+    let shortest = shortest_distance_to_point(&pose, &target, args.radius).map_err(as_bad_input)?;
+    let manathara = manathara_eta(&pose, &target, args.radius).map_err(as_bad_input)?;
     let stretched = match args.length {
         Some(l) => Some(
             stretch_to_length(&pose, &target, args.radius, l)
@@ -83,37 +86,38 @@ pub fn run(args: DubinsArgs) -> anyhow::Result<()> {
             value["stretched_radius"] = json!(s.radius);
             value["stretched_length"] = json!(s.path.length);
         }
-        println!("{}", serde_json::to_string_pretty(&value)?);
+        outln!("{}", serde_json::to_string_pretty(&value)?);
     } else {
-        println!("Dubins longest path (turn away from the target, then straight)");
-        println!("  length            {:.6} m", dlp.length);
-        println!("  turn              {}", dlp.turn.as_str());
-        println!("  central angle ω   {:.6}°", dlp.omega.to_degrees());
+        outln!("Dubins longest path (turn away from the target, then straight)");
+        outln!("  length            {:.6} m", dlp.length);
+        outln!("  turn              {}", dlp.turn.as_str());
+        outln!("  central angle ω   {:.6}°", dlp.omega.to_degrees());
         match dlp.center {
-            Some(c) => println!("  centre            ({:.6}, {:.6})", c.x, c.y),
-            None => println!("  centre            none (straight)"),
+            Some(c) => outln!("  centre            ({:.6}, {:.6})", c.x, c.y),
+            None => outln!("  centre            none (straight)"),
         }
-        println!("  exit point        ({:.6}, {:.6})", dlp.exit.x, dlp.exit.y);
-        println!(
+        outln!("  exit point        ({:.6}, {:.6})", dlp.exit.x, dlp.exit.y);
+        outln!(
             "  incoming heading  {:.6}°",
             dlp.incoming_heading.to_degrees()
         );
         match dsp {
-            Some(p) => println!("Dubins shortest two-segment path: {:.6} m", p.length),
-            None => println!(
-                "Dubins shortest two-segment path: none (target inside the turning circle)"
-            ),
+            Some(p) => outln!("Dubins shortest two-segment path: {:.6} m", p.length),
+            None => {
+                outln!("Dubins shortest two-segment path: none (target inside the turning circle)")
+            }
         }
-        println!("Shortest path with free final heading: {:.6} m", shortest);
-        println!(
+        outln!("Shortest path with free final heading: {:.6} m", shortest);
+        outln!(
             "Manathara θ-based ETA length: {:.6} m (differs from the DLP by {:+.6} m)",
             manathara.length,
             manathara.discrepancy()
         );
         if let Some(s) = stretched {
-            println!(
+            outln!(
                 "Stretched to {:.6} m: radius {:.6} m",
-                s.path.length, s.radius
+                s.path.length,
+                s.radius
             );
         }
     }

@@ -34,7 +34,7 @@ pub fn run(args: EnergyArgs) -> anyhow::Result<()> {
     .map_err(generator_error)?;
     let (summary, value) = energy_comparison(&stat, args.seed);
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&value)?);
+        outln!("{}", serde_json::to_string_pretty(&value)?);
         return Ok(());
     }
     let mut table = Table::new(&["locations", "uavs", "draws", "infeasible", "share", "exact"]);
@@ -48,8 +48,8 @@ pub fn run(args: EnergyArgs) -> anyhow::Result<()> {
             format!("{:.3}", c.exact_share),
         ]);
     }
-    print!("{}", table.render());
-    println!();
-    println!("{summary}");
+    out!("{}", table.render());
+    outln!();
+    outln!("{summary}");
     Ok(())
 }

@@ -171,7 +171,7 @@ pub fn run(args: GapArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
                 v[format!("{}_status", r.solver)] = json!(r.status);
                 v[format!("{}_compute_ms", r.solver)] = json!(r.compute_ms);
             }
-            println!("{}", serde_json::to_string(&v)?);
+            outln!("{}", serde_json::to_string(&v)?);
         }
         return Ok(());
     }
@@ -181,13 +181,13 @@ pub fn run(args: GapArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
     for r in table_rows {
         table.row(r);
     }
-    println!(
+    outln!(
         "Gap (%) of each solver's {objective} to the oracle's proven optimum (instances with at most \
          {} UAVs), to the best known value and to the proven lower bound ({}). {}\n{GAP_COLUMNS}",
         args.oracle_max_uavs,
         BoundMethod::default().as_str(),
         oracle_sentence(&rows)
     );
-    print!("{}", table.render());
+    out!("{}", table.render());
     Ok(())
 }

@@ -77,7 +77,7 @@ pub fn run(args: GenerateArgs) -> anyhow::Result<()> {
     match args.output {
         Some(path) => write_atomic(&path, json.as_bytes()),
         None => {
-            print!("{json}");
+            out!("{json}");
             Ok(())
         }
     }

@@ -4,6 +4,7 @@ use crate::error::{bad_input, read_input};
 use crate::manifest::parse_stored;
 use crate::output::write_atomic;
 use crate::pipeline::finish;
+use crate::record::RUN_RECORD;
 use crate::runner::merge_rows;
 use clap::Args;
 use std::path::PathBuf;
@@ -25,7 +26,7 @@ pub fn run(args: MergeArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
     let text = read_input(&first)?;
     let experiment = parse_stored(&first.display().to_string(), &text, registry)
         .or_else(|e| bad_input(e.to_string()))?;
-    let rows = merge_rows(&experiment, &args.dirs)?;
+    let (rows, record) = merge_rows(&experiment, &args.dirs)?;
     let out = args
         .out
         .unwrap_or_else(|| PathBuf::from("merged").join(&experiment.name));
@@ -33,6 +34,7 @@ pub fn run(args: MergeArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
     // The merged folder is a results folder like a run's: `uavc compare` and a later merge
     // read its manifest.
     write_atomic(&out.join("manifest.toml"), experiment.source.as_bytes())?;
+    write_atomic(&out.join(RUN_RECORD), record.to_json().as_bytes())?;
     eprintln!("merged {} rows into {}", rows.len(), out.display());
     Ok(())
 }

@@ -20,6 +20,7 @@ use std::num::{NonZeroU64, NonZeroUsize};
 use std::path::Path;
 use std::sync::Arc;
 use uav_coalitions::generator::GeneratorError;
+use uav_coalitions::geometry::MAX_COORDINATE;
 use uav_coalitions::Scenario;
 use uav_coalitions_solvers::registry::ParameterValues;
 use uav_coalitions_solvers::Registry;
@@ -29,6 +30,18 @@ pub(crate) fn check_finite(flag: &str, value: f64) -> anyhow::Result<()> {
         Ok(())
     } else {
         bad_input(format!("{flag} must be a finite number, got {value}"))
+    }
+}
+
+/// A finite coordinate or length within the geometry's range (±`MAX_COORDINATE` metres).
+pub(crate) fn check_coordinate(flag: &str, value: f64) -> anyhow::Result<()> {
+    check_finite(flag, value)?;
+    if value.abs() <= MAX_COORDINATE {
+        Ok(())
+    } else {
+        bad_input(format!(
+            "{flag} must be within ±{MAX_COORDINATE:e} m, got {value:e}"
+        ))
     }
 }
 
@@ -67,7 +80,9 @@ pub fn load_manifest(
     let mut experiment = parse(&path.display().to_string(), &text, registry)
         .or_else(|e| bad_input(e.to_string()))?;
     if let Some(r) = reps {
-        experiment.override_repetitions(r.get());
+        experiment
+            .override_repetitions(r.get())
+            .or_else(|e| bad_input(format!("--reps: {e}")))?;
     }
     Ok(experiment)
 }

@@ -40,7 +40,7 @@ pub fn run(args: PaperArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
         if !args.resume {
             // A fresh regeneration: forget this folder's previous rows (every other file is
             // rewritten whole).
-            for stale in ["rows.jsonl", "manifest.toml"] {
+            for stale in ["rows.jsonl", "manifest.toml", crate::record::RUN_RECORD] {
                 let p = dir.join(stale);
                 if p.exists() {
                     std::fs::remove_file(&p)?;

@@ -45,7 +45,7 @@ pub fn run(args: SolveArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
             Ok(d) if s > 0.0 => Some(d),
             _ => {
                 return bad_input(format!(
-                    "--time-limit must be a positive number of seconds, got {s}"
+                    "--time-limit must be a positive number of seconds, got {s:e}"
                 ))
             }
         },
@@ -64,13 +64,14 @@ pub fn run(args: SolveArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
         .with_seed(args.seed)
         .with_time_limit(time_limit);
     let report = match solver.solve(&scenario, &context) {
-        Err(e @ SolveError::NeedsFullKnowledge { .. }) => {
-            return bad_input(format!("--solver: {e}"))
+        // The solver refuses this scenario or these parameters: input the user can change.
+        Err(e @ (SolveError::NeedsFullKnowledge { .. } | SolveError::InvalidParameter { .. })) => {
+            return bad_input(format!("--solver {}: {e}", descriptor.name()))
         }
         other => other?,
     };
     if args.json {
-        println!("{}", report.to_json());
+        outln!("{}", report.to_json());
         return Ok(());
     }
     let mut table = Table::new(&[
@@ -102,28 +103,31 @@ pub fn run(args: SolveArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
             format!("{:.1}", c.arrival),
         ]);
     }
-    println!(
+    outln!(
         "{} ({}), status {}",
-        report.solver, report.objective, report.status
+        report.solver,
+        report.objective,
+        report.status
     );
-    print!("{}", table.render());
-    println!("mission time            {:.2} s", report.mission_time);
-    println!(
+    out!("{}", table.render());
+    outln!("mission time            {:.2} s", report.mission_time);
+    outln!(
         "total coalition time    {:.2} s",
         report.total_coalition_time
     );
-    println!(
+    outln!(
         "total path length       {:.2} m",
         report.total_coalition_path_length
     );
-    println!("total distance flown    {:.2} m", report.total_distance);
-    println!(
+    outln!("total distance flown    {:.2} m", report.total_distance);
+    outln!(
         "coalitions              {} (mean size {:.2})",
-        report.coalition_count, report.mean_coalition_size
+        report.coalition_count,
+        report.mean_coalition_size
     );
-    println!("compute time            {:.3} ms", report.compute_ms);
+    outln!("compute time            {:.3} ms", report.compute_ms);
     if !report.unserved.is_empty() {
-        println!("unserved locations      {:?}", report.unserved);
+        outln!("unserved locations      {:?}", report.unserved);
     }
     Ok(())
 }

@@ -40,7 +40,7 @@ pub fn describe(d: &SolverDescriptor) -> serde_json::Value {
 pub fn run(args: SolversArgs, registry: &Registry) -> anyhow::Result<()> {
     if args.json {
         let all: Vec<serde_json::Value> = registry.iter().map(describe).collect();
-        println!("{}", serde_json::to_string_pretty(&all)?);
+        outln!("{}", serde_json::to_string_pretty(&all)?);
         return Ok(());
     }
     for d in registry.iter() {
@@ -51,14 +51,14 @@ pub fn run(args: SolversArgs, registry: &Registry) -> anyhow::Result<()> {
         if d.info.seeded {
             traits.push("seeded");
         }
-        println!(
+        outln!(
             "{} ({}): {}",
             d.name(),
             traits.join(", "),
             d.info.description
         );
         if d.parameters.is_empty() {
-            println!("  no parameters");
+            outln!("  no parameters");
             continue;
         }
         let mut table =
@@ -76,11 +76,11 @@ pub fn run(args: SolversArgs, registry: &Registry) -> anyhow::Result<()> {
             ]);
         }
         for line in table.render().lines() {
-            println!("  {line}");
+            outln!("  {line}");
         }
     }
-    println!();
-    println!(
+    outln!();
+    outln!(
         "Set a parameter with --set SOLVER.PARAM=VALUE, in a manifest's [solver.NAME] table, or \
          sweep it as NAME.PARAM; results store it as the column NAME_PARAM."
     );

@@ -32,7 +32,10 @@ mod checks;
 mod raw;
 mod sweep;
 
-pub use sweep::{apply_generator, ParameterColumn, SweepKey, Value, GENERATOR_KEYS};
+pub use sweep::{
+    apply_generator, generator_key_type, ColumnType, ParameterColumn, SweepKey, Value,
+    GENERATOR_KEYS,
+};
 
 use checks::{
     check_charts, check_compare, checked_sweep, registry_error_parameter, solver_overrides,
@@ -156,8 +159,10 @@ pub struct Experiment {
     pub paper_table: Option<String>,
     /// The paired comparison to write beside the results (`[compare]`).
     pub compare: Option<CompareSpec>,
-    /// The manifest's text, stored beside its results.
+    /// The manifest's text, stored beside its results (with the repetition override's line).
     pub source: String,
+    /// Repetitions set on the command line instead of the manifest's.
+    pub repetitions_override: Option<usize>,
     /// Every cell of the sweep, checked at parse time.
     cells: Vec<Cell>,
 }
@@ -286,6 +291,21 @@ pub fn parse(
     };
     let entries = sweep_entries(&cx, &raw.sweep)?;
     let sweep = checked_sweep(&cx, &entries, registry, &overrides)?;
+    // Sizes before anything is built: a sweep's product and its units grow multiplicatively.
+    let cell_count = sweep
+        .iter()
+        .try_fold(1usize, |n, (_, values)| n.checked_mul(values.len()))
+        .filter(|&n| n <= MAX_CELLS);
+    let Some(cell_count) = cell_count else {
+        return Err(cx.error(
+            0..0,
+            "sweep",
+            format!("the sweep's product has more than {MAX_CELLS} cells"),
+        ));
+    };
+    let unit_count_solvers = run_solvers.len().max(1) * objectives.len();
+    units_within_limit(cell_count, reps as usize, unit_count_solvers)
+        .map_err(|message| cx.error(raw.repetitions.span(), "repetitions", message))?;
     let mut experiment = Experiment {
         name,
         kind,
@@ -303,13 +323,14 @@ pub fn parse(
         paper_table: raw.paper_table.as_ref().map(|t| t.get_ref().clone()),
         compare: None,
         source: text.to_string(),
+        repetitions_override: None,
         cells: Vec::new(),
     };
     // Every cell's settings must be valid before anything runs.
     experiment.cells = experiment
         .build_cells(&overrides)
         .map_err(|(key, message)| {
-            let span = if GENERATOR_KEYS.contains(&key.as_str()) || key == "generator" {
+            let span = if generator_key_type(&key).is_some() || key == "generator" {
                 generator_span.clone()
             } else {
                 entries
@@ -338,6 +359,40 @@ pub fn parse(
             ));
         }
     }
+    // The oracle refuses more UAVs than it can enumerate: say so now, not hours into a run.
+    for cell in &experiment.cells {
+        let runs_oracle = experiment.solvers.iter().any(|s| s == ORACLE)
+            || (kind == Kind::Gap && cell.generator.uavs <= experiment.oracle_max_uavs);
+        if runs_oracle && cell.generator.uavs > uav_coalitions_solvers::oracle::MAX_UAVS {
+            return Err(cx.error(
+                0..0,
+                "sweep.uavs",
+                format!(
+                    "cell {} has {} UAVs; the oracle enumerates member subsets of at most {} (drop it, or lower oracle_max_uavs)",
+                    cell.describe(),
+                    cell.generator.uavs,
+                    uav_coalitions_solvers::oracle::MAX_UAVS
+                ),
+            ));
+        }
+    }
+    if kind == Kind::Trace && experiment.cells.len() != 1 {
+        return Err(cx.error(
+            0..0,
+            "sweep",
+            format!(
+                "a trace experiment draws one mission: its sweep must have one cell, not {}",
+                experiment.cells.len()
+            ),
+        ));
+    }
+    if kind == Kind::Trace && reps != 1 {
+        return Err(cx.error(
+            raw.repetitions.span(),
+            "repetitions",
+            format!("a trace experiment draws one mission: repetitions must be 1, not {reps}"),
+        ));
+    }
     check_charts(&cx, &raw.chart, &mut experiment)?;
     let sweep_keys: Vec<&str> = experiment.sweep.iter().map(|(k, _)| k.as_str()).collect();
     if kind == Kind::Energy && !(sweep_keys.contains(&"uavs") && sweep_keys.contains(&"locations"))
@@ -349,6 +404,31 @@ pub fn parse(
         ));
     }
     Ok(experiment)
+}
+
+/// Most cells a sweep may have.
+pub const MAX_CELLS: usize = 100_000;
+
+/// Most units (cell × repetition × solver × objective) one run may have: the journal and the
+/// tables hold a row for each.
+pub const MAX_UNITS: usize = 10_000_000;
+
+/// Whether `cells × repetitions × per_repetition` units fit [`MAX_UNITS`]; the message says why
+/// not.
+fn units_within_limit(
+    cells: usize,
+    repetitions: usize,
+    per_repetition: usize,
+) -> Result<(), String> {
+    let units = cells
+        .checked_mul(repetitions)
+        .and_then(|n| n.checked_mul(per_repetition));
+    match units {
+        Some(units) if units <= MAX_UNITS => Ok(()),
+        _ => Err(format!(
+            "{cells} cells × {repetitions} repetitions × {per_repetition} solver-objective pairs exceed the limit of {MAX_UNITS} units"
+        )),
+    }
 }
 
 /// The oracle's registry name: gap experiments run it as the reference.
@@ -371,6 +451,7 @@ pub fn parse_stored(
         .and_then(|r| r.trim().parse().ok())
     {
         experiment.repetitions = r;
+        experiment.repetitions_override = Some(r);
     }
     Ok(experiment)
 }
@@ -378,9 +459,37 @@ pub fn parse_stored(
 impl Experiment {
     /// Run `reps` repetitions instead of the manifest's; the stored manifest records it, so
     /// resumed and merged runs see the same units.
-    pub fn override_repetitions(&mut self, reps: usize) {
+    /// Refused, with the reason, when the run would exceed [`MAX_UNITS`].
+    pub fn override_repetitions(&mut self, reps: usize) -> Result<(), String> {
+        if self.kind == Kind::Trace && reps != 1 {
+            return Err(
+                "a trace experiment draws one mission; its repetitions cannot change".into(),
+            );
+        }
+        let per_repetition = self.units_per_repetition();
+        units_within_limit(self.cells.len(), reps, per_repetition)?;
+        self.source = format!("{}\n{REPETITIONS_OVERRIDE}{reps}\n", self.manifest_text());
         self.repetitions = reps;
-        self.source = format!("{}\n{REPETITIONS_OVERRIDE}{reps}\n", self.source);
+        self.repetitions_override = Some(reps);
+        Ok(())
+    }
+
+    /// The manifest as written, without the repetition override's line.
+    pub fn manifest_text(&self) -> &str {
+        match self.repetitions_override {
+            Some(reps) => self
+                .source
+                .strip_suffix(&format!("\n{REPETITIONS_OVERRIDE}{reps}\n"))
+                .unwrap_or(&self.source),
+            None => &self.source,
+        }
+    }
+
+    /// Solver-objective pairs run per repetition of a cell (the gap oracle included).
+    fn units_per_repetition(&self) -> usize {
+        let oracle =
+            usize::from(self.kind == Kind::Gap && !self.solvers.iter().any(|s| s == ORACLE));
+        (self.solvers.len() + oracle).max(1) * self.objectives.len()
     }
 
     /// Every cell of the sweep, in sweep order (the first key varies slowest).
@@ -418,6 +527,23 @@ impl Experiment {
 
     /// The results columns of the solver parameters: every parameter of every solver in the
     /// run, `NAME_PARAM`, in registry and declaration order.
+    /// How the tables store the parameter column `name` (a generator setting or a solver
+    /// parameter's `NAME_PARAM`); numbers for anything else.
+    pub fn column_type(&self, name: &str) -> ColumnType {
+        use uav_coalitions_solvers::options::ParameterType;
+        if let Some(t) = generator_key_type(name) {
+            return t;
+        }
+        match self.parameter_columns().iter().find(|c| c.column == name) {
+            Some(c) => match c.parameter.ty {
+                ParameterType::Count | ParameterType::OptionalCount => ColumnType::Integer,
+                ParameterType::Number | ParameterType::OptionalNumber => ColumnType::Number,
+                ParameterType::Flag => ColumnType::Flag,
+            },
+            None => ColumnType::Number,
+        }
+    }
+
     pub fn parameter_columns(&self) -> Vec<ParameterColumn> {
         let mut columns = Vec::new();
         for name in self.run_solvers() {
@@ -534,15 +660,9 @@ impl Cell {
     /// The instance seed of repetition `rep`: from the master seed, the cell's generator
     /// settings (never the solver's) and the repetition, so every solver faces the same
     /// instances, and equal settings in different manifests give equal instances.
+    /// Derived under the versioned contract of [`crate::seeds`].
     pub fn instance_seed(&self, master: u64, rep: usize) -> u64 {
-        let json = serde_json::to_string(&self.generator).expect("settings serialise");
-        // FNV-1a over the canonical JSON of the settings.
-        let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
-        for b in json.bytes() {
-            hash ^= b as u64;
-            hash = hash.wrapping_mul(0x0000_0100_0000_01b3);
-        }
-        uav_coalitions::derive_seed(master, &[hash, rep as u64])
+        crate::seeds::instance_seed(master, &self.generator, rep)
     }
 }
 

@@ -33,20 +33,36 @@ impl std::fmt::Display for Value {
     }
 }
 
-/// Generator settings a sweep may list.
-pub const GENERATOR_KEYS: [&str; 11] = [
-    "uavs",
-    "locations",
-    "resource_types",
-    "side",
-    "margin",
-    "speed",
-    "min_turn_radius",
-    "sensor_range",
-    "requirement_max",
-    "capacity_max",
-    "feasibility_filter",
+/// How a parameter's values are stored in the tables.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ColumnType {
+    Integer,
+    Number,
+    Flag,
+}
+
+/// Generator settings a sweep may list, with their column types.
+pub const GENERATOR_KEYS: [(&str, ColumnType); 11] = [
+    ("uavs", ColumnType::Integer),
+    ("locations", ColumnType::Integer),
+    ("resource_types", ColumnType::Integer),
+    ("side", ColumnType::Number),
+    ("margin", ColumnType::Number),
+    ("speed", ColumnType::Number),
+    ("min_turn_radius", ColumnType::Number),
+    ("sensor_range", ColumnType::Number),
+    ("requirement_max", ColumnType::Integer),
+    ("capacity_max", ColumnType::Integer),
+    ("feasibility_filter", ColumnType::Flag),
 ];
+
+/// The column type of a generator setting, if `key` is one.
+pub fn generator_key_type(key: &str) -> Option<ColumnType> {
+    GENERATOR_KEYS
+        .iter()
+        .find(|(k, _)| *k == key)
+        .map(|(_, t)| *t)
+}
 
 /// What a sweep key sets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -61,7 +77,7 @@ pub enum SweepKey {
 impl SweepKey {
     /// `uavs`, or `NAME.PARAM` / `NAME_PARAM` of a registered solver.
     pub fn parse(registry: &Registry, key: &str) -> Option<SweepKey> {
-        if let Some(&g) = GENERATOR_KEYS.iter().find(|&&g| g == key) {
+        if let Some(&(g, _)) = GENERATOR_KEYS.iter().find(|(g, _)| *g == key) {
             return Some(SweepKey::Generator(g));
         }
         registry.iter().find_map(|d| {
@@ -85,7 +101,7 @@ impl SweepKey {
 
     /// Every key a sweep accepts, for messages.
     pub fn known(registry: &Registry) -> String {
-        let mut keys: Vec<String> = GENERATOR_KEYS.iter().map(|s| s.to_string()).collect();
+        let mut keys: Vec<String> = GENERATOR_KEYS.iter().map(|(k, _)| k.to_string()).collect();
         for d in registry.iter() {
             keys.extend(
                 d.parameters

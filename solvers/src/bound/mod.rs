@@ -239,6 +239,7 @@ fn reach_times(
 /// The lower bound on the mission time of every complete mission of `scenario` by `method`.
 pub fn lower_bound(scenario: &Scenario, method: BoundMethod) -> Result<LowerBound, SolveError> {
     scenario.validate()?;
+    crate::check_planner_size("the lower bound", scenario)?;
     let started = Instant::now();
     let (times, arrival_intervals) = reach_times(scenario, method)?;
     let mut candidates: Vec<f64> = times.iter().flatten().copied().collect();

@@ -98,7 +98,7 @@ impl Oracle {
     ) -> Result<OracleResult, SolveError> {
         scenario.validate()?;
         let start = crate::full_knowledge_simulator(Oracle::NAME, scenario, FORMATION_CACHE_ENTRIES)?;
-        if scenario.uavs.len() > 24 {
+        if scenario.uavs.len() > MAX_UAVS {
             return Err(SolveError::InvalidParameter {
                 parameter: "uavs".into(),
                 reason: format!(
@@ -164,6 +164,10 @@ struct Search<'o> {
     started: Instant,
     completion: CompletionBound<'o>,
 }
+
+/// Most UAVs the oracle accepts: it enumerates member subsets (2^N per location and node), and
+/// refuses larger scenarios rather than run for ever.
+pub const MAX_UAVS: usize = 24;
 
 /// Formations remembered across the search: the same coalition from the same member states recurs
 /// in many branches (the cache is exact, see [`PlanSimulator::with_formation_cache`]).

@@ -1,0 +1,200 @@
+//! The scenario reader on arbitrary input: random bytes, mutated valid files, and random valid
+//! scenarios (which must survive a JSON round trip). Every case is `Ok` or a typed error,
+//! never a panic, and whatever is accepted passes validation.
+//!
+//! The CI run takes a few thousand cases per property; the long run takes a million:
+//! `cargo test --release --test scenario_fuzz -- --ignored`.
+
+#[path = "support/mutations.rs"]
+mod mutations;
+
+use mutations::{apply, mutation, number_spans, PROBES};
+use proptest::prelude::*;
+use proptest::test_runner::TestCaseError;
+use uav_coalitions::generator::{generate, GeneratorSettings};
+use uav_coalitions::Scenario;
+
+/// A valid scenario file to mutate (every field, defaults included, as `to_json` writes them).
+fn seed_file() -> String {
+    static FILE: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    FILE.get_or_init(|| {
+        let settings = GeneratorSettings::new(3, 4).unwrap();
+        generate(&settings, 5).unwrap().to_json()
+    })
+    .clone()
+}
+
+/// What every reader result must satisfy.
+fn check_read(text: &str) -> Result<(), TestCaseError> {
+    if let Ok(scenario) = Scenario::from_json(text) {
+        prop_assert!(scenario.validate().is_ok());
+        // What was accepted is written back and read again to the same scenario.
+        let again = Scenario::from_json(&scenario.to_json());
+        prop_assert!(again.is_ok(), "{:?}", again);
+    }
+    Ok(())
+}
+
+fn random_scenario() -> impl Strategy<Value = Scenario> {
+    (
+        1..6usize,
+        1..6usize,
+        1..4usize,
+        any::<u64>(),
+        prop::bool::ANY,
+    )
+        .prop_map(|(uavs, locations, types, seed, filter)| {
+            let settings = GeneratorSettings {
+                resource_types: types,
+                feasibility_filter: filter,
+                ..GeneratorSettings::new(uavs, locations).unwrap()
+            };
+            generate(&settings, seed).unwrap_or_else(|_| {
+                generate(
+                    &GeneratorSettings {
+                        feasibility_filter: false,
+                        ..settings
+                    },
+                    seed,
+                )
+                .unwrap()
+            })
+        })
+}
+
+fn check_round_trip(scenario: &Scenario) -> Result<(), TestCaseError> {
+    let again = Scenario::from_json(&scenario.to_json()).unwrap();
+    // Headings are written in degrees: equal up to the conversion's rounding; all else exact.
+    for (a, b) in scenario.uavs.iter().zip(&again.uavs) {
+        prop_assert_eq!(a.pose.position, b.pose.position);
+        prop_assert_eq!(&a.capacity, &b.capacity);
+        let d = (a.pose.heading - b.pose.heading).abs();
+        prop_assert!(d.min(std::f64::consts::TAU - d) < 1e-12);
+    }
+    prop_assert_eq!(&scenario.locations, &again.locations);
+    prop_assert_eq!(
+        (
+            scenario.side,
+            scenario.margin,
+            scenario.speed,
+            scenario.min_turn_radius,
+            scenario.sensor_range
+        ),
+        (
+            again.side,
+            again.margin,
+            again.speed,
+            again.min_turn_radius,
+            again.sensor_range
+        )
+    );
+    // A second round trip is a fixed point.
+    prop_assert_eq!(
+        again.to_json(),
+        Scenario::from_json(&again.to_json()).unwrap().to_json()
+    );
+    Ok(())
+}
+
+fn config(cases: u32) -> ProptestConfig {
+    ProptestConfig {
+        cases,
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    }
+}
+
+proptest! {
+    #![proptest_config(config(3_000))]
+
+    #[test]
+    fn arbitrary_bytes_are_read_or_refused(bytes in prop::collection::vec(any::<u8>(), 0..400)) {
+        check_read(&String::from_utf8_lossy(&bytes))?;
+    }
+
+    #[test]
+    fn mutated_files_are_read_or_refused(mutations in prop::collection::vec(mutation(), 1..6)) {
+        let mut text = seed_file();
+        for m in &mutations {
+            apply(&mut text, m);
+        }
+        check_read(&text)?;
+    }
+
+    #[test]
+    fn scenarios_survive_the_json_round_trip(scenario in random_scenario()) {
+        check_round_trip(&scenario)?;
+    }
+}
+
+/// Run `check` on `cases` values of `strategy`, counting the cases run and the files accepted;
+/// the tally is printed (`--nocapture`) and the count asserted.
+fn long_run<S: Strategy>(
+    cases: u32,
+    strategy: S,
+    text_of: impl Fn(S::Value) -> String,
+) -> (usize, usize) {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let (ran, accepted) = (AtomicUsize::new(0), AtomicUsize::new(0));
+    let mut runner = proptest::test_runner::TestRunner::new(config(cases));
+    runner
+        .run(&strategy, |value| {
+            let text = text_of(value);
+            ran.fetch_add(1, Ordering::Relaxed);
+            if Scenario::from_json(&text).is_ok() {
+                accepted.fetch_add(1, Ordering::Relaxed);
+            }
+            check_read(&text)
+        })
+        .unwrap();
+    let tally = (ran.into_inner(), accepted.into_inner());
+    eprintln!(
+        "{} cases, {} accepted, {} refused with a typed error",
+        tally.0,
+        tally.1,
+        tally.0 - tally.1
+    );
+    assert!(tally.0 >= cases as usize);
+    tally
+}
+
+#[test]
+#[ignore = "the long fuzz run: a million cases"]
+fn a_million_arbitrary_byte_strings() {
+    long_run(
+        1_000_000,
+        prop::collection::vec(any::<u8>(), 0..400),
+        |bytes| String::from_utf8_lossy(&bytes).into_owned(),
+    );
+}
+
+#[test]
+#[ignore = "the long fuzz run: a million cases"]
+fn a_million_mutated_files() {
+    let (_, accepted) = long_run(1_000_000, prop::collection::vec(mutation(), 1..6), |ms| {
+        let mut text = seed_file();
+        for m in &ms {
+            apply(&mut text, m);
+        }
+        text
+    });
+    // The mutations reach the validation, not only the JSON syntax.
+    assert!(accepted > 0);
+}
+
+#[test]
+fn the_probes_reach_the_reader_as_typed_errors() {
+    // Each probe in place of the file's first number (the side) is refused or accepted.
+    let text = seed_file();
+    let spans = number_spans(&text);
+    assert!(spans.len() > 20, "the seed file has numbers to mutate");
+    for probe in PROBES {
+        let mut mutated = text.clone();
+        let (start, end) = spans[0];
+        mutated.replace_range(start..end, probe);
+        match Scenario::from_json(&mutated) {
+            Ok(s) => assert!(s.validate().is_ok()),
+            Err(e) => assert!(!e.to_string().is_empty()),
+        }
+    }
+}
