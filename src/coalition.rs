@@ -5,8 +5,8 @@
 
 use crate::flight::FlightError;
 use crate::geometry::{
-    dubins_longest_path, reachable_lengths, stretch_to_length, GeometryError, Pose, StretchedPath,
-    STRETCH_TOLERANCE,
+    dubins_longest_path, reachable_lengths, stretch_dlp, GeometryError, Pose, ReachableLengths,
+    StretchedPath, STRETCH_TOLERANCE,
 };
 use crate::scenario::Scenario;
 use nalgebra::Point2;
@@ -153,6 +153,11 @@ pub fn common_length(
         .iter()
         .map(|p| reachable_lengths(p, &target, scenario.min_turn_radius))
         .collect::<Result<Vec<_>, _>>()?;
+    Ok(common_length_of(&sets))
+}
+
+/// The common length D* of members with these reachable lengths (see [`common_length`]).
+fn common_length_of(sets: &[ReachableLengths]) -> f64 {
     let mut length = sets
         .iter()
         .map(|s| s.smallest_at_least(0.0, STRETCH_TOLERANCE))
@@ -167,7 +172,7 @@ pub fn common_length(
         }
         length = raised;
     }
-    Ok(length)
+    length
 }
 
 /// Form a coalition for `location` at time `t` from `joining`.
@@ -187,20 +192,25 @@ pub fn form_coalition(
     }
     let target = scenario.locations[location].position;
     let r_min = scenario.min_turn_radius;
-    let mut order: Vec<(f64, usize)> = joining
+    // Each member's DLP at the minimum radius, computed once: it orders the members, gives
+    // their reachable lengths and is the start of their stretching.
+    let bases = joining
         .iter()
-        .enumerate()
-        .map(|(i, j)| Ok((dubins_longest_path(&j.pose, &target, r_min)?.length, i)))
-        .collect::<Result<_, GeometryError>>()?;
+        .map(|j| dubins_longest_path(&j.pose, &target, r_min))
+        .collect::<Result<Vec<_>, GeometryError>>()?;
+    let mut order: Vec<(f64, usize)> = bases.iter().map(|b| b.length).zip(0..).collect();
     order.sort_by(|a, b| {
         a.0.total_cmp(&b.0)
             .then(joining[a.1].uav.cmp(&joining[b.1].uav))
     });
-    let poses: Vec<Pose> = order.iter().map(|&(_, i)| joining[i].pose).collect();
-    let d_star = common_length(scenario, location, &poses)?;
-    let paths = poses
+    let sets: Vec<ReachableLengths> = order
         .iter()
-        .map(|p| stretch_to_length(p, &target, r_min, d_star))
+        .map(|&(_, i)| ReachableLengths::of_dlp(&bases[i]))
+        .collect();
+    let d_star = common_length_of(&sets);
+    let paths = order
+        .iter()
+        .map(|&(_, i)| stretch_dlp(&bases[i], d_star))
         .collect::<Result<Vec<_>, _>>()?;
     let requirement = &scenario.locations[location].requirement;
     let mut still: Vec<u32> = requirement.clone();

@@ -12,8 +12,8 @@ use crate::coalition::{
 use crate::flight::{FlightError, SearchRule};
 use crate::geometry::Pose;
 use crate::scenario::Scenario;
+use rustc_hash::FxHashMap;
 use serde::{Deserialize, Serialize};
-use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 
 /// One coalition of a plan.
@@ -84,7 +84,8 @@ pub struct PlannedUav {
 /// holds all of it to the bit, so a hit returns exactly what [`form_coalition`] would compute.
 #[derive(Debug, Default)]
 pub struct FormationCache {
-    map: Mutex<HashMap<Vec<u64>, Result<Formation, FormationError>>>,
+    // Fx: the keys are bit patterns of this process's own values, hashed on every preview.
+    map: Mutex<FxHashMap<Vec<u64>, Result<Formation, FormationError>>>,
     capacity: usize,
 }
 

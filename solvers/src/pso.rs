@@ -150,19 +150,31 @@ pub fn decode<'s>(sim: &PlanSimulator<'s>, particle: &[f64]) -> PlanSimulator<'s
     let n = scenario.uavs.len();
     let m = scenario.locations.len();
     let mut sim = sim.clone();
-    let preference = |k: usize, s: usize| -> usize {
-        // Entries are kept in [0, M] by the swarm's bounds; clamp anyway.
-        particle[k * m + s].round().clamp(0.0, m as f64) as usize
-    };
-    let mut members = Vec::with_capacity(n);
+    // The UAVs preferring each location at one step, in UAV order: a counting sort of the step's
+    // N preferences (`start[j]..start[j + 1]` in `by_location` are location j − 1's), so a step
+    // costs N + M, not N · M.
+    let mut start = vec![0usize; m + 2];
+    let mut by_location = vec![0usize; n];
+    let mut preferences = vec![0usize; n];
+    let mut next = vec![0usize; m + 2];
     for step in 0..m {
+        start.iter_mut().for_each(|s| *s = 0);
+        for (k, preference) in preferences.iter_mut().enumerate() {
+            // Entries are kept in [0, M] by the swarm's bounds; clamp anyway.
+            *preference = particle[k * m + step].round().clamp(0.0, m as f64) as usize;
+            start[*preference + 1] += 1;
+        }
+        for j in 1..start.len() {
+            start[j] += start[j - 1];
+        }
+        next.copy_from_slice(&start);
+        for (k, &preference) in preferences.iter().enumerate() {
+            by_location[next[preference]] = k;
+            next[preference] += 1;
+        }
         for j in 0..m {
-            if sim.is_served(j) {
-                continue;
-            }
-            members.clear();
-            members.extend((0..n).filter(|&k| preference(k, step) == j + 1));
-            if members.is_empty() {
+            let members = &by_location[start[j + 1]..start[j + 2]];
+            if members.is_empty() || sim.is_served(j) {
                 continue;
             }
             let requirement = &scenario.locations[j].requirement;
@@ -173,7 +185,7 @@ pub fn decode<'s>(sim: &PlanSimulator<'s>, particle: &[f64]) -> PlanSimulator<'s
             if enough {
                 // Covered coalitions always form; a geometry error cannot happen on valid
                 // scenarios, and would simply leave the location unserved.
-                let _ = sim.push(j, &members);
+                let _ = sim.push(j, members);
             }
         }
     }

@@ -27,7 +27,8 @@ mod two_segment;
 pub use manathara::{manathara_eta, ManatharaEta};
 pub use shortest::{dubins_pose_to_pose_length, shortest_distance_to_point};
 pub use stretch::{
-    reachable_lengths, stretch_to_length, ReachableLengths, StretchedPath, STRETCH_TOLERANCE,
+    reachable_lengths, stretch_dlp, stretch_to_length, ReachableLengths, StretchedPath,
+    STRETCH_TOLERANCE,
 };
 pub(crate) use two_segment::arc_then_tangent;
 pub use two_segment::{

@@ -47,15 +47,24 @@ pub fn reachable_lengths(
     target: &Point2<f64>,
     min_radius: f64,
 ) -> Result<ReachableLengths, GeometryError> {
-    let path = dubins_longest_path(pose, target, min_radius)?;
-    Ok(if path.turn == Turn::Straight {
-        ReachableLengths::StraightOrLoop {
-            straight: path.length,
-            loop_min: TAU * min_radius + path.length,
+    Ok(ReachableLengths::of_dlp(&dubins_longest_path(
+        pose, target, min_radius,
+    )?))
+}
+
+impl ReachableLengths {
+    /// The lengths reachable from `base`'s start to its target, `base` being the DLP at the
+    /// minimum radius.
+    pub fn of_dlp(base: &TwoSegmentPath) -> ReachableLengths {
+        if base.turn == Turn::Straight {
+            ReachableLengths::StraightOrLoop {
+                straight: base.length,
+                loop_min: TAU * base.radius + base.length,
+            }
+        } else {
+            ReachableLengths::From(base.length)
         }
-    } else {
-        ReachableLengths::From(path.length)
-    })
+    }
 }
 
 /// Tolerance on lengths when stretching, metres.
@@ -70,7 +79,15 @@ pub fn stretch_to_length(
     length: f64,
 ) -> Result<StretchedPath, GeometryError> {
     check_finite("length", length)?;
-    let base = dubins_longest_path(pose, target, min_radius)?;
+    stretch_dlp(&dubins_longest_path(pose, target, min_radius)?, length)
+}
+
+/// [`stretch_to_length`] from the DLP at the minimum radius, `base`, when the caller has it
+/// already (a coalition's formation computes each member's DLP once).
+pub fn stretch_dlp(base: &TwoSegmentPath, length: f64) -> Result<StretchedPath, GeometryError> {
+    check_finite("length", length)?;
+    let (pose, target, min_radius) = (&base.start, &base.target, base.radius);
+    let base = *base;
     if base.turn == Turn::Straight {
         if (length - base.length).abs() <= STRETCH_TOLERANCE {
             return Ok(StretchedPath {
