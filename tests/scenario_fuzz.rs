@@ -8,7 +8,7 @@
 #[path = "support/mutations.rs"]
 mod mutations;
 
-use mutations::{apply, mutation, number_spans, PROBES};
+use mutations::{apply, long_run, mutation, number_spans, PROBES};
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
 use uav_coalitions::generator::{generate, GeneratorSettings};
@@ -127,59 +127,32 @@ proptest! {
     }
 }
 
-/// Run `check` on `cases` values of `strategy`, counting the cases run and the files accepted;
-/// the tally is printed (`--nocapture`) and the count asserted.
-fn long_run<S: Strategy>(
-    cases: u32,
-    strategy: S,
-    text_of: impl Fn(S::Value) -> String,
-) -> (usize, usize) {
-    use std::sync::atomic::{AtomicUsize, Ordering};
-    let (ran, accepted) = (AtomicUsize::new(0), AtomicUsize::new(0));
-    let mut runner = proptest::test_runner::TestRunner::new(config(cases));
-    runner
-        .run(&strategy, |value| {
-            let text = text_of(value);
-            ran.fetch_add(1, Ordering::Relaxed);
-            if Scenario::from_json(&text).is_ok() {
-                accepted.fetch_add(1, Ordering::Relaxed);
-            }
-            check_read(&text)
-        })
-        .unwrap();
-    let tally = (ran.into_inner(), accepted.into_inner());
-    eprintln!(
-        "{} cases, {} accepted, {} refused with a typed error",
-        tally.0,
-        tally.1,
-        tally.0 - tally.1
-    );
-    assert!(tally.0 >= cases as usize);
-    tally
+fn accepted(text: &str) -> bool {
+    Scenario::from_json(text).is_ok()
 }
 
 #[test]
 #[ignore = "the long fuzz run: a million cases"]
 fn a_million_arbitrary_byte_strings() {
-    long_run(
-        1_000_000,
-        prop::collection::vec(any::<u8>(), 0..400),
-        |bytes| String::from_utf8_lossy(&bytes).into_owned(),
-    );
+    let bytes = prop::collection::vec(any::<u8>(), 0..400);
+    let text_of = |b: Vec<u8>| String::from_utf8_lossy(&b).into_owned();
+    long_run(1_000_000, bytes, text_of, accepted, check_read);
 }
 
 #[test]
 #[ignore = "the long fuzz run: a million cases"]
 fn a_million_mutated_files() {
-    let (_, accepted) = long_run(1_000_000, prop::collection::vec(mutation(), 1..6), |ms| {
+    let text_of = |ms: Vec<mutations::Mutation>| {
         let mut text = seed_file();
         for m in &ms {
             apply(&mut text, m);
         }
         text
-    });
+    };
+    let mutations = prop::collection::vec(mutation(), 1..6);
+    let (_, taken) = long_run(1_000_000, mutations, text_of, accepted, check_read);
     // The mutations reach the validation, not only the JSON syntax.
-    assert!(accepted > 0);
+    assert!(taken > 0);
 }
 
 #[test]

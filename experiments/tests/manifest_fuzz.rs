@@ -8,7 +8,7 @@
 #[path = "../../tests/support/mutations.rs"]
 mod mutations;
 
-use mutations::{apply, mutation};
+use mutations::{apply, long_run, mutation};
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
 use std::sync::{Arc, OnceLock};
@@ -69,53 +69,25 @@ proptest! {
     }
 }
 
-/// Run `check_parse` on `cases` values of `strategy`, counting the cases run and the
-/// manifests accepted; the tally is printed (`--nocapture`) and the count asserted.
-fn long_run<S: Strategy>(
-    cases: u32,
-    strategy: S,
-    text_of: impl Fn(S::Value) -> String,
-) -> (usize, usize) {
-    use std::sync::atomic::{AtomicUsize, Ordering};
-    let (ran, accepted) = (AtomicUsize::new(0), AtomicUsize::new(0));
-    let mut runner = proptest::test_runner::TestRunner::new(config(cases));
-    runner
-        .run(&strategy, |value| {
-            let text = text_of(value);
-            ran.fetch_add(1, Ordering::Relaxed);
-            if parse("fuzz.toml", &text, registry()).is_ok() {
-                accepted.fetch_add(1, Ordering::Relaxed);
-            }
-            check_parse(&text)
-        })
-        .unwrap();
-    let tally = (ran.into_inner(), accepted.into_inner());
-    eprintln!(
-        "{} cases, {} accepted, {} refused with a located error",
-        tally.0,
-        tally.1,
-        tally.0 - tally.1
-    );
-    assert!(tally.0 >= cases as usize);
-    tally
+fn accepted(text: &str) -> bool {
+    parse("fuzz.toml", text, registry()).is_ok()
 }
 
 #[test]
 #[ignore = "the long fuzz run: a million cases"]
 fn a_million_arbitrary_byte_strings() {
-    long_run(
-        1_000_000,
-        prop::collection::vec(any::<u8>(), 0..400),
-        |bytes| String::from_utf8_lossy(&bytes).into_owned(),
-    );
+    let bytes = prop::collection::vec(any::<u8>(), 0..400);
+    let text_of = |b: Vec<u8>| String::from_utf8_lossy(&b).into_owned();
+    long_run(1_000_000, bytes, text_of, accepted, check_parse);
 }
 
 #[test]
 #[ignore = "the long fuzz run: a million cases"]
 fn a_million_mutated_manifests() {
     let strategy = (0..MANIFESTS.len(), prop::collection::vec(mutation(), 1..6));
-    let (_, accepted) = long_run(1_000_000, strategy, |(which, ms)| mutated(which, &ms));
-    assert!(accepted > 0);
+    let text_of = |(which, ms): (usize, Vec<mutations::Mutation>)| mutated(which, &ms);
+    let (_, taken) = long_run(1_000_000, strategy, text_of, accepted, check_parse);
+    assert!(taken > 0);
 }
 
 #[test]

@@ -2,6 +2,8 @@
 //! `experiments/tests/manifest_fuzz.rs`, which includes this file by path).
 
 use proptest::prelude::*;
+use proptest::test_runner::{Config, TestCaseError, TestRunner};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Replacements that probe the reader's limits: extremes, wrong types, nesting.
 pub const PROBES: &[&str] = &[
@@ -127,4 +129,40 @@ pub fn number_spans(text: &str) -> Vec<(usize, usize)> {
         }
     }
     spans
+}
+
+/// Feed `cases` texts made by `text_of` from `strategy` to `check`, counting the cases run and
+/// those `accepts` takes; the tally is printed (`--nocapture`) and the count asserted.
+pub fn long_run<S: Strategy>(
+    cases: u32,
+    strategy: S,
+    text_of: impl Fn(S::Value) -> String,
+    accepts: impl Fn(&str) -> bool,
+    check: impl Fn(&str) -> Result<(), TestCaseError>,
+) -> (usize, usize) {
+    let (ran, accepted) = (AtomicUsize::new(0), AtomicUsize::new(0));
+    let config = Config {
+        cases,
+        failure_persistence: None,
+        ..Config::default()
+    };
+    TestRunner::new(config)
+        .run(&strategy, |value| {
+            let text = text_of(value);
+            ran.fetch_add(1, Ordering::Relaxed);
+            if accepts(&text) {
+                accepted.fetch_add(1, Ordering::Relaxed);
+            }
+            check(&text)
+        })
+        .unwrap();
+    let tally = (ran.into_inner(), accepted.into_inner());
+    eprintln!(
+        "{} cases, {} accepted, {} refused with a typed error",
+        tally.0,
+        tally.1,
+        tally.0 - tally.1
+    );
+    assert!(tally.0 >= cases as usize);
+    tally
 }
