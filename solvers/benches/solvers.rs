@@ -9,7 +9,7 @@
 //!   instance (about 200 ms here), i.e. ≤ 250 ms;
 //! - ALNS plan evaluations at 20 × 20 (insertions scored incrementally): ≥ 50 000 per second,
 //!   measured as one 10 000-evaluation search (≤ 200 ms);
-//! - the default lower bound (`dlp-transport`) on 20 × 20: ≤ 5 s per instance (about 0.1 s
+//! - the default lower bound (`dlp-sequencing`) on 20 × 20: ≤ 5 s per instance (about 0.1 s
 //!   here); the free-heading `transport` bound beside it, no target;
 //! - the oracle on 6 × 6, proven optimal: ≤ 10 s per instance (`oracle_6x6`, four instances in
 //!   turn; the mean is what the target is about).

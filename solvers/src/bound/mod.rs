@@ -186,7 +186,7 @@ fn relaxation_feasible(scenario: &Scenario, reach: &[Vec<bool>]) -> Result<bool,
     Ok(solution.eval(&total_slack) < 0.5)
 }
 
-/// The lower bound by the default method ([`BoundMethod::DlpTransport`]).
+/// The lower bound by the default method ([`BoundMethod::DlpSequencing`]).
 pub fn mission_time_lower_bound(scenario: &Scenario) -> Result<LowerBound, SolveError> {
     lower_bound(scenario, BoundMethod::default())
 }
