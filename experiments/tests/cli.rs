@@ -574,6 +574,24 @@ fn no_input_panics_aborts_or_hangs() {
             &["generate", "--uavs", "3", "--locations", "1001"],
             "--locations",
         ),
+        (
+            &[
+                "gap",
+                "--uavs",
+                "25",
+                "--locations",
+                "2",
+                "--reps",
+                "1",
+                "--oracle-max-uavs",
+                "30",
+            ],
+            "--uavs",
+        ),
+        (
+            &["gap", "--uavs", "5", "--locations", "5", "--types", "100"],
+            "resource_types",
+        ),
     ];
     for (args, field) in refused {
         let started = std::time::Instant::now();

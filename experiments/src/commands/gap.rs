@@ -121,7 +121,20 @@ pub fn run(args: GapArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
     let objective = args.objective;
     // The same experiment a `kind = "gap"` manifest describes.
     let text = manifest_text(&args, registry)?;
-    let experiment = parse("uavc gap", &text, registry).or_else(|e| bad_input(e.to_string()))?;
+    // The manifest is ours, not the user's: name the flag a key came from, not a line of it.
+    let experiment = parse("uavc gap", &text, registry).or_else(|e| {
+        let flag = match e.key.as_str() {
+            "sweep.uavs" => "--uavs",
+            "sweep.locations" => "--locations",
+            "repetitions" => "--reps",
+            "solvers" => "--solvers",
+            "oracle_max_uavs" => "--oracle-max-uavs",
+            key if key.starts_with("solver.") => "--set",
+            // A cell's generator settings: the message names the setting.
+            _ => return bad_input(format!("uavc gap: {}", e.message)),
+        };
+        bad_input(format!("{flag}: {}", e.message))
+    })?;
     let cells = experiment.cells();
     let all = units(&experiment, cells);
     let pending: Vec<&Unit> = all.iter().collect();
