@@ -303,9 +303,6 @@ pub fn parse(
             format!("the sweep's product has more than {MAX_CELLS} cells"),
         ));
     };
-    let unit_count_solvers = run_solvers.len().max(1) * objectives.len();
-    units_within_limit(cell_count, reps as usize, unit_count_solvers)
-        .map_err(|message| cx.error(raw.repetitions.span(), "repetitions", message))?;
     let mut experiment = Experiment {
         name,
         kind,
@@ -326,6 +323,12 @@ pub fn parse(
         repetitions_override: None,
         cells: Vec::new(),
     };
+    units_within_limit(
+        cell_count,
+        experiment.repetitions,
+        experiment.units_per_repetition(),
+    )
+    .map_err(|message| cx.error(raw.repetitions.span(), "repetitions", message))?;
     // Every cell's settings must be valid before anything runs.
     experiment.cells = experiment
         .build_cells(&overrides)
@@ -525,8 +528,6 @@ impl Experiment {
             .collect()
     }
 
-    /// The results columns of the solver parameters: every parameter of every solver in the
-    /// run, `NAME_PARAM`, in registry and declaration order.
     /// How the tables store the parameter column `name` (a generator setting or a solver
     /// parameter's `NAME_PARAM`); numbers for anything else.
     pub fn column_type(&self, name: &str) -> ColumnType {
@@ -544,6 +545,8 @@ impl Experiment {
         }
     }
 
+    /// The results columns of the solver parameters: every parameter of every solver in the
+    /// run, `NAME_PARAM`, in registry and declaration order.
     pub fn parameter_columns(&self) -> Vec<ParameterColumn> {
         let mut columns = Vec::new();
         for name in self.run_solvers() {
