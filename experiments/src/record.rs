@@ -50,7 +50,7 @@ impl RunRecord {
             .map_err(|e| BadInput(format!("{}: not a run record: {e}", path.display())))
     }
 
-    /// Write the record of `experiment` into `dir` (for the kinds without rows to resume).
+    /// Write this record into `dir` (for the kinds without rows to resume).
     pub fn write(&self, dir: &Path) -> anyhow::Result<()> {
         crate::output::write_atomic(&dir.join(RUN_RECORD), self.to_json().as_bytes())
     }
@@ -60,15 +60,21 @@ impl RunRecord {
         serde_json::to_string_pretty(self).unwrap_or_default() + "\n"
     }
 
+    /// The refusal of a folder that has rows but no record.
+    pub fn missing(dir: &Path) -> BadInput {
+        BadInput(format!(
+            "{} has rows but no {RUN_RECORD} (written by an older uavc): its seeds and manifest cannot be checked; start a fresh run in another folder",
+            dir.display()
+        ))
+    }
+
     /// Refuse to add `self`'s rows to a folder whose record is `found`; the message names the
     /// first field that differs and what to do.
     pub fn check_against(&self, found: Option<&RunRecord>, dir: &Path) -> Result<(), BadInput> {
-        let dir = dir.display();
         let Some(found) = found else {
-            return Err(BadInput(format!(
-                "{dir} has rows but no {RUN_RECORD} (written by an older uavc): its seeds and manifest cannot be checked; start a fresh run in another folder"
-            )));
+            return Err(RunRecord::missing(dir));
         };
+        let dir = dir.display();
         let differs = |field: &str, theirs: String, ours: String| {
             Err(BadInput(format!(
                 "{dir}/{RUN_RECORD}: {field} is {theirs}, this run's is {ours}; rows of different runs are never mixed (use another --out)"

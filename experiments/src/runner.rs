@@ -513,10 +513,7 @@ pub fn merge_rows(
         match &first_record {
             None => {
                 let Some(found) = found else {
-                    return Err(RunRecord::of(experiment)
-                        .check_against(None, dir)
-                        .err()
-                        .map_or_else(|| anyhow::anyhow!("no run record"), Into::into));
+                    return Err(RunRecord::missing(dir).into());
                 };
                 // The shards' own record (their build), checked against the manifest read.
                 let expected = RunRecord {
