@@ -192,7 +192,13 @@ impl Scenario {
         count_at_most("uavs", self.uavs.len(), MAX_UAVS)?;
         count_at_most("locations", self.locations.len(), MAX_LOCATIONS)?;
         let types = self.resource_types();
-        count_at_most("resource types", types, MAX_RESOURCE_TYPES)?;
+        if types > MAX_RESOURCE_TYPES {
+            // The type count is the length of the first UAV's capacity list.
+            return Err(invalid(
+                "uavs[0].capacity",
+                format!("has {types} resource types; at most {MAX_RESOURCE_TYPES} are allowed"),
+            ));
+        }
         let inside = |v: f64| (0.0..=self.side).contains(&v);
         for (i, uav) in self.uavs.iter().enumerate() {
             for (name, value) in [("x", uav.pose.position.x), ("y", uav.pose.position.y)] {
@@ -487,6 +493,39 @@ mod tests {
         let s = Scenario::from_json(MINIMAL).unwrap();
         let again = Scenario::from_json(&s.to_json()).unwrap();
         assert_eq!(s.to_json(), again.to_json());
+    }
+
+    #[test]
+    fn sizes_past_the_limits_are_refused_naming_the_field() {
+        let mut s = Scenario::from_json(MINIMAL).unwrap();
+        s.uavs = vec![s.uavs[0].clone(); MAX_UAVS + 1];
+        assert!(s
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .starts_with("uavs: at most 1000"));
+        let mut s = Scenario::from_json(MINIMAL).unwrap();
+        s.uavs[0].capacity = vec![0; MAX_RESOURCE_TYPES + 1];
+        s.locations[0].requirement = vec![0; MAX_RESOURCE_TYPES + 1];
+        assert!(s
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .starts_with("uavs[0].capacity: has 65"));
+        let mut s = Scenario::from_json(MINIMAL).unwrap();
+        s.locations[0].requirement[2] = MAX_AMOUNT + 1;
+        let e = s.validate().unwrap_err().to_string();
+        assert!(
+            e.starts_with("locations[0].requirement[2]: must be at most"),
+            "{e}"
+        );
+        let mut s = Scenario::from_json(MINIMAL).unwrap();
+        s.speed = 2.0 * MAX_SPEED;
+        assert!(s
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .starts_with("speed: must be at most"));
     }
 
     #[test]
