@@ -8,7 +8,7 @@
 #[path = "support/mutations.rs"]
 mod mutations;
 
-use mutations::{apply, long_run, mutation, number_spans, PROBES};
+use mutations::{apply, config, long_run, mutation, number_spans, PROBES};
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
 use uav_coalitions::generator::{generate, GeneratorSettings};
@@ -94,14 +94,6 @@ fn check_round_trip(scenario: &Scenario) -> Result<(), TestCaseError> {
         Scenario::from_json(&again.to_json()).unwrap().to_json()
     );
     Ok(())
-}
-
-fn config(cases: u32) -> ProptestConfig {
-    ProptestConfig {
-        cases,
-        failure_persistence: None,
-        ..ProptestConfig::default()
-    }
 }
 
 proptest! {

@@ -8,7 +8,7 @@
 #[path = "../../tests/support/mutations.rs"]
 mod mutations;
 
-use mutations::{apply, long_run, mutation};
+use mutations::{apply, config, long_run, mutation};
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
 use std::sync::{Arc, OnceLock};
@@ -45,14 +45,6 @@ fn mutated(which: usize, mutations: &[mutations::Mutation]) -> String {
         apply(&mut text, m);
     }
     text
-}
-
-fn config(cases: u32) -> ProptestConfig {
-    ProptestConfig {
-        cases,
-        failure_persistence: None,
-        ..ProptestConfig::default()
-    }
 }
 
 proptest! {

@@ -309,18 +309,13 @@ fn merge_reads_only_and_run_records_keep_runs_apart() {
     let other = record.replace("\"seed_contract\": 1", "\"seed_contract\": 0");
     assert_ne!(other, record);
     std::fs::write(&record_path, &other).unwrap();
-    for o in [
-        merge(&dir.path().join("mixed")),
-        uavc(&[
-            "run",
-            &m,
-            "--out",
-            shards[0].to_str().unwrap(),
-            "--shard",
-            "0/2",
-            "--resume",
-        ]),
-    ] {
+    let resume_first = |extra: &[&str]| {
+        let out = shards[0].to_str().unwrap();
+        let mut args = vec!["run", &m, "--out", out, "--shard", "0/2", "--resume"];
+        args.extend_from_slice(extra);
+        uavc(&args)
+    };
+    for o in [merge(&dir.path().join("mixed")), resume_first(&[])] {
         assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
         assert!(stderr(&o).contains("seed_contract is 0"), "{}", stderr(&o));
     }
@@ -329,19 +324,10 @@ fn merge_reads_only_and_run_records_keep_runs_apart() {
     let o = merge(&dir.path().join("mixed"));
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("run.json"), "{}", stderr(&o));
-    // And a repetition override is part of the record.
+    // Resuming with another repetition count is refused too (the stored manifest records the
+    // override, so it no longer matches).
     std::fs::write(&record_path, &record).unwrap();
-    let o = uavc(&[
-        "run",
-        &m,
-        "--out",
-        shards[0].to_str().unwrap(),
-        "--shard",
-        "0/2",
-        "--resume",
-        "--reps",
-        "2",
-    ]);
+    let o = resume_first(&["--reps", "2"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
 }
 

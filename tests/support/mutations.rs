@@ -131,6 +131,15 @@ pub fn number_spans(text: &str) -> Vec<(usize, usize)> {
     spans
 }
 
+/// A proptest configuration of `cases` cases that keeps no failure files.
+pub fn config(cases: u32) -> Config {
+    Config {
+        cases,
+        failure_persistence: None,
+        ..Config::default()
+    }
+}
+
 /// Feed `cases` texts made by `text_of` from `strategy` to `check`, counting the cases run and
 /// those `accepts` takes; the tally is printed (`--nocapture`) and the count asserted.
 pub fn long_run<S: Strategy>(
@@ -141,12 +150,7 @@ pub fn long_run<S: Strategy>(
     check: impl Fn(&str) -> Result<(), TestCaseError>,
 ) -> (usize, usize) {
     let (ran, accepted) = (AtomicUsize::new(0), AtomicUsize::new(0));
-    let config = Config {
-        cases,
-        failure_persistence: None,
-        ..Config::default()
-    };
-    TestRunner::new(config)
+    TestRunner::new(config(cases))
         .run(&strategy, |value| {
             let text = text_of(value);
             ran.fetch_add(1, Ordering::Relaxed);
