@@ -44,6 +44,8 @@ enum Command {
     Paper(commands::paper::PaperArgs),
     /// Paired comparison of the solvers of a results folder: tests, effect sizes, profiles.
     Compare(commands::compare::CompareArgs),
+    /// Redraw the charts of a results folder (other formats, sizes, styles) without solving.
+    Plot(commands::plot::PlotArgs),
 }
 
 /// The clap command with the registry's solver names as the accepted values.
@@ -107,6 +109,7 @@ where
         Command::Merge(args) => commands::merge::run(args, &registry),
         Command::Paper(args) => commands::paper::run(args, &registry),
         Command::Compare(args) => commands::compare::run(args, &registry),
+        Command::Plot(args) => commands::plot::run(args, &registry),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

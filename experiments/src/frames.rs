@@ -263,6 +263,74 @@ pub fn summary_frame(experiment: &Experiment, summary: &[SummaryRow]) -> PolarsR
     DataFrame::new_infer_height(columns)
 }
 
+/// Read back a `summary.csv` that [`summary_frame`] wrote for `experiment` (for redrawing its
+/// charts); a missing column or an unreadable file is named in the error.
+pub fn read_summary(experiment: &Experiment, path: &Path) -> anyhow::Result<Vec<SummaryRow>> {
+    let df = CsvReadOptions::default()
+        .with_has_header(true)
+        .with_infer_schema_length(None)
+        .try_into_reader_with_file_path(Some(path.into()))
+        .and_then(|r| r.finish())
+        .map_err(|e| {
+            let first = e.to_string().lines().next().unwrap_or("").to_string();
+            anyhow::anyhow!("{}: {first}", path.display())
+        })?;
+    let numbers = |name: &str| -> anyhow::Result<Vec<f64>> {
+        let column = df
+            .column(name)
+            .map_err(|_| anyhow::anyhow!("{}: no column '{name}'", path.display()))?
+            .cast(&DataType::Float64)?;
+        let values = column.f64()?;
+        Ok((0..values.len())
+            .map(|i| values.get(i).unwrap_or(f64::NAN))
+            .collect())
+    };
+    let texts = |name: &str| -> anyhow::Result<Vec<String>> {
+        let column = df
+            .column(name)
+            .map_err(|_| anyhow::anyhow!("{}: no column '{name}'", path.display()))?
+            .cast(&DataType::String)?;
+        let values = column.str()?;
+        Ok((0..values.len())
+            .map(|i| values.get(i).unwrap_or("").to_string())
+            .collect())
+    };
+    let names = experiment.cell_parameter_names();
+    let parameters: Vec<Vec<f64>> = names
+        .iter()
+        .map(|n| numbers(n))
+        .collect::<anyhow::Result<_>>()?;
+    let mut metrics: Vec<[Vec<f64>; 3]> = Vec::new();
+    for m in METRICS {
+        metrics.push([
+            numbers(&format!("{m}_mean"))?,
+            numbers(&format!("{m}_std"))?,
+            numbers(&format!("{m}_ci95"))?,
+        ]);
+    }
+    let (cell, n, incomplete) = (numbers("cell")?, numbers("n")?, numbers("incomplete")?);
+    let (solver, objective) = (texts("solver")?, texts("objective")?);
+    Ok((0..df.height())
+        .map(|i| SummaryRow {
+            cell: cell[i] as usize,
+            parameters: names
+                .iter()
+                .zip(&parameters)
+                .map(|(name, values)| (name.clone(), values[i]))
+                .collect(),
+            solver: solver[i].clone(),
+            objective: objective[i].clone(),
+            n: n[i] as usize,
+            incomplete: incomplete[i] as usize,
+            metrics: METRICS
+                .iter()
+                .zip(&metrics)
+                .map(|(m, [mean, std, ci])| (m.to_string(), (mean[i], std[i], ci[i])))
+                .collect(),
+        })
+        .collect())
+}
+
 fn csv_bytes(df: &mut DataFrame) -> anyhow::Result<Vec<u8>> {
     let mut buffer = Vec::new();
     CsvWriter::new(&mut buffer).finish(df)?;
@@ -284,7 +352,8 @@ pub fn write_parquet(path: &Path, df: &mut DataFrame) -> anyhow::Result<()> {
     write_atomic(path, &buffer)
 }
 
-/// Write a table of strings as CSV (through polars) and as Markdown after `preamble`.
+/// Write a table of strings as CSV (through polars), as Markdown after `preamble`, and as a
+/// booktabs LaTeX table captioned with the preamble's first paragraph.
 pub fn write_string_table(
     dir: &Path,
     stem: &str,
@@ -309,7 +378,9 @@ pub fn write_string_table(
     write_atomic(
         &dir.join(format!("{stem}.md")),
         format!("{preamble}{}", markdown(header, rows)).as_bytes(),
-    )
+    )?;
+    let tex = crate::latex::booktabs(stem, &crate::latex::caption_of(preamble), header, rows);
+    write_atomic(&dir.join(format!("{stem}.tex")), tex.as_bytes())
 }
 
 /// Write `results.parquet` and `results.csv` into `dir`.

@@ -4,8 +4,8 @@
 
 use crate::frames::{mean_std_ci, write_string_table};
 use crate::manifest::{Experiment, ORACLE};
-use crate::output::{column_names, fmt};
-use crate::profiles::{draw_step_chart, Curves, StepChart};
+use crate::output::{column_names, fmt, fmt_ci};
+use crate::profiles::Curves;
 use crate::runner::{ResultRow, BOUND};
 use crate::stats::median;
 use std::collections::BTreeMap;
@@ -139,14 +139,17 @@ pub fn gap_table_rows(stats: &[CellGaps]) -> (Vec<String>, Vec<Vec<String>>) {
         "solver",
         "n_oracle",
         "gap_oracle_mean_pct",
+        "gap_oracle_mean_pct_ci95",
         "gap_oracle_median_pct",
         "gap_oracle_max_pct",
         "gap_oracle_min_pct",
         "n_best",
         "gap_best_mean_pct",
+        "gap_best_mean_pct_ci95",
         "gap_best_max_pct",
         "n_bound",
         "certified_gap_mean_pct",
+        "certified_gap_mean_pct_ci95",
         "certified_gap_max_pct",
     ]);
     let max = |v: &[f64]| v.iter().copied().fold(f64::NAN, f64::max);
@@ -160,14 +163,17 @@ pub fn gap_table_rows(stats: &[CellGaps]) -> (Vec<String>, Vec<Vec<String>>) {
                 g.solver.clone(),
                 g.to_oracle.len().to_string(),
                 fmt(mean_std_ci(&g.to_oracle).0, 2),
+                fmt_ci(mean_std_ci(&g.to_oracle).2),
                 fmt(median(&g.to_oracle), 2),
                 fmt(max(&g.to_oracle), 2),
                 fmt(min(&g.to_oracle), 2),
                 g.to_best.len().to_string(),
                 fmt(mean_std_ci(&g.to_best).0, 2),
+                fmt_ci(mean_std_ci(&g.to_best).2),
                 fmt(max(&g.to_best), 2),
                 g.certified.len().to_string(),
                 fmt(mean_std_ci(&g.certified).0, 2),
+                fmt_ci(mean_std_ci(&g.certified).2),
                 fmt(max(&g.certified), 2),
             ]
         })
@@ -213,21 +219,10 @@ pub fn certified_curves(stats: &[CellGaps]) -> Option<Curves> {
     Some(Curves { instances, solvers })
 }
 
-/// The `gap` table of a gap experiment, and the step chart of its certified gaps.
+/// The `gap` table of a gap experiment.
 pub fn gap_table(experiment: &Experiment, rows: &[ResultRow], dir: &Path) -> anyhow::Result<()> {
     let objective = experiment.objectives[0];
     let stats = gap_statistics(objective, rows);
-    if let Some(curves) = certified_curves(&stats) {
-        let title = format!("Certified gap of {objective} (proven lower bound)");
-        let chart = StepChart {
-            title: &title,
-            x_desc: "Certified gap (%): (value − lower bound) / value",
-            curves: &curves,
-            start: 0.0,
-            log_x: false,
-        };
-        draw_step_chart(&chart, dir, &format!("{}_certified_gap", experiment.name))?;
-    }
     let (header, table) = gap_table_rows(&stats);
     let preamble = format!(
         "Gap (%) of each solver's {objective} to the oracle's proven optimum, to the best known value \

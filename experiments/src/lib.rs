@@ -3,7 +3,8 @@
 //! The experiment side of uav-coalitions, usable as a library: TOML manifests
 //! ([`manifest::parse`] → [`Experiment`]), the sweep runner with its crash-safe journal, resume
 //! and shards ([`runner`]), the versioned seed contract ([`seeds`]) and the run record each
-//! results folder keeps ([`record::RunRecord`]), polars tables ([`frames`]), plotters charts ([`charts`]), the
+//! results folder keeps ([`record::RunRecord`]), polars tables ([`frames`]) and their booktabs LaTeX ([`latex`]), print-safe
+//! charts as PNG, SVG and PDF ([`charts`], [`figure`]), the
 //! paper's embedded manifests and comparison tables ([`paper`]), paired solver comparisons and
 //! performance profiles ([`compare`], [`stats`], [`profiles`]), and the `uavc` command line
 //! ([`cli::main`]).
@@ -41,8 +42,10 @@ pub mod charts;
 pub mod cli;
 pub mod commands;
 pub mod compare;
+pub mod figure;
 pub mod frames;
 pub mod gaps;
+pub mod latex;
 pub mod manifest;
 pub mod output;
 pub mod paper;

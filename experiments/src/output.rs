@@ -14,11 +14,23 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> anyhow::Result<()> {
     let result = (|| -> std::io::Result<()> {
         let mut tmp = tempfile::NamedTempFile::new_in(dir)?;
         tmp.write_all(contents)?;
-        tmp.as_file().sync_all()?;
-        tmp.persist(path).map_err(|e| e.error)?;
-        Ok(())
+        publish(tmp, path)
     })();
     result.with_context(|| format!("writing {}", path.display()))
+}
+
+/// Sync a finished temporary file and rename it over `path`, readable by all as an ordinary
+/// output file is (a temporary file is created private to its owner).
+pub fn publish(tmp: tempfile::NamedTempFile, path: &Path) -> std::io::Result<()> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        tmp.as_file()
+            .set_permissions(std::fs::Permissions::from_mode(0o644))?;
+    }
+    tmp.as_file().sync_all()?;
+    tmp.persist(path).map_err(|e| e.error)?;
+    Ok(())
 }
 
 /// A Markdown table.
@@ -41,6 +53,19 @@ pub fn fmt(v: f64, decimals: usize) -> String {
     } else {
         "–".into()
     }
+}
+
+/// The half-width of a confidence interval with three significant digits (what the LaTeX
+/// tables round from), or an en dash when there is none (fewer than two values).
+pub fn fmt_ci(ci: f64) -> String {
+    if !ci.is_finite() {
+        return "–".into();
+    }
+    if ci == 0.0 {
+        return "0".into();
+    }
+    let places = (2 - ci.abs().log10().floor() as i32).max(0) as usize;
+    format!("{ci:.places$}")
 }
 
 /// Header cells from string literals.

@@ -4,7 +4,7 @@
 use crate::error::BadInput;
 use crate::frames::{write_string_table, SummaryRow};
 use crate::manifest::{parse, Experiment, Kind};
-use crate::output::{column_names, fmt, markdown, write_atomic};
+use crate::output::{column_names, fmt, fmt_ci, markdown, write_atomic};
 use crate::record::RunRecord;
 use serde::Deserialize;
 use std::path::Path;
@@ -90,7 +90,7 @@ pub fn paper_numbers() -> PaperNumbers {
 pub fn table1(summary: &[SummaryRow], dir: &Path) -> anyhow::Result<()> {
     let paper = paper_numbers().table1;
     let index = |name: &str| paper.columns.iter().position(|c| c == name);
-    let ours = |locations: f64, uavs: f64, solver: &str, objective: &str| -> f64 {
+    let ours = |locations: f64, uavs: f64, solver: &str, objective: &str| -> (f64, f64) {
         summary
             .iter()
             .find(|s| {
@@ -100,7 +100,7 @@ pub fn table1(summary: &[SummaryRow], dir: &Path) -> anyhow::Result<()> {
                     && s.objective == objective
             })
             .and_then(|s| s.metric("compute_ms"))
-            .map_or(f64::NAN, |m| m.0)
+            .map_or((f64::NAN, f64::NAN), |m| (m.0, m.2))
     };
     let mut header = vec!["targets".to_string(), "uavs".to_string()];
     let combos = [
@@ -112,8 +112,9 @@ pub fn table1(summary: &[SummaryRow], dir: &Path) -> anyhow::Result<()> {
         ("pso", "mission"),
     ];
     for (solver, basis) in combos {
-        header.push(format!("{solver}_{basis}_ours"));
-        header.push(format!("{solver}_{basis}_paper"));
+        header.push(format!("{solver}_{basis}_ours_ms"));
+        header.push(format!("{solver}_{basis}_ours_ms_ci95"));
+        header.push(format!("{solver}_{basis}_paper_ms"));
     }
     let mut rows = Vec::new();
     for p in &paper.rows {
@@ -125,15 +126,18 @@ pub fn table1(summary: &[SummaryRow], dir: &Path) -> anyhow::Result<()> {
             } else {
                 "mission-time"
             };
-            row.push(fmt(ours(targets, uavs, solver, objective), 3));
+            let (mean, ci) = ours(targets, uavs, solver, objective);
+            row.push(fmt(mean, 3));
+            row.push(fmt_ci(ci));
             let column = index(&format!("{solver}_{basis}")).expect("paper column");
             row.push(fmt(p[column], 2));
         }
         rows.push(row);
     }
     let preamble =
-        "Compute time in ms (mean over the repetitions): ours on this machine beside the paper's \
-                    (its hardware and language are not stated). `coalition` = coalition-time cost, \
+        "Compute time in ms (mean over the repetitions, with the half-width of its 95 % confidence \
+                    interval): ours on this machine beside the paper's (its hardware and language are not \
+                    stated). `coalition` = coalition-time cost, \
                     `mission` = mission-time cost.\n\n";
     write_string_table(dir, "table1", &header, &rows, preamble)
 }

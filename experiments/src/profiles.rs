@@ -1,5 +1,5 @@
 //! Performance profiles (Dolan & Moré 2002) and gap ECDFs of the solvers of one results set,
-//! drawn as step charts (PNG + SVG).
+//! drawn as step charts (PNG, SVG, PDF).
 //!
 //! On each instance (cell, repetition, seed) of one objective, solver s's ratio is its value
 //! over the best value of any solver there; ρ_s(τ) is the share of instances with ratio ≤ τ. A
@@ -7,11 +7,13 @@
 //! The gap ECDF is the share of instances on which a solver is within g % of the reference:
 //! the oracle's proven optimum where it has one, else the best value of any solver.
 
-use crate::charts::{register_fonts, tick_label, COLORS, PANEL_SIZE};
+use crate::charts::{tick_label, Look};
 use crate::compare::{solvers_of, Observation};
+use crate::figure::style::{
+    DashedPolyline, LegendPosition, LegendSample, MarkerElement, SeriesStyle,
+};
+use crate::figure::{write_figure, Canvas, Figure, Format};
 use crate::manifest::ORACLE;
-use crate::output::write_atomic;
-use anyhow::Context;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::collections::BTreeMap;
@@ -131,95 +133,167 @@ pub struct StepChart<'a> {
     pub log_x: bool,
 }
 
-fn draw_steps<DB>(root: DrawingArea<DB, Shift>, chart: &StepChart<'_>) -> anyhow::Result<()>
-where
-    DB: DrawingBackend,
-    DB::ErrorType: 'static,
-{
-    let finite_max = chart
-        .curves
-        .solvers
-        .iter()
-        .flat_map(|(_, v)| v.iter().copied().filter(|x| x.is_finite()))
-        .fold(chart.start, f64::max);
-    let end = if chart.log_x {
-        (finite_max * 1.1).max(chart.start * 2.0)
-    } else {
-        (finite_max * 1.05).max(chart.start + 1.0)
-    };
-    root.fill(&WHITE).map_err(|e| anyhow::anyhow!("{e}"))?;
-    let caption = format!("{} ({} instances)", chart.title, chart.curves.instances);
-    let mut builder = ChartBuilder::on(&root);
-    builder
-        .caption(caption, ("sans-serif", 20))
-        .margin(16)
-        .x_label_area_size(56)
-        .y_label_area_size(70);
-    macro_rules! body {
-        ($plot:expr) => {{
-            let mut plot = $plot.map_err(|e| anyhow::anyhow!("chart layout: {e}"))?;
-            plot.configure_mesh()
-                .x_desc(chart.x_desc)
-                .y_desc("Share of instances")
-                .axis_desc_style(("sans-serif", 18))
-                .label_style(("sans-serif", 15))
-                .x_label_formatter(&|v| tick_label(*v))
-                .y_label_formatter(&|v| tick_label(*v))
-                .light_line_style(RGBColor(238, 238, 238))
-                .draw()
-                .map_err(|e| anyhow::anyhow!("chart mesh: {e}"))?;
-            for (i, (solver, values)) in chart.curves.solvers.iter().enumerate() {
-                let color = COLORS[i % COLORS.len()];
-                let points = step_points(values, chart.curves.instances, chart.start, end);
-                plot.draw_series(LineSeries::new(points, color.stroke_width(2)))
-                    .map_err(|e| anyhow::anyhow!("chart series: {e}"))?
-                    .label(solver.to_uppercase())
-                    .legend(move |(x, y)| {
-                        Rectangle::new([(x, y - 5), (x + 18, y + 5)], color.filled())
-                    });
-            }
-            plot.configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font(("sans-serif", 15))
-                .position(SeriesLabelPosition::LowerRight)
-                .draw()
-                .map_err(|e| anyhow::anyhow!("chart legend: {e}"))?;
-        }};
-    }
-    if chart.log_x {
-        body!(builder.build_cartesian_2d((chart.start..end).log_scale(), 0.0..1.05));
-    } else {
-        body!(builder.build_cartesian_2d(chart.start..end, 0.0..1.05));
-    }
-    root.present().map_err(|e| anyhow::anyhow!("{e}"))?;
-    Ok(())
+/// A step chart with the look it is drawn with.
+struct StepFigure<'c, 'a> {
+    chart: &'c StepChart<'a>,
+    look: Look,
 }
 
-/// Draw `chart` into `dir/<stem>.png` and `.svg`, each written whole or not at all.
-pub fn draw_step_chart(chart: &StepChart<'_>, dir: &Path, stem: &str) -> anyhow::Result<()> {
-    register_fonts()?;
+impl Figure for StepFigure<'_, '_> {
+    fn draw<DB>(&self, root: &DrawingArea<DB, Shift>, canvas: &Canvas) -> anyhow::Result<()>
+    where
+        DB: DrawingBackend,
+        DB::ErrorType: 'static,
+    {
+        let (chart, look) = (self.chart, &self.look);
+        let finite_max = chart
+            .curves
+            .solvers
+            .iter()
+            .flat_map(|(_, v)| v.iter().copied().filter(|x| x.is_finite()))
+            .fold(chart.start, f64::max);
+        let end = if chart.log_x {
+            (finite_max * 1.1).max(chart.start * 2.0)
+        } else {
+            (finite_max * 1.05).max(chart.start + 1.0)
+        };
+        root.fill(&WHITE).map_err(|e| anyhow::anyhow!("{e}"))?;
+        let caption = chart.title;
+        let y_desc = format!("Share of {} instances", chart.curves.instances);
+        let labels = curve_labels(&chart.curves);
+        let mut builder = ChartBuilder::on(root);
+        builder
+            .caption(caption, ("sans-serif", look.font(1.0)))
+            .margin(canvas.px_u32(look.font_pt * 0.5))
+            .x_label_area_size(canvas.px_u32(look.font_pt * 3.0))
+            .y_label_area_size(canvas.px_u32(look.font_pt * 4.0));
+        let width = canvas.px_u32(1.0);
+        let radius = canvas.px(2.2);
+        macro_rules! body {
+            ($plot:expr) => {{
+                let mut plot = $plot.map_err(|e| anyhow::anyhow!("chart layout: {e}"))?;
+                plot.configure_mesh()
+                    .x_desc(chart.x_desc)
+                    .y_desc(&y_desc)
+                    .axis_desc_style(("sans-serif", look.font(1.0)))
+                    .label_style(("sans-serif", look.font(0.875)))
+                    .x_label_formatter(&|v| tick_label(*v))
+                    .y_label_formatter(&|v| tick_label(*v))
+                    .axis_style(BLACK.stroke_width(canvas.px_u32(0.6)))
+                    .bold_line_style(RGBColor(225, 225, 225).stroke_width(canvas.px_u32(0.4)))
+                    .light_line_style(RGBColor(243, 243, 243).stroke_width(canvas.px_u32(0.3)))
+                    .draw()
+                    .map_err(|e| anyhow::anyhow!("chart mesh: {e}"))?;
+                for (i, (_, values)) in chart.curves.solvers.iter().enumerate() {
+                    let style = SeriesStyle::of(i);
+                    let dash = style.dash.map(|(on, off)| (canvas.px(on), canvas.px(off)));
+                    let points = step_points(values, chart.curves.instances, chart.start, end);
+                    let marks = marks(chart, values, end, i);
+                    let legend_length = canvas.px(look.font_pt * 2.5).round() as i32;
+                    plot.draw_series(std::iter::once(DashedPolyline {
+                        points,
+                        color: style.color,
+                        width,
+                        dash,
+                    }))
+                    .map_err(|e| anyhow::anyhow!("chart series: {e}"))?
+                    .label(labels[i].clone())
+                    .legend(move |(x, y)| LegendSample {
+                        at: (x, y),
+                        style,
+                        length: legend_length,
+                        width,
+                        radius,
+                        dash,
+                    });
+                    plot.draw_series(marks.into_iter().map(|at| MarkerElement {
+                        at,
+                        style,
+                        radius: radius * 0.8,
+                        stroke: canvas.px_u32(0.5),
+                    }))
+                    .map_err(|e| anyhow::anyhow!("chart points: {e}"))?;
+                }
+                if let Some(position) = look.legend.plotters() {
+                    plot.configure_series_labels()
+                        .background_style(WHITE.mix(0.85))
+                        .border_style(BLACK.stroke_width(canvas.px_u32(0.4)))
+                        .label_font(("sans-serif", look.font(0.875)))
+                        .legend_area_size(canvas.px_u32(look.font_pt * 3.0) as i32)
+                        .margin(canvas.px_u32(look.font_pt * 0.4))
+                        .position(position)
+                        .draw()
+                        .map_err(|e| anyhow::anyhow!("chart legend: {e}"))?;
+                }
+            }};
+        }
+        if chart.log_x {
+            body!(builder.build_cartesian_2d((chart.start..end).log_scale(), 0.0..1.05));
+        } else {
+            body!(builder.build_cartesian_2d(chart.start..end, 0.0..1.05));
+        }
+        Ok(())
+    }
+}
+
+/// Markers a curve carries.
+const MARKS: usize = 10;
+
+/// Where the `index`-th curve's markers stand: evenly along x, each curve's set a fraction of
+/// the spacing apart from the others', so curves that run together stay told apart.
+fn marks(chart: &StepChart<'_>, sorted: &[f64], end: f64, index: usize) -> Vec<(f64, f64)> {
+    let curves = chart.curves.solvers.len() as f64;
+    let total = chart.curves.instances.max(1) as f64;
+    (0..MARKS)
+        .map(|k| {
+            let share_of_axis = (k as f64 + (index as f64 + 1.0) / (curves + 1.0)) / MARKS as f64;
+            let x = if chart.log_x {
+                chart.start * (end / chart.start).powf(share_of_axis)
+            } else {
+                chart.start + (end - chart.start) * share_of_axis
+            };
+            (x, sorted.iter().filter(|&&v| v <= x).count() as f64 / total)
+        })
+        .collect()
+}
+
+/// The legend labels: a curve equal to an earlier one says so (it is drawn beneath it).
+fn curve_labels(curves: &Curves) -> Vec<String> {
+    curves
+        .solvers
+        .iter()
+        .enumerate()
+        .map(|(j, (solver, values))| {
+            let label = solver.to_uppercase();
+            match curves.solvers[..j].iter().find(|(_, v)| v == values) {
+                Some((earlier, _)) => format!("{label} (= {})", earlier.to_uppercase()),
+                None => label,
+            }
+        })
+        .collect()
+}
+
+/// Draw `chart` into `dir/<stem>.<format>` for each format (one column wide), each file whole
+/// or not at all.
+pub fn draw_step_chart(
+    chart: &StepChart<'_>,
+    dir: &Path,
+    stem: &str,
+    formats: &[Format],
+) -> anyhow::Result<()> {
     anyhow::ensure!(chart.curves.instances > 0, "{stem}: no instance to draw");
-    let size = PANEL_SIZE;
-    let png = dir.join(format!("{stem}.png"));
-    let tmp = tempfile::Builder::new()
-        .suffix(".png")
-        .tempfile_in(dir)
-        .with_context(|| format!("writing {}", png.display()))?;
-    draw_steps(
-        BitMapBackend::new(tmp.path(), size).into_drawing_area(),
-        chart,
-    )
-    .with_context(|| format!("drawing {}", png.display()))?;
-    tmp.persist(&png)
-        .map_err(|e| e.error)
-        .with_context(|| format!("writing {}", png.display()))?;
-    let mut svg = String::new();
-    draw_steps(
-        SVGBackend::with_string(&mut svg, size).into_drawing_area(),
-        chart,
-    )?;
-    write_atomic(&dir.join(format!("{stem}.svg")), svg.as_bytes())
+    let look = Look::new(
+        None,
+        None,
+        None,
+        None,
+        LegendPosition::LowerRight,
+        (1, 1),
+        false,
+    );
+    let figure = StepFigure { chart, look };
+    write_figure(&figure, &look.canvas, dir, stem, formats)?;
+    Ok(())
 }
 
 #[cfg(test)]
@@ -278,14 +352,16 @@ mod tests {
             start: 1.0,
             log_x: true,
         };
-        draw_step_chart(&chart, dir.path(), "profile").unwrap();
+        draw_step_chart(&chart, dir.path(), "profile", &Format::ALL).unwrap();
         let png = std::fs::read(dir.path().join("profile.png")).unwrap();
         assert_eq!(&png[1..4], b"PNG");
         let svg = std::fs::read_to_string(dir.path().join("profile.svg")).unwrap();
         assert!(svg.contains("PTCFA") && svg.contains("<svg"));
+        let pdf = std::fs::read(dir.path().join("profile.pdf")).unwrap();
+        crate::figure::pdf::check_well_formed(&pdf).unwrap();
         assert_eq!(
             std::fs::read_dir(dir.path()).unwrap().count(),
-            2,
+            3,
             "no temporary left"
         );
     }

@@ -426,9 +426,10 @@ fn charts_are_valid_png_and_svg_with_their_series() {
     let m = write_manifest(dir.path(), &text);
     let out = dir.path().join("good");
     run(&m, &out, &[]);
-    // One panel: 800 × (560 + 48); two panels side by side: 1600 × (560 + 48).
-    assert_eq!(png_size(&out.join("small_mission_time.png")), (800, 608));
-    assert_eq!(png_size(&out.join("small_panels.png")), (1600, 608));
+    // At 300 dpi, one panel: a column (8.5 cm) × (6.4 cm + the title's 2.2 × 8 pt); two panels
+    // side by side, untitled: the text width (17.8 cm) × 6.4 cm.
+    assert_eq!(png_size(&out.join("small_mission_time.png")), (1004, 829));
+    assert_eq!(png_size(&out.join("small_panels.png")), (2102, 756));
     for (name, panels) in [("small_mission_time", 1), ("small_panels", 2)] {
         let svg = std::fs::read_to_string(out.join(format!("{name}.svg"))).unwrap();
         assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
@@ -513,6 +514,13 @@ fn paper_smoke_writes_every_artefact() {
         "gap/gap_gap_ecdf.svg",
         "fig13_mission_time/compare.csv",
         "fig13_mission_time/fig13_mission_time_profile_compute_ms.png",
+        "fig13_mission_time/fig13_mission_time.pdf",
+        "gap/gap_certified_gap.pdf",
+        "table1/table1.tex",
+        "table2/table2.tex",
+        "energy/energy.tex",
+        "gap/gap.tex",
+        "gap/compare.tex",
     ] {
         assert!(out.join(file).exists(), "missing {file}");
     }
@@ -531,8 +539,21 @@ fn paper_smoke_writes_every_artefact() {
         );
     }
     let table1 = std::fs::read_to_string(out.join("table1/table1.csv")).unwrap();
-    assert!(table1.lines().next().unwrap().contains("pso_mission_paper"));
+    assert!(table1
+        .lines()
+        .next()
+        .unwrap()
+        .contains("pso_mission_paper_ms"));
     assert_eq!(table1.lines().count(), 17);
+    // The LaTeX Table 1: 16 (targets, UAVs) rows, ours with its interval folded in, in ms.
+    let tex = std::fs::read_to_string(out.join("table1/table1.tex")).unwrap();
+    let rows = tex.lines().filter(|l| l.ends_with("\\\\")).count();
+    assert_eq!(rows, 17, "a header and 16 rows: {tex}");
+    assert!(tex.contains("ocfa coalition ours (ms) $\\pm$ CI"), "{tex}");
+    assert!(
+        tex.contains("\\begin{table*}"),
+        "14 columns span the page: {tex}"
+    );
 }
 
 #[test]

@@ -7,7 +7,7 @@ use crate::compare::{compare, Observation, METHOD_NOTE};
 use crate::error::{bad_input, read_input};
 use crate::manifest::{parse_stored, CompareSpec};
 use crate::output::Table;
-use crate::pipeline::write_comparison;
+use crate::pipeline::{draw_comparison_charts, write_comparison, ChartOutput};
 use clap::Args;
 use polars::prelude::*;
 use std::path::{Path, PathBuf};
@@ -37,10 +37,10 @@ pub struct CompareArgs {
 }
 
 /// The observations of `metric` in a results table (read once).
-struct ResultsTable(DataFrame);
+pub(crate) struct ResultsTable(DataFrame);
 
 impl ResultsTable {
-    fn read(path: &Path) -> anyhow::Result<Self> {
+    pub(crate) fn read(path: &Path) -> anyhow::Result<Self> {
         // Instance seeds use all 64 bits.
         let seed = Schema::from_iter([Field::new("seed".into(), DataType::UInt64)]);
         let df = CsvReadOptions::default()
@@ -63,7 +63,7 @@ impl ResultsTable {
         }
     }
 
-    fn observations(&self, metric: &str) -> anyhow::Result<Vec<Observation>> {
+    pub(crate) fn observations(&self, metric: &str) -> anyhow::Result<Vec<Observation>> {
         let u = |name: &str| -> anyhow::Result<Vec<Option<u64>>> {
             let c = self.column(name, &DataType::UInt64)?;
             let ca = c.u64()?;
@@ -142,6 +142,7 @@ pub fn run(args: CompareArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
         std::fs::create_dir_all(out)?;
         let observe = |metric: &str| table.observations(metric).unwrap_or_default();
         write_comparison(&experiment, &spec, &observe, out)?;
+        draw_comparison_charts(&experiment, &spec, &observe, out, &ChartOutput::default())?;
     }
     if args.json {
         for row in comparison.json_rows() {

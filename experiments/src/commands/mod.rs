@@ -9,6 +9,7 @@ pub mod gap;
 pub mod generate;
 pub mod merge;
 pub mod paper;
+pub mod plot;
 pub mod run;
 pub mod solve;
 pub mod solvers;

@@ -3,7 +3,10 @@
 
 use super::raw::{Context, RawCompare, RawSolverTable, SweepEntry};
 use super::sweep::{SweepKey, Value};
-use super::{ChartSpec, CompareSpec, Experiment, ManifestError, SolverParameters, METRICS};
+use super::{
+    ChartSpec, CompareSpec, Experiment, ManifestError, SolverParameters, DPI_RANGE,
+    FONT_SIZE_RANGE, METRICS,
+};
 use std::collections::BTreeMap;
 use toml::Spanned;
 use uav_coalitions::Objective;
@@ -177,77 +180,110 @@ pub(super) fn checked_sweep(
 }
 
 /// Check every chart against the sweep and the metrics, and store its parameters by column name.
+/// The look of a chart: font size, resolution and axis ranges within reason.
+fn check_look(c: &ChartSpec) -> Result<(), (&'static str, String)> {
+    let within =
+        |key: &'static str, value: Option<f64>, (low, high): (f64, f64), unit: &str| match value {
+            Some(v) if !(low..=high).contains(&v) => {
+                Err((key, format!("{v} is outside {low}–{high} {unit}")))
+            }
+            _ => Ok(()),
+        };
+    within("chart.font_size", c.font_size, FONT_SIZE_RANGE, "pt")?;
+    within("chart.dpi", c.dpi, DPI_RANGE, "dpi")?;
+    for (key, range, log) in [
+        ("chart.x_range", c.x_range, c.log_x),
+        ("chart.y_range", c.y_range, c.log_y),
+    ] {
+        let Some([low, high]) = range else { continue };
+        if !(low.is_finite() && high.is_finite() && low < high) {
+            return Err((key, format!("[{low}, {high}] is not a range low < high")));
+        }
+        if log && low <= 0.0 {
+            return Err((key, format!("a log axis starts above 0, not at {low}")));
+        }
+    }
+    Ok(())
+}
+
 pub(super) fn check_charts(
     cx: &Context<'_>,
     charts: &[Spanned<ChartSpec>],
     experiment: &mut Experiment,
 ) -> Result<(), ManifestError> {
-    let registry = std::sync::Arc::clone(&experiment.registry);
-    let sweep_keys: Vec<String> = experiment.sweep.iter().map(|(k, _)| k.clone()).collect();
-    let sweep_keys: Vec<&str> = sweep_keys.iter().map(String::as_str).collect();
     for (index, chart) in charts.iter().enumerate() {
-        let c = chart.get_ref();
-        // Charts may name a swept solver parameter either way; they store the column name.
-        let canonical =
-            |p: &str| SweepKey::parse(&registry, p).map_or(p.to_string(), SweepKey::column);
-        let param_ok = |p: &str| sweep_keys.contains(&canonical(p).as_str());
-        if !param_ok(&c.x) && !METRICS.contains(&c.x.as_str()) {
-            return Err(cx.error(
-                chart.span(),
-                "chart.x",
-                format!(
-                    "'{}' is neither a swept parameter (swept: {}) nor a metric ({})",
-                    c.x,
-                    sweep_keys.join(", "),
-                    METRICS.join(", ")
-                ),
-            ));
-        }
-        if !METRICS.contains(&c.y.as_str()) {
-            return Err(cx.error(
-                chart.span(),
-                "chart.y",
-                format!("unknown metric '{}' (known: {})", c.y, METRICS.join(", ")),
-            ));
-        }
-        if c.series != "solver" && c.series != "objective" && !param_ok(&c.series) {
-            return Err(cx.error(
-                chart.span(),
-                "chart.series",
-                format!(
-                    "'{}' is neither a swept parameter nor solver/objective",
-                    c.series
-                ),
-            ));
-        }
-        if let Some(panel) = &c.panel {
-            for p in panel.split(',').map(str::trim) {
-                if !param_ok(p) {
-                    return Err(cx.error(
-                        chart.span(),
-                        "chart.panel",
-                        format!("'{p}' is not a swept parameter"),
-                    ));
-                }
-            }
-        }
-        if let Some(o) = &c.objective {
-            o.parse::<Objective>()
-                .map_err(|e| cx.error(chart.span(), "chart.objective", e))?;
-        }
-        let spec = &mut experiment.charts[index];
-        if !METRICS.contains(&spec.x.as_str()) {
-            spec.x = canonical(&spec.x);
-        }
-        if !matches!(spec.series.as_str(), "solver" | "objective") {
-            spec.series = canonical(&spec.series);
-        }
-        spec.panel = spec.panel.as_deref().map(|panel| {
-            let keys: Vec<String> = panel.split(',').map(|p| canonical(p.trim())).collect();
-            keys.join(",")
-        });
+        experiment.charts[index] = check_chart(cx, chart.span(), chart.get_ref(), experiment)?;
     }
     Ok(())
+}
+
+/// One chart checked against the experiment (its axes, series and panels name swept
+/// parameters or metrics), with the swept keys stored as their column names.
+pub(super) fn check_chart(
+    cx: &Context<'_>,
+    span: std::ops::Range<usize>,
+    c: &ChartSpec,
+    experiment: &Experiment,
+) -> Result<ChartSpec, ManifestError> {
+    let registry = &experiment.registry;
+    let sweep_keys: Vec<&str> = experiment.sweep.iter().map(|(k, _)| k.as_str()).collect();
+    // Charts may name a swept solver parameter either way; they store the column name.
+    let canonical = |p: &str| SweepKey::parse(registry, p).map_or(p.to_string(), SweepKey::column);
+    let param_ok = |p: &str| sweep_keys.contains(&canonical(p).as_str());
+    let error = |key: &str, message: String| cx.error(span.clone(), key, message);
+    if !param_ok(&c.x) && !METRICS.contains(&c.x.as_str()) {
+        return Err(error(
+            "chart.x",
+            format!(
+                "'{}' is neither a swept parameter (swept: {}) nor a metric ({})",
+                c.x,
+                sweep_keys.join(", "),
+                METRICS.join(", ")
+            ),
+        ));
+    }
+    if !METRICS.contains(&c.y.as_str()) {
+        return Err(error(
+            "chart.y",
+            format!("unknown metric '{}' (known: {})", c.y, METRICS.join(", ")),
+        ));
+    }
+    if c.series != "solver" && c.series != "objective" && !param_ok(&c.series) {
+        return Err(error(
+            "chart.series",
+            format!(
+                "'{}' is neither a swept parameter nor solver/objective",
+                c.series
+            ),
+        ));
+    }
+    if let Some(panel) = &c.panel {
+        for p in panel.split(',').map(str::trim) {
+            if !param_ok(p) {
+                return Err(error(
+                    "chart.panel",
+                    format!("'{p}' is not a swept parameter"),
+                ));
+            }
+        }
+    }
+    if let Some(o) = &c.objective {
+        o.parse::<Objective>()
+            .map_err(|e| error("chart.objective", e))?;
+    }
+    check_look(c).map_err(|(key, message)| error(key, message))?;
+    let mut spec = c.clone();
+    if !METRICS.contains(&spec.x.as_str()) {
+        spec.x = canonical(&spec.x);
+    }
+    if !matches!(spec.series.as_str(), "solver" | "objective") {
+        spec.series = canonical(&spec.series);
+    }
+    spec.panel = spec.panel.as_deref().map(|panel| {
+        let keys: Vec<String> = panel.split(',').map(|p| canonical(p.trim())).collect();
+        keys.join(",")
+    });
+    Ok(spec)
 }
 
 /// The `[compare]` table: a known metric, a baseline that runs, and two solvers at least.

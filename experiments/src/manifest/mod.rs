@@ -29,14 +29,18 @@
 //! ```
 
 mod checks;
+mod overrides;
 mod raw;
 mod sweep;
+
+pub use overrides::override_charts;
 
 pub use sweep::{
     apply_generator, generator_key_type, ColumnType, ParameterColumn, SweepKey, Value,
     GENERATOR_KEYS,
 };
 
+use crate::figure::style::{LegendPosition, Length};
 use checks::{
     check_charts, check_compare, checked_sweep, registry_error_parameter, solver_overrides,
     sweep_entries,
@@ -98,7 +102,35 @@ pub struct ChartSpec {
     /// Only rows of this objective (default: the first of the manifest).
     #[serde(default)]
     pub objective: Option<String>,
+    /// The whole figure's width (`"8.5cm"`, `"85mm"`, `"3.3in"`). Default: one column of a
+    /// two-column paper (8.5 cm) for one panel, the text width (17.8 cm) for several.
+    #[serde(default)]
+    pub width: Option<Length>,
+    /// The whole figure's height. Default: 6.4 cm a row of panels, plus the title.
+    #[serde(default)]
+    pub height: Option<Length>,
+    /// Base font size in points: axis titles; ticks and legend are 7/8 of it (default 8).
+    #[serde(default)]
+    pub font_size: Option<f64>,
+    /// Resolution of the PNG in dots per inch (default 300); the PDF and SVG are vector.
+    #[serde(default)]
+    pub dpi: Option<f64>,
+    /// upper-left, upper-middle, upper-right (default), middle-left, middle-right,
+    /// lower-left, lower-middle, lower-right, or none.
+    #[serde(default)]
+    pub legend: Option<LegendPosition>,
+    /// The horizontal axis' range `[low, high]` (default: the data's, padded).
+    #[serde(default)]
+    pub x_range: Option<[f64; 2]>,
+    /// The vertical axis' range `[low, high]` (default: from 0, or the log axis' data range).
+    #[serde(default)]
+    pub y_range: Option<[f64; 2]>,
 }
+
+/// Font sizes a chart may have, in points.
+pub const FONT_SIZE_RANGE: (f64, f64) = (4.0, 36.0);
+/// PNG resolutions a chart may have, in dots per inch.
+pub const DPI_RANGE: (f64, f64) = (50.0, 1200.0);
 
 /// The metrics of a mission, as results columns: rows, summaries and charts read this list.
 pub const METRICS: [&str; 8] = [

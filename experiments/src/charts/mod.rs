@@ -1,0 +1,277 @@
+//! Charts of a summary: one panel per value of the panel parameter, one line per series value,
+//! 95 % confidence error bars, axis titles with units, a legend; written as PNG, SVG and PDF
+//! through [`crate::figure`].
+//!
+//! Every series has its own colour, marker and dash ([`SeriesStyle`]); where several series
+//! share the horizontal axis' parameter values, their points are set slightly apart (at most
+//! ±2 % of the axis) so that equal values stay visible, and a series equal to an earlier one
+//! at every point says so in its legend label. The default size is one column of a two-column
+//! paper at 300 dpi; a manifest's `[[chart]]` may set the size, font size, legend position,
+//! log axes and axis ranges ([`ChartSpec`]).
+//!
+//! [`SeriesStyle`]: crate::figure::style::SeriesStyle
+
+mod render;
+
+pub use render::Look;
+
+use crate::figure::{write_figure, Format};
+use crate::frames::SummaryRow;
+use crate::manifest::{ChartSpec, METRICS};
+use render::LineChart;
+use std::path::Path;
+
+/// What a drawn chart holds (for checks).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChartInfo {
+    pub panels: usize,
+    /// Series drawn in each panel.
+    pub series: Vec<usize>,
+    /// Pixels of the PNG.
+    pub size: (u32, u32),
+}
+
+/// Axis title with its unit, saying "log scale" exactly when the axis is logarithmic.
+pub fn axis_title(name: &str, log: bool) -> String {
+    let title = unit_title(name);
+    match (log, title.strip_suffix(')')) {
+        (false, _) => title,
+        (true, Some(open)) => format!("{open}, log scale)"),
+        (true, None) => format!("{title} (log scale)"),
+    }
+}
+
+/// Axis title with its unit.
+fn unit_title(name: &str) -> String {
+    match name {
+        "mission_time" => "Mission time (s)".into(),
+        "coalition_time" => "Total coalition time (s)".into(),
+        "coalition_path_length" => "Total coalition path length (m)".into(),
+        "compute_ms" => "Compute time (ms)".into(),
+        "total_distance" => "Total distance flown (m)".into(),
+        "member_path_length" => "Distance flown in coalitions (m)".into(),
+        "coalition_count" => "Coalitions".into(),
+        "mean_coalition_size" => "Mean coalition size (UAVs)".into(),
+        "sensor_range" => "Sensor range (m)".into(),
+        "uavs" => "Number of UAVs".into(),
+        "locations" => "Number of locations".into(),
+        "resource_types" => "Number of resource types".into(),
+        "min_turn_radius" => "Minimum turning radius (m)".into(),
+        "speed" => "Speed (m/s)".into(),
+        "pso_iterations" => "PSO iterations".into(),
+        "pso_swarm_size" => "PSO swarm size".into(),
+        other => other.replace('_', " "),
+    }
+}
+
+fn series_label(key: &str, value: &str) -> String {
+    match key {
+        "solver" | "objective" => value.to_uppercase(),
+        "uavs" => format!("{value} UAVs"),
+        "locations" => format!("{value} locations"),
+        "resource_types" => format!("{value} types"),
+        "sensor_range" => format!("range {value} m"),
+        other => format!("{other} = {value}"),
+    }
+}
+
+/// A tick label with about three significant digits (log axes produce values like 0.30000001).
+pub(crate) fn tick_label(v: f64) -> String {
+    let a = v.abs();
+    if a == 0.0 {
+        "0".into()
+    } else if a >= 100.0 {
+        format!("{v:.0}")
+    } else if a >= 1.0 {
+        let s = format!("{v:.2}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        let digits = (-a.log10().floor()) as usize + 1;
+        let s = format!("{v:.digits$}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    }
+}
+
+fn format_value(v: f64) -> String {
+    if v.fract() == 0.0 {
+        format!("{}", v as i64)
+    } else {
+        format!("{v}")
+    }
+}
+
+struct Series {
+    label: String,
+    /// (x, mean, ci95); x is log10 of the value on a log axis.
+    points: Vec<(f64, f64, f64)>,
+}
+
+struct Panel {
+    title: String,
+    series: Vec<Series>,
+}
+
+fn panels(spec: &ChartSpec, summary: &[SummaryRow], objective: &str) -> Vec<Panel> {
+    let rows: Vec<&SummaryRow> = summary
+        .iter()
+        .filter(|s| s.objective == objective)
+        .collect();
+    // `panel` names one swept parameter, or several separated by commas (one panel per
+    // combination, e.g. "uavs,locations").
+    let panel_keys: Vec<&str> = spec
+        .panel
+        .as_deref()
+        .map(|p| p.split(',').map(str::trim).collect())
+        .unwrap_or_default();
+    let panel_of = |r: &SummaryRow| -> Vec<Option<f64>> {
+        panel_keys.iter().map(|p| r.parameter(p)).collect()
+    };
+    let mut panel_values: Vec<Vec<Option<f64>>> = Vec::new();
+    for r in &rows {
+        let v = panel_of(r);
+        if !panel_values.contains(&v) {
+            panel_values.push(v);
+        }
+    }
+    panel_values.sort_by(|a, b| {
+        let key = |v: &Vec<Option<f64>>| v.iter().map(|x| x.unwrap_or(0.0)).collect::<Vec<_>>();
+        key(a)
+            .iter()
+            .zip(&key(b))
+            .map(|(x, y)| x.total_cmp(y))
+            .find(|o| o.is_ne())
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    panel_values
+        .iter()
+        .enumerate()
+        .map(|(i, pv)| {
+            let in_panel: Vec<&&SummaryRow> = rows.iter().filter(|r| panel_of(r) == *pv).collect();
+            let mut keys: Vec<String> = Vec::new();
+            let series_key = |r: &SummaryRow| match spec.series.as_str() {
+                "solver" => r.solver.clone(),
+                "objective" => r.objective.clone(),
+                p => format_value(r.parameter(p).unwrap_or(f64::NAN)),
+            };
+            for r in &in_panel {
+                let k = series_key(r);
+                if !keys.contains(&k) {
+                    keys.push(k);
+                }
+            }
+            let series = keys
+                .iter()
+                .map(|k| {
+                    let mut points: Vec<(f64, f64, f64)> = in_panel
+                        .iter()
+                        .filter(|r| series_key(r) == *k)
+                        .filter_map(|r| {
+                            let x = if METRICS.contains(&spec.x.as_str()) {
+                                r.metric(&spec.x)?.0
+                            } else {
+                                r.parameter(&spec.x)?
+                            };
+                            // A log axis is drawn as log10 of x (see `draw_panel`).
+                            let x = if spec.log_x {
+                                (x > 0.0).then(|| x.log10())?
+                            } else {
+                                x
+                            };
+                            let (mean, _, ci) = r.metric(&spec.y)?;
+                            mean.is_finite().then_some((
+                                x,
+                                mean,
+                                if ci.is_finite() { ci } else { 0.0 },
+                            ))
+                        })
+                        .collect();
+                    points.sort_by(|a, b| a.0.total_cmp(&b.0));
+                    Series {
+                        label: series_label(&spec.series, k),
+                        points,
+                    }
+                })
+                .collect();
+            let title = if panel_keys.is_empty() || panel_values.len() < 2 {
+                String::new()
+            } else {
+                let labels: Vec<String> = panel_keys
+                    .iter()
+                    .zip(pv)
+                    .filter_map(|(p, v)| v.map(|v| series_label(p, &format_value(v))))
+                    .collect();
+                format!("({}) {}", panel_letter(i), labels.join(", "))
+            };
+            Panel {
+                title,
+                series: with_equal_notes(series),
+            }
+        })
+        .collect()
+}
+
+/// A series equal to an earlier one at every point is drawn beneath it, so its label says so.
+fn with_equal_notes(mut series: Vec<Series>) -> Vec<Series> {
+    for j in 1..series.len() {
+        let equal =
+            (0..j).find(|&i| !series[j].points.is_empty() && series[i].points == series[j].points);
+        if let Some(i) = equal {
+            let note = format!(" (= {})", series[i].label);
+            series[j].label.push_str(&note);
+        }
+    }
+    series
+}
+
+/// "a" to "z", then "27", "28", … (panels beyond the alphabet keep a unique tag).
+fn panel_letter(index: usize) -> String {
+    match u8::try_from(index) {
+        Ok(i) if i < 26 => char::from(b'a' + i).to_string(),
+        _ => (index + 1).to_string(),
+    }
+}
+
+/// Draw `spec` from `summary` into `dir/<name>.<format>` for each format, each file whole or
+/// not at all.
+pub fn draw_chart(
+    spec: &ChartSpec,
+    summary: &[SummaryRow],
+    default_objective: &str,
+    dir: &Path,
+    formats: &[Format],
+) -> anyhow::Result<ChartInfo> {
+    let objective = spec.objective.as_deref().unwrap_or(default_objective);
+    let panels = panels(spec, summary, objective);
+    anyhow::ensure!(
+        !panels.is_empty(),
+        "chart {}: no rows for objective {objective}",
+        spec.name
+    );
+    let chart = LineChart::new(spec, panels);
+    let canvas = chart.look.canvas;
+    write_figure(&chart, &canvas, dir, &spec.name, formats)?;
+    Ok(ChartInfo {
+        panels: chart.panels.len(),
+        series: chart.panels.iter().map(|p| p.series.len()).collect(),
+        size: canvas.pixels(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_a_log_axis_says_log_scale() {
+        assert_eq!(axis_title("compute_ms", false), "Compute time (ms)");
+        assert_eq!(
+            axis_title("compute_ms", true),
+            "Compute time (ms, log scale)"
+        );
+        assert_eq!(
+            axis_title("coalition_count", true),
+            "Coalitions (log scale)"
+        );
+        assert!(!axis_title("mission_time", false).contains("log"));
+    }
+}
