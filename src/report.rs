@@ -1,7 +1,8 @@
 //! Mission reports, objectives and statuses: what every solver returns.
 
 use crate::coalition::CoalitionRecord;
-use crate::engine::MissionOutcome;
+use crate::engine::{FlightKind, MissionOutcome};
+use crate::flight::Piece;
 use crate::scenario::Scenario;
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -113,6 +114,10 @@ pub struct MissionReport {
     pub compute_ms: f64,
     pub coalitions: Vec<CoalitionRecord>,
     pub unserved: Vec<usize>,
+    /// Each UAV's flown pieces with what it was doing, when the solve was asked to record them
+    /// ([`crate::SolveContext::record_trajectories`]); empty otherwise. Not serialised.
+    #[serde(skip)]
+    pub trajectories: Vec<Vec<(Piece, FlightKind)>>,
 }
 
 impl MissionReport {
@@ -150,6 +155,11 @@ impl MissionReport {
             compute_ms,
             coalitions,
             unserved: outcome.unserved.clone(),
+            trajectories: if outcome.trajectories.iter().any(|t| !t.is_empty()) {
+                outcome.trajectories.clone()
+            } else {
+                Vec::new()
+            },
         }
     }
 

@@ -1,13 +1,13 @@
 //! The [`Solver`] trait every coalition-formation solver implements, the [`SolveContext`] that
 //! reaches it with each call, and [`SolveError`].
 
-use crate::engine::EngineError;
+use crate::engine::{EngineError, EngineOptions};
 use crate::report::{MissionReport, Objective};
 use crate::scenario::{Scenario, ScenarioError};
 use std::time::Duration;
 
 /// What a solve call carries besides the scenario: the objective, the seed of the solver's own
-/// random draws and an optional wall-clock limit.
+/// random draws, an optional wall-clock limit, and whether to record the flown pieces.
 ///
 /// The seed comes from the caller (the sweep runner passes each instance's seed), so a seeded
 /// solver's draws follow the instance, never the list of solvers or the thread count.
@@ -19,6 +19,9 @@ pub struct SolveContext {
     /// Wall-clock limit; a search that reaches it reports `budget-exceeded` with the best
     /// mission found. Results then depend on the machine.
     pub time_limit: Option<Duration>,
+    /// Keep every UAV's flown pieces in the report ([`MissionReport::trajectories`]), for
+    /// drawings; a solver passes it to the engine through [`SolveContext::engine_options`].
+    pub record_trajectories: bool,
 }
 
 impl SolveContext {
@@ -28,6 +31,7 @@ impl SolveContext {
             objective,
             seed: 0,
             time_limit: None,
+            record_trajectories: false,
         }
     }
 
@@ -37,6 +41,22 @@ impl SolveContext {
 
     pub fn with_time_limit(self, time_limit: Option<Duration>) -> Self {
         SolveContext { time_limit, ..self }
+    }
+
+    pub fn with_trajectories(self, record_trajectories: bool) -> Self {
+        SolveContext {
+            record_trajectories,
+            ..self
+        }
+    }
+
+    /// The engine options a solver measures its mission with: the defaults, recording the
+    /// flown pieces when the context asks for them.
+    pub fn engine_options(&self) -> EngineOptions {
+        EngineOptions {
+            record_trajectories: self.record_trajectories,
+            ..EngineOptions::default()
+        }
     }
 }
 
@@ -82,7 +102,7 @@ pub enum SolveError {
 /// }
 /// impl Solver for Everyone {
 ///     fn solve(&self, s: &Scenario, cx: &SolveContext) -> Result<MissionReport, SolveError> {
-///         let outcome = run_online(s, &mut Everyone, EngineOptions::default())?;
+///         let outcome = run_online(s, &mut Everyone, cx.engine_options())?;
 ///         Ok(MissionReport::from_outcome("everyone", cx.objective, Status::Heuristic, s, &outcome, 0.0))
 ///     }
 /// }

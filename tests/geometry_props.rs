@@ -7,7 +7,8 @@ use proptest::prelude::*;
 use std::f64::consts::TAU;
 use uav_coalitions::geometry::{
     dubins_longest_path, dubins_pose_to_pose_length, dubins_shortest_path, normalize_angle,
-    shortest_distance_to_point, stretch_to_length, GeometryError, Pose, TwoSegmentPath,
+    shortest_distance_to_point, shortest_path_to_point, stretch_to_length, GeometryError, Pose,
+    TwoSegmentPath,
 };
 
 /// Fly the path by integration, independently of `pose_at`: the arc in small exact rotation
@@ -64,6 +65,19 @@ proptest! {
         prop_assert!(path.length >= euclid - 1e-9);
         let shortest = shortest_distance_to_point(&pose, &target, r).unwrap();
         prop_assert!(shortest <= path.length + 1e-9);
+        // The free-heading path itself: of that length, ending on the target, without jumps
+        // (consecutive samples no farther apart than the arc length between them).
+        let free = shortest_path_to_point(&pose, &target, r).unwrap();
+        prop_assert_eq!(free.length(), shortest);
+        let end = free.pose_at(free.length()).position;
+        prop_assert!((end - target).norm() < 1e-6, "free path ends {} off", (end - target).norm());
+        prop_assert!((free.pose_at(0.0).position - pose.position).norm() < 1e-9);
+        let step = free.length() / 64.0;
+        for k in 0..64 {
+            let a = free.pose_at(step * k as f64).position;
+            let b = free.pose_at(step * (k + 1) as f64).position;
+            prop_assert!((b - a).norm() <= step * (1.0 + 1e-9) + 1e-9);
+        }
         prop_assert!(shortest >= euclid - 1e-9);
         if let Some(dsp) = dubins_shortest_path(&pose, &target, r).unwrap() {
             prop_assert!(shortest <= dsp.length + 1e-9);

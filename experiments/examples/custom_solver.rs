@@ -42,7 +42,7 @@ impl CoalitionRule for Nearest {
 
 impl Solver for Nearest {
     fn solve(&self, s: &Scenario, cx: &SolveContext) -> Result<MissionReport, SolveError> {
-        run_online_solver("nearest", s, cx.objective, &mut Nearest(self.0.clone()))
+        run_online_solver("nearest", s, cx, &mut Nearest(self.0.clone()))
     }
 }
 

@@ -28,6 +28,8 @@ enum Command {
     Dubins(commands::dubins::DubinsArgs),
     /// The energy-savings statistic (paper §5.4.3): Monte-Carlo and exact.
     Energy(commands::energy::EnergyArgs),
+    /// Draw one mission to scale from the engine's recorded flight, or animate it.
+    Draw(commands::draw::DrawArgs),
     /// Solve one mission and print its per-coalition trace.
     Solve(commands::solve::SolveArgs),
     /// The registered solvers, their kinds and parameters.
@@ -102,6 +104,7 @@ where
         Command::Dubins(args) => commands::dubins::run(args),
         Command::Energy(args) => commands::energy::run(args),
         Command::Solve(args) => commands::solve::run(args, &registry),
+        Command::Draw(args) => commands::draw::run(args, &registry),
         Command::Solvers(args) => commands::solvers::run(args, &registry),
         Command::Bound(args) => commands::bound::run(args),
         Command::Gap(args) => commands::gap::run(args, &registry),

@@ -42,6 +42,7 @@ pub mod charts;
 pub mod cli;
 pub mod commands;
 pub mod compare;
+pub mod drawing;
 pub mod figure;
 pub mod frames;
 pub mod gaps;

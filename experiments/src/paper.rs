@@ -1,7 +1,9 @@
 //! The paper: its manifests (embedded in the binary), its reported figures, and the tables that
 //! put ours beside them (Table 1, the Table 2 trace, the energy statistic).
 
+use crate::drawing::{MissionPicture, SideBySide, MISSION_CANVAS};
 use crate::error::BadInput;
+use crate::figure::{write_figure, Canvas, Format};
 use crate::frames::{write_string_table, SummaryRow};
 use crate::manifest::{parse, Experiment, Kind};
 use crate::output::{column_names, fmt, fmt_ci, markdown, write_atomic};
@@ -289,12 +291,16 @@ pub fn trace(experiment: &Experiment, dir: &Path) -> anyhow::Result<()> {
     ]);
     let mut rows = Vec::new();
     let mut totals = Vec::new();
+    let mut reports = Vec::new();
     for name in &experiment.solvers {
         let solver = experiment
             .registry
             .get(name)?
             .build(&cell.parameters[name.as_str()])?;
-        let context = SolveContext::new(experiment.objectives[0]).with_seed(seed);
+        // Recorded for the drawing; recording changes nothing in the mission.
+        let context = SolveContext::new(experiment.objectives[0])
+            .with_seed(seed)
+            .with_trajectories(true);
         let report = solver.solve(&scenario, &context)?;
         for c in &report.coalitions {
             rows.push(vec![
@@ -319,6 +325,7 @@ pub fn trace(experiment: &Experiment, dir: &Path) -> anyhow::Result<()> {
             fmt(report.compute_ms, 3),
             report.status.to_string(),
         ]);
+        reports.push(report);
         let p = if name == "ptcfa" {
             Some(&paper.ptcfa)
         } else if name == "ocfa" {
@@ -373,6 +380,22 @@ pub fn trace(experiment: &Experiment, dir: &Path) -> anyhow::Result<()> {
     preamble.push_str(&markdown(&totals_header, &totals));
     preamble.push('\n');
     write_string_table(dir, "table2", &header, &rows, &preamble)?;
+    // The solvers' missions side by side, from the engine's recorded flights.
+    let pictures = reports
+        .iter()
+        .map(|r| MissionPicture::new(&scenario, r, None))
+        .collect::<Result<Vec<_>, _>>()?;
+    let canvas = Canvas {
+        width_cm: MISSION_CANVAS.width_cm * pictures.len() as f64,
+        ..MISSION_CANVAS
+    };
+    write_figure(
+        &SideBySide(pictures),
+        &canvas,
+        dir,
+        "table2_missions",
+        &Format::ALL,
+    )?;
     write_atomic(&dir.join("manifest.toml"), experiment.source.as_bytes())?;
     RunRecord::of(experiment).write(dir)
 }

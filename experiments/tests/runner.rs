@@ -349,7 +349,7 @@ impl uav_coalitions::Solver for FailsOnLarge {
         uav_coalitions_solvers::run_online_solver(
             "fails-on-large",
             s,
-            cx.objective,
+            cx,
             &mut uav_coalitions_solvers::PtcfaRule,
         )
     }

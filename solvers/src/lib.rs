@@ -60,9 +60,9 @@ pub use ptcfa::{Ptcfa, PtcfaRule};
 pub use registry::Registry;
 
 use std::time::Instant;
-use uav_coalitions::engine::{run_online, run_plan, CoalitionRule, EngineOptions};
+use uav_coalitions::engine::{run_online, run_plan, CoalitionRule};
 use uav_coalitions::plan::PlanSimulator;
-use uav_coalitions::{MissionReport, Objective, Plan, Scenario, SolveError, Status};
+use uav_coalitions::{MissionReport, Plan, Scenario, SolveContext, SolveError, Status};
 
 /// The full-knowledge plan simulator of `scenario` for planner `solver`, with an exact formation
 /// cache of `cache_entries` (planners preview the same coalitions from the same states over and
@@ -105,12 +105,13 @@ pub(crate) fn check_planner_size(solver: &str, scenario: &Scenario) -> Result<()
 pub(crate) fn plan_report(
     name: &str,
     scenario: &Scenario,
-    objective: Objective,
+    context: &SolveContext,
     plan: &Plan,
     status_if_complete: Status,
     started: Instant,
 ) -> Result<MissionReport, SolveError> {
-    let outcome = run_plan(scenario, plan, EngineOptions::default())?;
+    let objective = context.objective;
+    let outcome = run_plan(scenario, plan, context.engine_options())?;
     let compute_ms = started.elapsed().as_secs_f64() * 1e3;
     let status = if outcome.complete {
         status_if_complete
@@ -127,12 +128,13 @@ pub(crate) fn plan_report(
 pub fn run_online_solver(
     name: &str,
     scenario: &Scenario,
-    objective: Objective,
+    context: &SolveContext,
     rule: &mut dyn CoalitionRule,
 ) -> Result<MissionReport, SolveError> {
     scenario.validate()?;
+    let objective = context.objective;
     let start = Instant::now();
-    let outcome = run_online(scenario, rule, EngineOptions::default())?;
+    let outcome = run_online(scenario, rule, context.engine_options())?;
     let compute_ms = start.elapsed().as_secs_f64() * 1e3;
     let status = if outcome.complete {
         Status::Heuristic

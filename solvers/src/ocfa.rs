@@ -137,7 +137,7 @@ impl Solver for Ocfa {
         scenario: &Scenario,
         context: &SolveContext,
     ) -> Result<MissionReport, SolveError> {
-        run_online_solver(Ocfa::NAME, scenario, context.objective, &mut OcfaRule)
+        run_online_solver(Ocfa::NAME, scenario, context, &mut OcfaRule)
     }
 }
 

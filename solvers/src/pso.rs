@@ -291,7 +291,7 @@ impl Solver for Pso {
         plan_report(
             Pso::NAME,
             scenario,
-            context.objective,
+            context,
             &plan,
             Status::Heuristic,
             started,

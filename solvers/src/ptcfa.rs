@@ -92,7 +92,7 @@ impl Solver for Ptcfa {
         scenario: &Scenario,
         context: &SolveContext,
     ) -> Result<MissionReport, SolveError> {
-        run_online_solver(Ptcfa::NAME, scenario, context.objective, &mut PtcfaRule)
+        run_online_solver(Ptcfa::NAME, scenario, context, &mut PtcfaRule)
     }
 }
 

@@ -25,7 +25,10 @@ mod stretch;
 mod two_segment;
 
 pub use manathara::{manathara_eta, ManatharaEta};
-pub use shortest::{dubins_pose_to_pose_length, shortest_distance_to_point};
+pub use shortest::{
+    dubins_pose_to_pose_length, shortest_distance_to_point, shortest_path_to_point, ArcArcPath,
+    FreeHeadingPath,
+};
 pub use stretch::{
     reachable_lengths, stretch_dlp, stretch_to_length, ReachableLengths, StretchedPath,
     STRETCH_TOLERANCE,

@@ -3,9 +3,87 @@
 
 use super::two_segment::{arc_then_tangent, turning_away_path};
 use super::{angle_of, check_inputs, dlp_turn, normalize_angle, turning_center};
-use super::{GeometryError, Pose, Turn};
+use super::{GeometryError, Pose, Turn, TwoSegmentPath};
 use nalgebra::{Point2, Vector2};
 use std::f64::consts::TAU;
+
+/// The shortest curvature-constrained path from a pose to a point with free final heading.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FreeHeadingPath {
+    /// An arc (possibly empty: the target dead ahead), then a straight line (CS).
+    ArcStraight(TwoSegmentPath),
+    /// An arc, then an arc of the opposite turn ending on the target (CC).
+    ArcArc(ArcArcPath),
+}
+
+impl FreeHeadingPath {
+    pub fn length(&self) -> f64 {
+        match self {
+            FreeHeadingPath::ArcStraight(p) => p.length,
+            FreeHeadingPath::ArcArc(p) => p.length,
+        }
+    }
+
+    /// Pose after flying arc length `s` (clamped to the path).
+    pub fn pose_at(&self, s: f64) -> Pose {
+        match self {
+            FreeHeadingPath::ArcStraight(p) => p.pose_at(s.min(p.length)),
+            FreeHeadingPath::ArcArc(p) => p.pose_at(s),
+        }
+    }
+}
+
+/// Two arcs of one radius and opposite turns: from `start` around `first_center`, then around
+/// `second_center` to `target`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ArcArcPath {
+    pub start: Pose,
+    pub target: Point2<f64>,
+    pub radius: f64,
+    pub first_turn: Turn,
+    pub first_center: Point2<f64>,
+    /// Central angle of the first arc, in `[0, 2π)`.
+    pub first_angle: f64,
+    pub second_center: Point2<f64>,
+    /// Central angle of the second arc, in `[0, 2π)`.
+    pub second_angle: f64,
+    pub length: f64,
+}
+
+impl ArcArcPath {
+    /// Where the first arc ends and the second begins.
+    pub fn switch_point(&self) -> Point2<f64> {
+        self.first_center + 0.5 * (self.second_center - self.first_center)
+    }
+
+    /// Pose after flying arc length `s` (clamped to the path).
+    pub fn pose_at(&self, s: f64) -> Pose {
+        let s = s.clamp(0.0, self.length);
+        let sign = self.first_turn.sign();
+        let first = self.first_angle * self.radius;
+        let (center, from, turned, sign) = if s <= first {
+            (
+                self.first_center,
+                self.start.position,
+                s / self.radius,
+                sign,
+            )
+        } else {
+            (
+                self.second_center,
+                self.switch_point(),
+                (s - first) / self.radius,
+                -sign,
+            )
+        };
+        let angle = angle_of(from - center) + sign * turned;
+        let (sin, cos) = angle.sin_cos();
+        Pose {
+            position: center + self.radius * Vector2::new(cos, sin),
+            heading: normalize_angle(angle + sign * std::f64::consts::FRAC_PI_2),
+        }
+    }
+}
 
 /// The length of the shortest curvature-constrained path from `pose` to `target` with free final
 /// heading (Bui, Boissonnat, Souères & Laumond 1994): the best of the arc–straight (CS) and
@@ -16,11 +94,31 @@ pub fn shortest_distance_to_point(
     target: &Point2<f64>,
     radius: f64,
 ) -> Result<f64, GeometryError> {
+    shortest_path_to_point(pose, target, radius).map(|p| p.length())
+}
+
+/// The shortest path itself, of [`shortest_distance_to_point`]'s length: the first of the
+/// candidates (straight, then per turn CS and CC) with the least length.
+pub fn shortest_path_to_point(
+    pose: &Pose,
+    target: &Point2<f64>,
+    radius: f64,
+) -> Result<FreeHeadingPath, GeometryError> {
     check_inputs(pose, target, radius)?;
     let away = dlp_turn(pose, target);
-    let mut best = f64::INFINITY;
+    let mut best: Option<FreeHeadingPath> = None;
+    let mut consider = |candidate: FreeHeadingPath| {
+        if best.is_none_or(|b| candidate.length() < b.length()) {
+            best = Some(candidate);
+        }
+    };
     if away == Turn::Straight {
-        best = (target - pose.position).norm();
+        consider(FreeHeadingPath::ArcStraight(turning_away_path(
+            pose,
+            target,
+            radius,
+            Turn::Straight,
+        )));
     }
     for turn in [Turn::Left, Turn::Right] {
         // The circle turning away from the target never contains it, so that CS path always
@@ -31,23 +129,26 @@ pub fn shortest_distance_to_point(
             arc_then_tangent(pose, target, radius, turn)
         };
         if let Some(path) = path {
-            best = best.min(path.length);
+            consider(FreeHeadingPath::ArcStraight(path));
         }
-        best = best.min(arc_arc_length(pose, target, radius, turn));
+        if let Some(path) = arc_arc_path(pose, target, radius, turn) {
+            consider(FreeHeadingPath::ArcArc(path));
+        }
     }
-    Ok(best)
+    // The turning-away CS path always exists, so there is a best.
+    Ok(best.expect("a CS path always exists"))
 }
 
 /// Shortest arc–arc path: first arc with `first` turn, then an arc of the opposite turn, both of
-/// radius `radius`, ending on the target. Infinity when the target is not reachable that way.
-fn arc_arc_length(pose: &Pose, target: &Point2<f64>, radius: f64, first: Turn) -> f64 {
+/// radius `radius`, ending on the target; `None` when the target is not reachable that way.
+fn arc_arc_path(pose: &Pose, target: &Point2<f64>, radius: f64, first: Turn) -> Option<ArcArcPath> {
     let sign = first.sign();
     let c1 = turning_center(pose, radius, first);
     let w = target - c1;
     let d = w.norm();
     // The second centre c2 lies at 2r from c1 and at r from the target.
     if d < radius || d > 3.0 * radius || d == 0.0 {
-        return f64::INFINITY;
+        return None;
     }
     let a = (d * d + 4.0 * radius * radius - radius * radius) / (2.0 * d); // distance c1→foot
     let h2 = 4.0 * radius * radius - a * a;
@@ -55,7 +156,7 @@ fn arc_arc_length(pose: &Pose, target: &Point2<f64>, radius: f64, first: Turn) -
     let u = w / d;
     let perp = Vector2::new(-u.y, u.x);
     let start_angle = angle_of(pose.position - c1);
-    let mut best = f64::INFINITY;
+    let mut best: Option<ArcArcPath> = None;
     for k in [-1.0, 1.0] {
         let c2 = c1 + a * u + k * h * perp;
         let switch_angle = angle_of(c2 - c1);
@@ -66,7 +167,20 @@ fn arc_arc_length(pose: &Pose, target: &Point2<f64>, radius: f64, first: Turn) -
         let from = angle_of(switch_point - c2);
         let to = angle_of(target - c2);
         let phi2 = normalize_angle(-sign * (to - from));
-        best = best.min(radius * (phi1 + phi2));
+        let length = radius * (phi1 + phi2);
+        if best.is_none_or(|b| length < b.length) {
+            best = Some(ArcArcPath {
+                start: *pose,
+                target: *target,
+                radius,
+                first_turn: first,
+                first_center: c1,
+                first_angle: phi1,
+                second_center: c2,
+                second_angle: phi2,
+                length,
+            });
+        }
     }
     best
 }

@@ -1,14 +1,18 @@
 //! `uavc dubins`: one Dubins longest path, beside the shortest two-segment path, the free-heading
-//! shortest distance, Manathara's θ-based ETA and, with `--length`, the stretched radius.
+//! shortest distance, Manathara's θ-based ETA and, with `--length`, the stretched radius; with
+//! `--plot`, a picture of them all.
 
 use super::{check_coordinate, check_finite, check_positive};
+use crate::drawing::path::{DubinsPicture, PATH_CANVAS};
 use crate::error::{bad_input, BadInput};
+use crate::figure::{write_figure, Format};
 use clap::Args;
 use nalgebra::Point2;
 use serde_json::json;
+use std::path::{Path, PathBuf};
 use uav_coalitions::geometry::{
     dubins_longest_path, dubins_shortest_path, manathara_eta, shortest_distance_to_point,
-    stretch_to_length, GeometryError, Pose,
+    shortest_path_to_point, stretch_to_length, GeometryError, Pose,
 };
 
 #[derive(Args, Debug)]
@@ -37,6 +41,9 @@ pub struct DubinsArgs {
     /// Print JSON.
     #[arg(long)]
     json: bool,
+    /// Also draw the paths, the turning circles and the exit point to this .png, .svg or .pdf.
+    #[arg(long)]
+    plot: Option<PathBuf>,
 }
 
 pub fn run(args: DubinsArgs) -> anyhow::Result<()> {
@@ -54,6 +61,10 @@ pub fn run(args: DubinsArgs) -> anyhow::Result<()> {
     if let Some(l) = args.length {
         check_finite("--length", l)?;
     }
+    let plot_format = match &args.plot {
+        Some(path) => Some(Format::of_path(path).or_else(|e| bad_input(format!("--plot: {e}")))?),
+        None => None,
+    };
     let pose = Pose::new(args.x, args.y, args.heading_deg.to_radians());
     let target = Point2::new(args.tx, args.ty);
     // The flags were checked above; a geometry error left is still about this input.
@@ -69,6 +80,27 @@ pub fn run(args: DubinsArgs) -> anyhow::Result<()> {
         ),
         None => None,
     };
+    if let (Some(path), Some(format)) = (&args.plot, plot_format) {
+        let picture = DubinsPicture {
+            pose,
+            target,
+            radius: args.radius,
+            dlp,
+            dsp,
+            free: shortest_path_to_point(&pose, &target, args.radius).map_err(as_bad_input)?,
+            stretched,
+        };
+        let dir = path
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        let stem = path
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("dubins");
+        std::fs::create_dir_all(dir)?;
+        write_figure(&picture, &PATH_CANVAS, dir, stem, &[format])?;
+    }
     if args.json {
         let mut value = json!({
             "length": dlp.length,

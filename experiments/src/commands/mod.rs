@@ -3,6 +3,7 @@
 
 pub mod bound;
 pub mod compare;
+pub mod draw;
 pub mod dubins;
 pub mod energy;
 pub mod gap;

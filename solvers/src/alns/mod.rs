@@ -336,7 +336,7 @@ impl Solver for Alns {
         plan_report(
             Alns::NAME,
             scenario,
-            context.objective,
+            context,
             &run.plan,
             Status::Heuristic,
             started,

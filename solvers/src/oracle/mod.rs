@@ -311,7 +311,7 @@ impl Solver for Oracle {
             (_, false) => Status::BudgetExceeded,
         };
         let plan = result.plan.unwrap_or_default();
-        let mut report = plan_report(Oracle::NAME, scenario, objective, &plan, status, started)?;
+        let mut report = plan_report(Oracle::NAME, scenario, context, &plan, status, started)?;
         if status != Status::Optimal {
             report.status = status; // an empty or partial plan is not "incomplete" by itself
         }
