@@ -4,7 +4,8 @@
 //! ([`manifest::parse`] → [`Experiment`]), the sweep runner with its crash-safe journal, resume
 //! and shards ([`runner`]), the versioned seed contract ([`seeds`]) and the run record each
 //! results folder keeps ([`record::RunRecord`]), polars tables ([`frames`]) and their booktabs LaTeX ([`latex`]), print-safe
-//! charts as PNG, SVG and PDF ([`charts`], [`figure`]), the
+//! charts as PNG, SVG and PDF ([`charts`], [`figure`]), missions and Dubins paths drawn to scale
+//! from the engine's recorded flight ([`drawing`]), the
 //! paper's embedded manifests and comparison tables ([`paper`]), paired solver comparisons and
 //! performance profiles ([`compare`], [`stats`], [`profiles`]), and the `uavc` command line
 //! ([`cli::main`]).

@@ -160,7 +160,7 @@ impl Figure for StepFigure<'_, '_> {
         root.fill(&WHITE).map_err(|e| anyhow::anyhow!("{e}"))?;
         let caption = chart.title;
         let y_desc = format!("Share of {} instances", chart.curves.instances);
-        let labels = curve_labels(&chart.curves);
+        let labels = curve_labels(chart.curves);
         let mut builder = ChartBuilder::on(root);
         builder
             .caption(caption, ("sans-serif", look.font(1.0)))

@@ -107,8 +107,9 @@ pub fn shortest_path_to_point(
     check_inputs(pose, target, radius)?;
     let away = dlp_turn(pose, target);
     let mut best: Option<FreeHeadingPath> = None;
+    // As `f64::min` does, a NaN length gives way to any number.
     let mut consider = |candidate: FreeHeadingPath| {
-        if best.is_none_or(|b| candidate.length() < b.length()) {
+        if best.is_none_or(|b| candidate.length() < b.length() || b.length().is_nan()) {
             best = Some(candidate);
         }
     };

@@ -390,7 +390,13 @@ pub(super) fn clip_polyline(
             continue;
         }
         let clipped = clip_segment((a.0, axis(a.1)), (b.0, axis(b.1)), x, y_axis);
-        let Some((start, end, whole_start, whole_end)) = clipped else {
+        let Some(Clipped {
+            start,
+            end,
+            whole_start,
+            whole_end,
+        }) = clipped
+        else {
             open = false;
             continue;
         };
@@ -409,13 +415,22 @@ pub(super) fn clip_polyline(
     runs
 }
 
-/// The part of segment a–b inside the box, and whether each end is the segment's own.
+/// The part of a segment inside a box.
+struct Clipped {
+    start: (f64, f64),
+    end: (f64, f64),
+    /// Whether each end is the segment's own (not cut by the box).
+    whole_start: bool,
+    whole_end: bool,
+}
+
+/// The part of segment a–b inside the box.
 fn clip_segment(
     a: (f64, f64),
     b: (f64, f64),
     (x0, x1): (f64, f64),
     (y0, y1): (f64, f64),
-) -> Option<((f64, f64), (f64, f64), bool, bool)> {
+) -> Option<Clipped> {
     let (dx, dy) = (b.0 - a.0, b.1 - a.1);
     let (mut t0, mut t1) = (0.0f64, 1.0f64);
     for (p, q) in [
@@ -444,7 +459,12 @@ fn clip_segment(
         }
     }
     let at = |t: f64| (a.0 + t * dx, a.1 + t * dy);
-    Some((at(t0), at(t1), t0 == 0.0, t1 == 1.0))
+    Some(Clipped {
+        start: at(t0),
+        end: at(t1),
+        whole_start: t0 == 0.0,
+        whole_end: t1 == 1.0,
+    })
 }
 
 #[cfg(test)]

@@ -10,7 +10,9 @@ pub mod animation;
 pub mod path;
 
 use crate::charts::tick_label;
-use crate::figure::style::{DashedPolyline, Marker, MarkerElement, SeriesStyle, PALETTE};
+use crate::figure::style::{
+    Dash, DashedPolyline, Marker, MarkerElement, Polyline, SeriesStyle, PALETTE,
+};
 use crate::figure::{Canvas, Figure};
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
@@ -36,7 +38,8 @@ const ARC_STEP_DEG: f64 = 4.0;
 pub fn piece_points(piece: &Piece, from: f64, to: f64) -> Vec<(f64, f64)> {
     let start = from.max(piece.start_time);
     let end = to.min(piece.end_time);
-    if !(end >= start) {
+    // Nothing flown in the window (or a NaN bound).
+    if end.partial_cmp(&start).is_none_or(|o| o.is_lt()) {
         return Vec::new();
     }
     let samples = match piece.motion {
@@ -252,8 +255,14 @@ where
     Ok(chart)
 }
 
+/// An arrow: its shaft and its head (a triangle to fill).
+pub struct Arrow {
+    pub shaft: Polyline,
+    pub head: Polyline,
+}
+
 /// An arrow at a pose: a shaft along the heading and a filled head, `length` metres long.
-pub fn arrow(pose: &Pose, length: f64) -> (Vec<(f64, f64)>, Vec<(f64, f64)>) {
+pub fn arrow(pose: &Pose, length: f64) -> Arrow {
     let d = pose.direction();
     let p = pose.position;
     let tip = p + d * length;
@@ -264,7 +273,10 @@ pub fn arrow(pose: &Pose, length: f64) -> (Vec<(f64, f64)>, Vec<(f64, f64)>) {
         ((base + n * length * 0.25).x, (base + n * length * 0.25).y),
         ((base - n * length * 0.25).x, (base - n * length * 0.25).y),
     ];
-    (vec![(p.x, p.y), (base.x, base.y)], head)
+    Arrow {
+        shaft: vec![(p.x, p.y), (base.x, base.y)],
+        head,
+    }
 }
 
 /// One mission, drawn at one instant.
@@ -392,7 +404,7 @@ impl<'a> MissionPicture<'a> {
         // Start poses as arrows, with the UAV's index.
         let arrow_length = 0.035 * (self.scene.extent.1 - self.scene.extent.0);
         for (k, uav) in s.uavs.iter().enumerate() {
-            let (shaft, head) = arrow(&uav.pose, arrow_length);
+            let Arrow { shaft, head } = arrow(&uav.pose, arrow_length);
             chart
                 .draw_series([PathElement::new(
                     shaft,
@@ -412,7 +424,7 @@ impl<'a> MissionPicture<'a> {
         }
         if self.show_poses {
             for pose in &self.scene.poses {
-                let (shaft, head) = arrow(pose, arrow_length * 0.8);
+                let Arrow { shaft, head } = arrow(pose, arrow_length * 0.8);
                 chart
                     .draw_series([PathElement::new(
                         shaft,
@@ -504,27 +516,26 @@ impl<'a> MissionPicture<'a> {
             plotters::style::text_anchor::VPos::Center,
         );
         // A line sample (colour, dash, width) and its text; no sample for a note.
-        let mut entry =
-            |text: String, sample_style: Option<(RGBColor, Option<(f64, f64)>, u32)>| {
-                let yi = y as i32;
-                if let Some((color, dash, width)) = sample_style {
-                    area.draw(&DashedPolyline {
-                        points: vec![(left, yi), (left + sample, yi)],
-                        color,
-                        width,
-                        dash: dash.map(|(on, off)| (canvas.px(on), canvas.px(off))),
-                    })
-                    .map_err(e)?;
-                }
-                area.draw_text(
-                    &text,
-                    &font.clone().into_text_style(area).pos(anchor),
-                    (left + sample + left, yi),
-                )
+        let mut entry = |text: String, sample_style: Option<(RGBColor, Dash, u32)>| {
+            let yi = y as i32;
+            if let Some((color, dash, width)) = sample_style {
+                area.draw(&DashedPolyline {
+                    points: vec![(left, yi), (left + sample, yi)],
+                    color,
+                    width,
+                    dash: dash.map(|(on, off)| (canvas.px(on), canvas.px(off))),
+                })
                 .map_err(e)?;
-                y += row;
-                anyhow::Ok(())
-            };
+            }
+            area.draw_text(
+                &text,
+                &font.clone().into_text_style(area).pos(anchor),
+                (left + sample + left, yi),
+            )
+            .map_err(e)?;
+            y += row;
+            anyhow::Ok(())
+        };
         entry(
             "search flight".into(),
             Some((RGBColor(140, 140, 140), None, canvas.px_u32(0.4))),

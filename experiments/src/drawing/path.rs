@@ -3,8 +3,10 @@
 //! the free-heading shortest path, both turning circles, the DLP's exit point and, given a
 //! length, the DLP stretched to it.
 
-use super::{arrow, metre_chart};
-use crate::figure::style::{DashedPolyline, LegendSample, Marker, MarkerElement, SeriesStyle};
+use super::{arrow, metre_chart, Arrow};
+use crate::figure::style::{
+    DashedPolyline, LegendSample, Marker, MarkerElement, Polyline, SeriesStyle,
+};
 use crate::figure::{Canvas, Figure};
 use nalgebra::Point2;
 use plotters::coord::Shift;
@@ -60,30 +62,42 @@ fn circle(center: Point2<f64>, radius: f64) -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// One drawn path: its legend label, style and points.
+pub struct DrawnPath {
+    pub label: String,
+    pub style: SeriesStyle,
+    pub points: Polyline,
+}
+
 impl DubinsPicture {
-    /// Each drawn path: its label, style and points.
-    pub fn paths(&self) -> Vec<(String, SeriesStyle, Vec<(f64, f64)>)> {
-        let mut paths = vec![(
+    /// Each drawn path.
+    pub fn paths(&self) -> Vec<DrawnPath> {
+        let path = |label: String, index: usize, points: Polyline| DrawnPath {
+            label,
+            style: SeriesStyle::of(index),
+            points,
+        };
+        let mut paths = vec![path(
             format!("DLP {:.1} m", self.dlp.length),
-            SeriesStyle::of(0),
+            0,
             sampled(self.dlp.length, self.radius, |s| self.dlp.pose_at(s)),
         )];
         if let Some(dsp) = &self.dsp {
-            paths.push((
+            paths.push(path(
                 format!("DSP {:.1} m", dsp.length),
-                SeriesStyle::of(1),
+                1,
                 sampled(dsp.length, self.radius, |s| dsp.pose_at(s)),
             ));
         }
-        paths.push((
+        paths.push(path(
             format!("shortest, free heading {:.1} m", self.free.length()),
-            SeriesStyle::of(2),
+            2,
             sampled(self.free.length(), self.radius, |s| self.free.pose_at(s)),
         ));
         if let Some(st) = &self.stretched {
-            paths.push((
+            paths.push(path(
                 format!("stretched {:.1} m (r = {:.1} m)", st.path.length, st.radius),
-                SeriesStyle::of(3),
+                3,
                 sampled(st.path.length, st.radius, |s| st.path.pose_at(s)),
             ));
         }
@@ -136,7 +150,7 @@ impl Figure for DubinsPicture {
         let circles = self.circles();
         let all = paths
             .iter()
-            .flat_map(|(_, _, p)| p.iter())
+            .flat_map(|p| p.points.iter())
             .chain(circles.iter().flatten())
             .copied()
             .chain([(self.target.x, self.target.y)]);
@@ -168,7 +182,12 @@ impl Figure for DubinsPicture {
         let width = canvas.px_u32(1.2);
         let radius = canvas.px(2.2);
         let legend_length = canvas.px(font_pt * 2.5).round() as i32;
-        for (label, style, points) in paths {
+        for DrawnPath {
+            label,
+            style,
+            points,
+        } in paths
+        {
             let dash = style.dash.map(|(on, off)| (canvas.px(on), canvas.px(off)));
             chart
                 .draw_series(std::iter::once(DashedPolyline {
@@ -189,7 +208,7 @@ impl Figure for DubinsPicture {
                 });
         }
         let span = (b.1 - b.0).max(b.3 - b.2);
-        let (shaft, head) = arrow(&self.pose, 0.06 * span);
+        let Arrow { shaft, head } = arrow(&self.pose, 0.06 * span);
         chart
             .draw_series([PathElement::new(
                 shaft,
@@ -269,7 +288,7 @@ mod tests {
         };
         let paths = picture.paths();
         assert_eq!(paths.len(), 4);
-        for (label, _, points) in &paths {
+        for DrawnPath { label, points, .. } in &paths {
             let first = points[0];
             let last = *points.last().unwrap();
             assert!(
@@ -281,7 +300,7 @@ mod tests {
                 "{label} ends at {last:?}"
             );
         }
-        assert!(paths[3].0.starts_with("stretched 900.0 m"));
+        assert!(paths[3].label.starts_with("stretched 900.0 m"));
         assert_eq!(picture.circles().len(), 3);
     }
 }

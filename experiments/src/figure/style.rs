@@ -47,8 +47,12 @@ const MARKERS: [(Marker, bool); 8] = [
     (Marker::Pentagon, false),
 ];
 
-/// A dash pattern in points: on, off (`None`: a solid line).
+/// A dash pattern: on, off (`None`: a solid line); in points in a [`SeriesStyle`], in pixels
+/// once drawn.
 pub type Dash = Option<(f64, f64)>;
+
+/// A polyline's points.
+pub type Polyline = Vec<(f64, f64)>;
 
 const DASHES: [Dash; 8] = [
     None,
