@@ -169,6 +169,7 @@ impl Figure for StepFigure<'_, '_> {
             .y_label_area_size(canvas.px_u32(look.font_pt * 4.0));
         let width = canvas.px_u32(1.0);
         let radius = canvas.px(2.2);
+        let [axis, major, minor] = look.grid();
         macro_rules! body {
             ($plot:expr) => {{
                 let mut plot = $plot.map_err(|e| anyhow::anyhow!("chart layout: {e}"))?;
@@ -179,9 +180,9 @@ impl Figure for StepFigure<'_, '_> {
                     .label_style(("sans-serif", look.font(0.875)))
                     .x_label_formatter(&|v| tick_label(*v))
                     .y_label_formatter(&|v| tick_label(*v))
-                    .axis_style(BLACK.stroke_width(canvas.px_u32(0.6)))
-                    .bold_line_style(RGBColor(225, 225, 225).stroke_width(canvas.px_u32(0.4)))
-                    .light_line_style(RGBColor(243, 243, 243).stroke_width(canvas.px_u32(0.3)))
+                    .axis_style(axis)
+                    .bold_line_style(major)
+                    .light_line_style(minor)
                     .draw()
                     .map_err(|e| anyhow::anyhow!("chart mesh: {e}"))?;
                 for (i, (_, values)) in chart.curves.solvers.iter().enumerate() {
@@ -214,17 +215,7 @@ impl Figure for StepFigure<'_, '_> {
                     }))
                     .map_err(|e| anyhow::anyhow!("chart points: {e}"))?;
                 }
-                if let Some(position) = look.legend.plotters() {
-                    plot.configure_series_labels()
-                        .background_style(WHITE.mix(0.85))
-                        .border_style(BLACK.stroke_width(canvas.px_u32(0.4)))
-                        .label_font(("sans-serif", look.font(0.875)))
-                        .legend_area_size(canvas.px_u32(look.font_pt * 3.0) as i32)
-                        .margin(canvas.px_u32(look.font_pt * 0.4))
-                        .position(position)
-                        .draw()
-                        .map_err(|e| anyhow::anyhow!("chart legend: {e}"))?;
-                }
+                look.draw_legend(&mut plot)?;
             }};
         }
         if chart.log_x {

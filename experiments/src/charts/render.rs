@@ -81,6 +81,42 @@ impl Look {
         self.canvas.px(self.font_pt * scale)
     }
 
+    /// The mesh's line styles: the axes, the major and the minor grid lines.
+    pub fn grid(&self) -> [ShapeStyle; 3] {
+        let c = &self.canvas;
+        [
+            BLACK.stroke_width(c.px_u32(0.6)),
+            RGBColor(225, 225, 225).stroke_width(c.px_u32(0.4)),
+            RGBColor(243, 243, 243).stroke_width(c.px_u32(0.3)),
+        ]
+    }
+
+    /// Draw the series' legend where the look puts it (nowhere for `none`).
+    pub fn draw_legend<'a, DB, CT>(
+        &self,
+        chart: &mut ChartContext<'a, DB, CT>,
+    ) -> anyhow::Result<()>
+    where
+        DB: DrawingBackend + 'a,
+        DB::ErrorType: 'static,
+        CT: plotters::coord::CoordTranslate,
+    {
+        let Some(position) = self.legend.plotters() else {
+            return Ok(());
+        };
+        let c = &self.canvas;
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.stroke_width(c.px_u32(0.4)))
+            .label_font(("sans-serif", self.font(0.875)))
+            .legend_area_size(c.px_u32(self.font_pt * 3.0) as i32)
+            .margin(c.px_u32(self.font_pt * 0.4))
+            .position(position)
+            .draw()
+            .map_err(|e| anyhow::anyhow!("chart legend: {e}"))
+    }
+
     pub fn title_px(&self, titled: bool) -> u32 {
         if titled {
             self.canvas.px_u32(Look::title_points(self.font_pt))
@@ -255,6 +291,7 @@ impl LineChart {
             .iter()
             .flat_map(|s| s.points.iter())
             .all(|p| p.0.fract() == 0.0);
+        let [axis, major, minor] = look.grid();
         let mut chart = ChartBuilder::on(area)
             .caption(&panel.title, ("sans-serif", look.font(1.0)))
             .margin(canvas.px_u32(look.font_pt * 0.5))
@@ -279,9 +316,9 @@ impl LineChart {
                 }
             })
             .y_label_formatter(&|v| tick_label(*v))
-            .axis_style(BLACK.stroke_width(canvas.px_u32(0.6)))
-            .bold_line_style(RGBColor(225, 225, 225).stroke_width(canvas.px_u32(0.4)))
-            .light_line_style(RGBColor(243, 243, 243).stroke_width(canvas.px_u32(0.3)))
+            .axis_style(axis)
+            .bold_line_style(major)
+            .light_line_style(minor)
             .draw()
             .map_err(|e| anyhow::anyhow!("chart mesh: {e}"))?;
         let width = canvas.px_u32(LINE_PT);
@@ -353,18 +390,7 @@ impl LineChart {
                 )
                 .map_err(|e| anyhow::anyhow!("chart points: {e}"))?;
         }
-        if let Some(position) = look.legend.plotters() {
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK.stroke_width(canvas.px_u32(0.4)))
-                .label_font(("sans-serif", look.font(0.875)))
-                .legend_area_size(canvas.px_u32(look.font_pt * 3.0) as i32)
-                .margin(canvas.px_u32(look.font_pt * 0.4))
-                .position(position)
-                .draw()
-                .map_err(|e| anyhow::anyhow!("chart legend: {e}"))?;
-        }
+        look.draw_legend(&mut chart)?;
         Ok(())
     }
 }

@@ -2,10 +2,11 @@
 //! one) — win/tie/loss, ratios, Wilcoxon signed-rank p-values with Holm adjustment, effect
 //! sizes — and, with `--out`, the tables and performance profiles as files.
 
+use super::load_results_folder;
 use super::solve::parse_objective;
 use crate::compare::{compare, Observation, METHOD_NOTE};
-use crate::error::{bad_input, read_input};
-use crate::manifest::{parse_stored, CompareSpec};
+use crate::error::bad_input;
+use crate::manifest::CompareSpec;
 use crate::output::Table;
 use crate::pipeline::{draw_comparison_charts, write_comparison, ChartOutput};
 use clap::Args;
@@ -102,16 +103,7 @@ impl ResultsTable {
 }
 
 pub fn run(args: CompareArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
-    let manifest = args.dir.join("manifest.toml");
-    if !manifest.exists() {
-        return bad_input(format!(
-            "{}: no manifest.toml; not a results folder",
-            args.dir.display()
-        ));
-    }
-    let text = read_input(&manifest)?;
-    let experiment = parse_stored(&manifest.display().to_string(), &text, registry)
-        .or_else(|e| bad_input(e.to_string()))?;
+    let experiment = load_results_folder(&args.dir, registry)?;
     let results = args.dir.join("results.csv");
     if !results.exists() {
         return bad_input(format!(

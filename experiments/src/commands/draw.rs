@@ -2,7 +2,7 @@
 //! picture (PNG, SVG or PDF, at an instant with `--until`) or as a GIF with `--animate`.
 
 use super::solve::parse_objective;
-use super::{load_scenario, SolverArgs};
+use super::{load_scenario, solve_with, SolverArgs};
 use crate::drawing::animation::{write_gif, AnimationOptions, ANIMATION_CANVAS};
 use crate::drawing::{DrawError, MissionPicture, MISSION_CANVAS};
 use crate::error::{bad_input, BadInput};
@@ -10,7 +10,7 @@ use crate::figure::{write_figure, Format};
 use clap::Args;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use uav_coalitions::{Objective, SolveContext, SolveError};
+use uav_coalitions::{Objective, SolveContext};
 use uav_coalitions_solvers::Registry;
 
 #[derive(Args, Debug)]
@@ -81,21 +81,17 @@ pub fn run(args: DrawArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
         gif_path(path)?;
         animation.frames().map_err(BadInput)?;
     }
-    let descriptor = registry
-        .get(&args.solver)
-        .or_else(|e| bad_input(format!("--solver: {e}")))?;
-    let overrides = args.parameters.overrides(registry, &[descriptor.name()])?;
-    let solver = descriptor.build(&overrides[descriptor.name()])?;
     let scenario = load_scenario(&args.scenario)?;
     let context = SolveContext::new(args.objective)
         .with_seed(args.seed)
         .with_trajectories(true);
-    let report = match solver.solve(&scenario, &context) {
-        Err(e @ (SolveError::NeedsFullKnowledge { .. } | SolveError::InvalidParameter { .. })) => {
-            return bad_input(format!("--solver {}: {e}", descriptor.name()))
-        }
-        other => other?,
-    };
+    let report = solve_with(
+        registry,
+        &args.solver,
+        &args.parameters,
+        &scenario,
+        &context,
+    )?;
     let mut picture = MissionPicture::new(&scenario, &report, args.until)?;
     picture.sensor_circles = args.sensors;
     let dir = args

@@ -16,14 +16,14 @@ pub mod solve;
 pub mod solvers;
 
 use crate::error::{bad_input, read_input, BadInput};
-use crate::manifest::{parse, Experiment, SolverParameters};
+use crate::manifest::{parse, parse_stored, Experiment, SolverParameters};
 use clap::Args;
 use std::num::{NonZeroU64, NonZeroUsize};
 use std::path::Path;
 use std::sync::Arc;
 use uav_coalitions::generator::GeneratorError;
 use uav_coalitions::geometry::MAX_COORDINATE;
-use uav_coalitions::Scenario;
+use uav_coalitions::{MissionReport, Scenario, SolveContext, SolveError};
 use uav_coalitions_solvers::registry::ParameterValues;
 use uav_coalitions_solvers::Registry;
 
@@ -70,6 +70,45 @@ pub(crate) fn generator_error(e: GeneratorError) -> anyhow::Error {
 pub fn load_scenario(path: &Path) -> anyhow::Result<Scenario> {
     let text = read_input(path)?;
     Scenario::from_json(&text).or_else(|e| bad_input(format!("{}: {e}", path.display())))
+}
+
+/// Solve `scenario` with the solver named `name` and `parameters` (`--set`…): a solver that
+/// refuses this scenario or these parameters is input the user can change (exit 2).
+pub(crate) fn solve_with(
+    registry: &Arc<Registry>,
+    name: &str,
+    parameters: &SolverArgs,
+    scenario: &Scenario,
+    context: &SolveContext,
+) -> anyhow::Result<MissionReport> {
+    let descriptor = registry
+        .get(name)
+        .or_else(|e| bad_input(format!("--solver: {e}")))?;
+    let overrides = parameters.overrides(registry, &[descriptor.name()])?;
+    let solver = descriptor.build(&overrides[descriptor.name()])?;
+    match solver.solve(scenario, context) {
+        Err(e @ (SolveError::NeedsFullKnowledge { .. } | SolveError::InvalidParameter { .. })) => {
+            bad_input(format!("--solver {}: {e}", descriptor.name()))
+        }
+        other => Ok(other?),
+    }
+}
+
+/// The experiment of a results folder (one run or a merged one), from its stored manifest.
+pub(crate) fn load_results_folder(
+    dir: &Path,
+    registry: &Arc<Registry>,
+) -> anyhow::Result<Experiment> {
+    let manifest = dir.join("manifest.toml");
+    if !manifest.exists() {
+        return bad_input(format!(
+            "{}: no manifest.toml; not a results folder",
+            dir.display()
+        ));
+    }
+    let text = read_input(&manifest)?;
+    parse_stored(&manifest.display().to_string(), &text, registry)
+        .or_else(|e| bad_input(e.to_string()))
 }
 
 /// Read and check a manifest, with an optional repetition override.

@@ -3,10 +3,11 @@
 //! blocks from a TOML file laid over the manifest's, without running a single solve.
 
 use super::compare::ResultsTable;
+use super::load_results_folder;
 use crate::error::{bad_input, read_input};
 use crate::figure::Format;
 use crate::frames::read_summary;
-use crate::manifest::{override_charts, parse_stored};
+use crate::manifest::override_charts;
 use crate::pipeline::{
     chart_names, draw_certified_gap_chart, draw_comparison_charts, draw_summary_charts,
     ChartOutput, ChartSource,
@@ -40,16 +41,7 @@ pub struct PlotArgs {
 pub fn run(args: PlotArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
     let formats =
         Format::parse_list(&args.format).or_else(|e| bad_input(format!("--format: {e}")))?;
-    let manifest = args.dir.join("manifest.toml");
-    if !manifest.exists() {
-        return bad_input(format!(
-            "{}: no manifest.toml; not a results folder",
-            args.dir.display()
-        ));
-    }
-    let text = read_input(&manifest)?;
-    let mut experiment = parse_stored(&manifest.display().to_string(), &text, registry)
-        .or_else(|e| bad_input(e.to_string()))?;
+    let mut experiment = load_results_folder(&args.dir, registry)?;
     if let Some(style) = &args.style {
         let style_text = read_input(style)?;
         override_charts(&mut experiment, &style.display().to_string(), &style_text)

@@ -1,13 +1,13 @@
 //! `uavc solve`: one mission with one solver; the paper's Table 2 columns, or the report as JSON.
 
-use super::{load_scenario, SolverArgs};
+use super::{load_scenario, solve_with, SolverArgs};
 use crate::error::bad_input;
 use crate::output::Table;
 use clap::Args;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Duration;
-use uav_coalitions::{Objective, SolveContext, SolveError};
+use uav_coalitions::{Objective, SolveContext};
 use uav_coalitions_solvers::Registry;
 
 /// An objective flag: `mission-time` or `coalition-time`.
@@ -51,11 +51,6 @@ pub fn run(args: SolveArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
         },
         None => None,
     };
-    let descriptor = registry
-        .get(&args.solver)
-        .or_else(|e| bad_input(format!("--solver: {e}")))?;
-    let overrides = args.parameters.overrides(registry, &[descriptor.name()])?;
-    let solver = descriptor.build(&overrides[descriptor.name()])?;
     let scenario = load_scenario(&args.scenario)?;
     for w in scenario.warnings() {
         eprintln!("warning: {w}");
@@ -63,13 +58,13 @@ pub fn run(args: SolveArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
     let context = SolveContext::new(args.objective)
         .with_seed(args.seed)
         .with_time_limit(time_limit);
-    let report = match solver.solve(&scenario, &context) {
-        // The solver refuses this scenario or these parameters: input the user can change.
-        Err(e @ (SolveError::NeedsFullKnowledge { .. } | SolveError::InvalidParameter { .. })) => {
-            return bad_input(format!("--solver {}: {e}", descriptor.name()))
-        }
-        other => other?,
-    };
+    let report = solve_with(
+        registry,
+        &args.solver,
+        &args.parameters,
+        &scenario,
+        &context,
+    )?;
     if args.json {
         outln!("{}", report.to_json());
         return Ok(());

@@ -7,6 +7,7 @@
 //! [`Canvas::px`] turns points (font sizes, line widths) into pixels, so that a chart set to
 //! 8.5 cm with 8 pt text prints at 8 pt in a paper.
 
+pub mod canonical;
 pub mod pdf;
 pub mod style;
 

@@ -1,8 +1,10 @@
 //! PDF from SVG, in pure Rust: `usvg` parses the SVG plotters wrote, `svg2pdf` writes it as a
 //! vector PDF page of the SVG's physical size, with the text kept as text in subsets of the
-//! embedded DejaVu fonts (so it stays searchable and prints sharp). [`inspect`] reads a PDF's
-//! cross-reference table back, for checks.
+//! embedded DejaVu fonts (so it stays searchable and prints sharp), the same bytes for the same
+//! drawing ([`super::canonical`]). [`inspect`] reads a PDF's cross-reference table back, for
+//! checks.
 
+use super::canonical::{canonical, object_offsets};
 use std::sync::{Arc, OnceLock};
 use svg2pdf::usvg;
 
@@ -41,12 +43,13 @@ pub fn svg_to_pdf(svg: &str) -> Result<Vec<u8>, PdfError> {
         ..usvg::Options::default()
     };
     let tree = usvg::Tree::from_str(svg, &options)?;
-    svg2pdf::to_pdf(
+    let pdf = svg2pdf::to_pdf(
         &tree,
         svg2pdf::ConversionOptions::default(),
         svg2pdf::PageOptions { dpi: SVG_DPI },
     )
-    .map_err(|e| PdfError::Conversion(e.to_string()))
+    .map_err(|e| PdfError::Conversion(e.to_string()))?;
+    canonical(&pdf).map_err(PdfError::Conversion)
 }
 
 /// What a well-formed PDF holds, as far as checks need.
@@ -70,51 +73,17 @@ pub fn inspect(bytes: &[u8]) -> Result<PdfSummary, String> {
     if !tail.ends_with("%%EOF") {
         return Err("no %%EOF at the end".into());
     }
-    let start = tail.rfind("startxref").ok_or("no startxref")?;
-    let offset: usize = tail[start + "startxref".len()..]
-        .split_whitespace()
-        .next()
-        .and_then(|t| t.parse().ok())
-        .ok_or("startxref gives no offset")?;
-    let xref = bytes.get(offset..).ok_or("startxref points past the end")?;
-    if !xref.starts_with(b"xref") {
-        return Err(format!("startxref {offset} does not point at a xref table"));
-    }
-    let table = String::from_utf8_lossy(&xref[4..]);
-    let mut tokens = table.split_whitespace();
-    let mut objects = 0;
-    loop {
-        let Some(first) = tokens.next() else {
-            return Err("the xref table has no trailer".into());
-        };
-        if first == "trailer" {
-            break;
-        }
-        let first: usize = first.parse().map_err(|_| "a bad xref subsection")?;
-        let count: usize = tokens
-            .next()
-            .and_then(|t| t.parse().ok())
-            .ok_or("a bad xref subsection")?;
-        for number in first..first + count {
-            let (Some(at), Some(_generation), Some(kind)) =
-                (tokens.next(), tokens.next(), tokens.next())
-            else {
-                return Err("a short xref table".into());
-            };
-            if kind != "n" {
-                continue;
-            }
-            let at: usize = at.parse().map_err(|_| "a bad xref offset")?;
-            let header = format!("{number} 0 obj");
-            if !bytes
-                .get(at..)
-                .is_some_and(|b| b.starts_with(header.as_bytes()))
-            {
-                return Err(format!("object {number}: the xref offset {at} is wrong"));
-            }
-            objects += 1;
+    let offsets = object_offsets(bytes)?;
+    for &(at, number) in &offsets {
+        let header = format!("{number} 0 obj");
+        if !bytes
+            .get(at..)
+            .is_some_and(|b| b.starts_with(header.as_bytes()))
+        {
+            return Err(format!("object {number}: the xref offset {at} is wrong"));
         }
     }
+    let objects = offsets.len();
     // "/Type /Page" also begins "/Type /Pages", the page tree's root.
     let pages = text.matches("/Type /Page").count() - text.matches("/Type /Pages").count();
     // Embedded fonts: the descriptors that carry a font program name the font they describe.
@@ -175,6 +144,15 @@ mod tests {
             .collect();
         assert!((numbers[2] - 4.0 / 2.54 * 72.0).abs() < 0.1, "{numbers:?}");
         assert!((numbers[3] - 2.0 / 2.54 * 72.0).abs() < 0.1, "{numbers:?}");
+    }
+
+    #[test]
+    fn the_same_drawing_gives_the_same_bytes() {
+        // Each conversion's hash maps are seeded afresh, so unsorted output would differ.
+        let first = svg_to_pdf(SVG).unwrap();
+        for _ in 0..12 {
+            assert_eq!(svg_to_pdf(SVG).unwrap(), first);
+        }
     }
 
     #[test]
