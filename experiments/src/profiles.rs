@@ -9,9 +9,7 @@
 
 use crate::charts::{tick_label, Look};
 use crate::compare::{solvers_of, Observation};
-use crate::figure::style::{
-    DashedPolyline, LegendPosition, LegendSample, MarkerElement, SeriesStyle,
-};
+use crate::figure::style::{LegendPosition, MarkerElement, SeriesStyle};
 use crate::figure::{write_figure, Canvas, Figure, Format};
 use crate::manifest::ORACLE;
 use plotters::coord::Shift;
@@ -167,8 +165,7 @@ impl Figure for StepFigure<'_, '_> {
             .margin(canvas.px_u32(look.font_pt * 0.5))
             .x_label_area_size(canvas.px_u32(look.font_pt * 3.0))
             .y_label_area_size(canvas.px_u32(look.font_pt * 4.0));
-        let width = canvas.px_u32(1.0);
-        let radius = canvas.px(2.2);
+        let radius = look.marker_radius();
         let [axis, major, minor] = look.grid();
         macro_rules! body {
             ($plot:expr) => {{
@@ -187,26 +184,9 @@ impl Figure for StepFigure<'_, '_> {
                     .map_err(|e| anyhow::anyhow!("chart mesh: {e}"))?;
                 for (i, (_, values)) in chart.curves.solvers.iter().enumerate() {
                     let style = SeriesStyle::of(i);
-                    let dash = style.dash.map(|(on, off)| (canvas.px(on), canvas.px(off)));
                     let points = step_points(values, chart.curves.instances, chart.start, end);
                     let marks = marks(chart, values, end, i);
-                    let legend_length = canvas.px(look.font_pt * 2.5).round() as i32;
-                    plot.draw_series(std::iter::once(DashedPolyline {
-                        points,
-                        color: style.color,
-                        width,
-                        dash,
-                    }))
-                    .map_err(|e| anyhow::anyhow!("chart series: {e}"))?
-                    .label(labels[i].clone())
-                    .legend(move |(x, y)| LegendSample {
-                        at: (x, y),
-                        style,
-                        length: legend_length,
-                        width,
-                        radius,
-                        dash,
-                    });
+                    look.draw_line(&mut plot, vec![points], style, labels[i].clone())?;
                     plot.draw_series(marks.into_iter().map(|at| MarkerElement {
                         at,
                         style,

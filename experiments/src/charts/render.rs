@@ -3,7 +3,7 @@
 
 use super::{axis_title, format_value, tick_label, Panel};
 use crate::figure::style::{
-    DashedPolyline, LegendPosition, LegendSample, Length, MarkerElement, SeriesStyle,
+    DashedPolyline, LegendPosition, LegendSample, Length, MarkerElement, Polyline, SeriesStyle,
 };
 use crate::figure::{Canvas, Figure};
 use crate::manifest::{ChartSpec, METRICS};
@@ -115,6 +115,49 @@ impl Look {
             .position(position)
             .draw()
             .map_err(|e| anyhow::anyhow!("chart legend: {e}"))
+    }
+
+    /// Draw one series' line (its visible runs) in its style, with its legend entry: a stretch
+    /// of the line with the marker.
+    pub fn draw_line<'a, DB, CT>(
+        &self,
+        chart: &mut ChartContext<'a, DB, CT>,
+        runs: Vec<Polyline>,
+        style: SeriesStyle,
+        label: String,
+    ) -> anyhow::Result<()>
+    where
+        DB: DrawingBackend + 'a,
+        DB::ErrorType: 'static,
+        CT: plotters::coord::CoordTranslate<From = (f64, f64)>,
+    {
+        let c = &self.canvas;
+        let (width, radius) = (c.px_u32(LINE_PT), c.px(MARKER_PT));
+        let dash = style.dash.map(|(on, off)| (c.px(on), c.px(off)));
+        let length = c.px(self.font_pt * 2.5).round() as i32;
+        chart
+            .draw_series(runs.into_iter().map(|points| DashedPolyline {
+                points,
+                color: style.color,
+                width,
+                dash,
+            }))
+            .map_err(|e| anyhow::anyhow!("chart series: {e}"))?
+            .label(label)
+            .legend(move |(x, y)| LegendSample {
+                at: (x, y),
+                style,
+                length,
+                width,
+                radius,
+                dash,
+            });
+        Ok(())
+    }
+
+    /// The radius of a series' markers, in pixels.
+    pub fn marker_radius(&self) -> f64 {
+        self.canvas.px(MARKER_PT)
     }
 
     pub fn title_px(&self, titled: bool) -> u32 {
@@ -321,8 +364,7 @@ impl LineChart {
             .light_line_style(minor)
             .draw()
             .map_err(|e| anyhow::anyhow!("chart mesh: {e}"))?;
-        let width = canvas.px_u32(LINE_PT);
-        let radius = canvas.px(MARKER_PT);
+        let radius = look.marker_radius();
         let step = self.dodge_step(panel.series.len(), (x_low, x_high));
         let middle = (panel.series.len() as f64 - 1.0) / 2.0;
         let inside =
@@ -335,27 +377,9 @@ impl LineChart {
                 .iter()
                 .map(|&(x, y, ci)| (x + offset, y, ci))
                 .collect();
-            let dash = style.dash.map(|(on, off)| (canvas.px(on), canvas.px(off)));
             let line: Vec<(f64, f64)> = points.iter().map(|&(x, y, _)| (x, y)).collect();
             let runs = clip_polyline(&line, (x_low, x_high), (y_low, y_high), spec.log_y);
-            let legend_length = canvas.px(look.font_pt * 2.5).round() as i32;
-            chart
-                .draw_series(runs.into_iter().map(|run| DashedPolyline {
-                    points: run,
-                    color: style.color,
-                    width,
-                    dash,
-                }))
-                .map_err(|e| anyhow::anyhow!("chart series: {e}"))?
-                .label(s.label.clone())
-                .legend(move |(x, y)| LegendSample {
-                    at: (x, y),
-                    style,
-                    length: legend_length,
-                    width,
-                    radius,
-                    dash,
-                });
+            look.draw_line(&mut chart, runs, style, s.label.clone())?;
             chart
                 .draw_series(
                     points
