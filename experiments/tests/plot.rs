@@ -190,7 +190,16 @@ fn plot_refuses_bad_input_with_exit_2() {
     }
     // A folder without its summary (a run that has not finished).
     std::fs::remove_file(Path::new(out).join("summary.csv")).unwrap();
-    let o = uavc(&["plot", out, "--chart", "small_mission_time"]);
+    let elsewhere = dir.path().join("elsewhere");
+    let o = uavc(&[
+        "plot",
+        out,
+        "--chart",
+        "small_mission_time",
+        "--out",
+        elsewhere.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("no summary.csv"));
+    assert!(!elsewhere.exists(), "nothing written for bad input");
 }

@@ -80,43 +80,58 @@ pub fn run(args: PlotArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
         .filter(|(n, _)| output.only.as_ref().is_none_or(|only| only.contains(n)))
         .collect();
     let needs = |source: ChartSource| drawn.iter().any(|(_, s)| *s == source);
+    // Every input is read before anything is written.
+    let summary_path = args.dir.join("summary.csv");
+    if needs(ChartSource::Summary) && !summary_path.exists() {
+        return bad_input(format!(
+            "{}: no summary.csv (a run that has not finished, or a shard: merge it first)",
+            args.dir.display()
+        ));
+    }
+    let results_path = args.dir.join("results.csv");
+    let comparison = experiment
+        .compare
+        .as_ref()
+        .filter(|_| needs(ChartSource::Comparison));
+    if comparison.is_some() && !results_path.exists() {
+        return bad_input(format!("{}: no results.csv", args.dir.display()));
+    }
+    let summary = if needs(ChartSource::Summary) {
+        Some(read_summary(&experiment, &summary_path).or_else(|e| bad_input(e.to_string()))?)
+    } else {
+        None
+    };
+    let table = match comparison {
+        Some(_) => Some(ResultsTable::read(&results_path)?),
+        None => None,
+    };
     let out = args.out.clone().unwrap_or_else(|| args.dir.clone());
     std::fs::create_dir_all(&out)?;
-    if needs(ChartSource::Summary) {
-        let path = args.dir.join("summary.csv");
-        if !path.exists() {
-            return bad_input(format!(
-                "{}: no summary.csv (a run that has not finished, or a shard: merge it first)",
-                args.dir.display()
-            ));
-        }
-        let summary = read_summary(&experiment, &path).or_else(|e| bad_input(e.to_string()))?;
-        draw_summary_charts(&experiment, &summary, &out, &output)?;
+    if let Some(summary) = &summary {
+        draw_summary_charts(&experiment, summary, &out, &output)?;
     }
-    if let (true, Some(spec)) = (needs(ChartSource::Comparison), &experiment.compare) {
-        let path = args.dir.join("results.csv");
-        if !path.exists() {
-            return bad_input(format!("{}: no results.csv", args.dir.display()));
-        }
-        let table = ResultsTable::read(&path)?;
+    if let (Some(spec), Some(table)) = (comparison, &table) {
         let observe = |metric: &str| table.observations(metric).unwrap_or_default();
         draw_comparison_charts(&experiment, spec, &observe, &out, &output)?;
     }
-    let mut skipped = Vec::new();
-    if needs(ChartSource::Rows) {
-        let rows = read_rows(&args.dir)?;
-        if rows.is_empty() {
-            skipped.push(
-                drawn
-                    .iter()
-                    .filter(|(_, s)| *s == ChartSource::Rows)
-                    .map(|(n, _)| n.clone()),
-            );
-        } else {
-            draw_certified_gap_chart(&experiment, &rows, &out, &output)?;
-        }
+    // The certified gaps come from the journal; a folder without one cannot draw them.
+    let rows = if needs(ChartSource::Rows) {
+        read_rows(&args.dir)?
+    } else {
+        Vec::new()
+    };
+    let skipped: Vec<String> = if needs(ChartSource::Rows) && rows.is_empty() {
+        drawn
+            .iter()
+            .filter(|(_, s)| *s == ChartSource::Rows)
+            .map(|(n, _)| n.clone())
+            .collect()
+    } else {
+        Vec::new()
+    };
+    if !rows.is_empty() {
+        draw_certified_gap_chart(&experiment, &rows, &out, &output)?;
     }
-    let skipped: Vec<String> = skipped.into_iter().flatten().collect();
     let extensions: Vec<&str> = output.formats.iter().map(|f| f.extension()).collect();
     for (name, _) in drawn.iter().filter(|(n, _)| !skipped.contains(n)) {
         outln!("{}.{{{}}}", out.join(name).display(), extensions.join(","));
