@@ -140,101 +140,39 @@ fn draw_refuses_bad_input_with_exit_2_and_writes_nothing() {
     let jpg = out.join("m.jpg");
     let bmp = out.join("path.bmp");
     let bmp = bmp.to_str().unwrap();
-    let cases: Vec<(Vec<&str>, &str)> = vec![
+    let jpg = jpg.to_str().unwrap();
+    // `uavc draw` of the 4 × 4 scenario with PTCFA, then `extra`.
+    let draw = |extra: &[&str]| -> Vec<String> {
+        ["draw", s, "--solver", "ptcfa", "--out", png]
+            .iter()
+            .chain(extra)
+            .map(|a| a.to_string())
+            .collect()
+    };
+    let with = |args: &[&str]| args.iter().map(|a| a.to_string()).collect::<Vec<_>>();
+    let dubins = "dubins --x 0 --y 0 --heading-deg 0 --tx 100 --ty 50 --radius 40 --plot";
+    let mut dubins: Vec<String> = dubins.split(' ').map(str::to_string).collect();
+    dubins.push(bmp.to_string());
+    let cases: Vec<(Vec<String>, &str)> = vec![
         (
-            vec![
-                "draw",
-                s,
-                "--solver",
-                "ptcfa",
-                "--out",
-                jpg.to_str().unwrap(),
-            ],
+            with(&["draw", s, "--solver", "ptcfa", "--out", jpg]),
             "--out",
         ),
+        (draw(&["--until", "-1"]), "--until"),
+        (draw(&["--until", "NaN"]), "--until"),
+        (with(&["draw", s, "--solver", "nope", "--out", png]), "nope"),
         (
-            vec![
-                "draw", s, "--solver", "ptcfa", "--out", png, "--until", "-1",
-            ],
-            "--until",
-        ),
-        (
-            vec![
-                "draw", s, "--solver", "ptcfa", "--out", png, "--until", "NaN",
-            ],
-            "--until",
-        ),
-        (vec!["draw", s, "--solver", "nope", "--out", png], "nope"),
-        (
-            vec!["draw", blind, "--solver", "pso", "--out", png],
+            with(&["draw", blind, "--solver", "pso", "--out", png]),
             "--solver pso",
         ),
-        (
-            vec![
-                "draw",
-                s,
-                "--solver",
-                "ptcfa",
-                "--out",
-                png,
-                "--animate",
-                png,
-            ],
-            "--animate",
-        ),
-        (
-            vec![
-                "draw",
-                s,
-                "--solver",
-                "ptcfa",
-                "--out",
-                png,
-                "--animate",
-                gif,
-                "--fps",
-                "0",
-            ],
-            "--fps",
-        ),
-        (
-            vec![
-                "draw",
-                s,
-                "--solver",
-                "ptcfa",
-                "--out",
-                png,
-                "--animate",
-                gif,
-                "--seconds",
-                "-2",
-            ],
-            "--seconds",
-        ),
-        (
-            vec![
-                "dubins",
-                "--x",
-                "0",
-                "--y",
-                "0",
-                "--heading-deg",
-                "0",
-                "--tx",
-                "100",
-                "--ty",
-                "50",
-                "--radius",
-                "40",
-                "--plot",
-                bmp,
-            ],
-            "--plot",
-        ),
+        (draw(&["--animate", png]), "--animate"),
+        (draw(&["--animate", gif, "--fps", "0"]), "--fps"),
+        (draw(&["--animate", gif, "--seconds", "-2"]), "--seconds"),
+        (dubins, "--plot"),
     ];
     for (args, flag) in &cases {
-        let o = uavc(args);
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = uavc(&args);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
         let err = stderr(&o);
         assert!(err.contains(flag), "{args:?}: {err}");
