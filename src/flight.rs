@@ -37,30 +37,11 @@ pub enum Motion {
     },
 }
 
-/// A piece of trajectory flown from `start_time` to `end_time` (possibly infinite) at `speed`.
-/// The end is stored, not the duration, so that pieces chained end to start and coalition
-/// arrivals land on exactly the computed instants.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Piece {
-    pub motion: Motion,
-    pub start_time: f64,
-    pub end_time: f64,
-    pub speed: f64,
-}
-
-impl Piece {
-    pub fn end_time(&self) -> f64 {
-        self.end_time
-    }
-
-    pub fn duration(&self) -> f64 {
-        self.end_time - self.start_time
-    }
-
-    /// Pose at absolute time `t` (clamped to the piece's start).
-    pub fn pose_at(&self, t: f64) -> Pose {
-        let s = (t - self.start_time).max(0.0) * self.speed;
-        match self.motion {
+impl Motion {
+    /// The pose after flying `s` metres of this motion from its start, computed from its
+    /// parameters.
+    pub fn pose_after(&self, s: f64) -> Pose {
+        match *self {
             Motion::Line { start, heading } => {
                 let (sin, cos) = heading.sin_cos();
                 Pose {
@@ -82,6 +63,56 @@ impl Piece {
                 }
             }
         }
+    }
+}
+
+/// A piece of trajectory flown from `start_time` to `end_time` (possibly infinite) at `speed`.
+/// The end is stored, not the duration, so that pieces chained end to start and coalition
+/// arrivals land on exactly the computed instants.
+///
+/// The start pose is stored too: an arc's pose rebuilt from its centre and angle can differ
+/// from the pose it was started from in the last bit, and a Dubins longest path from a target
+/// exactly ahead changes by a whole loop with it. So every reader of a piece's start (the
+/// engine at a formation, the plan simulator, the bounds) gets the one pose the piece was
+/// started from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Piece {
+    pub motion: Motion,
+    /// The pose at `start_time`.
+    pub start_pose: Pose,
+    pub start_time: f64,
+    pub end_time: f64,
+    pub speed: f64,
+}
+
+impl Piece {
+    /// A piece whose start pose is its motion's own, computed from its parameters.
+    pub fn new(motion: Motion, start_time: f64, end_time: f64, speed: f64) -> Piece {
+        Piece {
+            motion,
+            start_pose: motion.pose_after(0.0),
+            start_time,
+            end_time,
+            speed,
+        }
+    }
+
+    pub fn end_time(&self) -> f64 {
+        self.end_time
+    }
+
+    pub fn duration(&self) -> f64 {
+        self.end_time - self.start_time
+    }
+
+    /// Pose at absolute time `t` (clamped to the piece's start): the stored start pose where
+    /// nothing has been flown yet.
+    pub fn pose_at(&self, t: f64) -> Pose {
+        let s = (t - self.start_time).max(0.0) * self.speed;
+        if s == 0.0 {
+            return self.start_pose;
+        }
+        self.motion.pose_after(s)
     }
 
     /// Pose at the end of the piece (finite pieces only).
@@ -173,17 +204,20 @@ pub fn path_pieces(path: &TwoSegmentPath, start_time: f64, arrival: f64, speed: 
                 start_angle: angle_of(path.start.position - center),
                 sign: path.turn.sign(),
             },
+            start_pose: path.start,
             start_time,
             end_time: (start_time + arc_time).min(arrival),
             speed,
         });
     }
     let line_start = start_time + if pieces.is_empty() { 0.0 } else { arc_time };
+    let line = Motion::Line {
+        start: path.exit,
+        heading: path.incoming_heading,
+    };
     pieces.push(Piece {
-        motion: Motion::Line {
-            start: path.exit,
-            heading: path.incoming_heading,
-        },
+        motion: line,
+        start_pose: line.pose_after(0.0),
         start_time: line_start.min(arrival),
         end_time: arrival,
         speed,
@@ -231,6 +265,7 @@ impl SearchRule {
                         start: pose.position,
                         heading: pose.heading,
                     },
+                    start_pose: *pose,
                     start_time: t,
                     end_time: t + exit / self.speed,
                     speed: self.speed,
@@ -249,6 +284,7 @@ impl SearchRule {
                 start_angle,
                 sign: 1.0,
             },
+            start_pose: *pose,
             start_time: t,
             end_time: sweep.map_or(f64::INFINITY, |a| t + a * r / self.speed),
             speed: self.speed,
@@ -378,15 +414,15 @@ mod tests {
 
     #[test]
     fn line_detection_is_exact() {
-        let p = Piece {
-            motion: Motion::Line {
+        let p = Piece::new(
+            Motion::Line {
                 start: Point2::new(0.0, 0.0),
                 heading: 0.0,
             },
-            start_time: 5.0,
-            end_time: 105.0,
-            speed: 10.0,
-        };
+            5.0,
+            105.0,
+            10.0,
+        );
         let t = p.first_within(&Point2::new(500.0, 30.0), 50.0).unwrap();
         // Enters range at x = 500 − 40.
         assert!((t - (5.0 + 46.0)).abs() < 1e-9);
@@ -396,17 +432,17 @@ mod tests {
     #[test]
     fn arc_detection_is_exact() {
         for sign in [1.0, -1.0] {
-            let p = Piece {
-                motion: Motion::Arc {
+            let p = Piece::new(
+                Motion::Arc {
                     center: Point2::new(0.0, 0.0),
                     radius: 50.0,
                     start_angle: 0.0,
                     sign,
                 },
-                start_time: 0.0,
-                end_time: f64::INFINITY,
-                speed: 10.0,
-            };
+                0.0,
+                f64::INFINITY,
+                10.0,
+            );
             let target = Point2::new(0.0, 100.0 * sign);
             let t = p.first_within(&target, 60.0).unwrap();
             let d = (p.pose_at(t).position - target).norm();

@@ -25,7 +25,23 @@
 //!   |dc| ≤ (1 + rκ) ds; the exit heading ψ ± asin(r/D) turns by at most |dc|/D + r|dD|/(DT);
 //!   ω turns by that plus κ ds; dT = (D/T) dD; and since c lies on the side of the heading line
 //!   away from j, D² ≥ ρ² + r², so T ≥ ρ, r/D ≤ 1, and g is decreasing in T. Hence
-//!   dF̃/dt ≥ 1 − K, and on an interval of half-width h around m, F̃ ≥ F̃(m) − max(0, K − 1) h.
+//!   dF̃/dt ≥ 1 − K, and on an interval [a, b], F̃ ≥ F̃(a) − max(0, K − 1)(b − a): the bound is
+//!   anchored at the interval's start, where F̃ is evaluated, since it may rise at up to 1 + K
+//!   (so an anchor at the midpoint would need (1 + K) for the half before it).
+//! - **Monotonicity.** When the DLP radius r is at most the search flight's turn radius R (the
+//!   model's case: both are the minimum turn radius), F̃ never decreases, so F̃ ≥ F̃(a) on
+//!   [a, b] and no slope is charged. Proof: write L̃ = r ω + T as h(c) − r α₀ for a left turn
+//!   (h(c) − r α₀ → r α₀ − h(c) for a right one), where h(c) = r α₂ + T depends on the centre
+//!   c alone and α₀ is the angle of the start on the circle. As c moves with velocity V,
+//!   |dh| ≤ |V| ds: moving c towards j shortens T by (D/T) dD and turns α₂ by r dD/(DT), a net
+//!   −(T/D) per unit, and moving it sideways turns α₁ by 1/D per unit, r/D of length; the two
+//!   add in quadrature to (T² + r²)/D² = 1. On a straight piece V = ψ̂ and α₀ is fixed, so
+//!   dL̃/ds ≥ −1. On the search arc (counter-clockwise, curvature κ = 1/R) the left-turn centre
+//!   moves with |V| = 1 − rκ while α₀ grows at κ, so dL̃/ds ≥ −(1 − rκ) − rκ = −1; the
+//!   right-turn centre moves with |V| = 1 + rκ while ω grows by rκ, so dL̃/ds ≥ rκ − (1 + rκ)
+//!   = −1. Hence dF̃/dt = 1 + dL̃/ds ≥ 0 wherever F̃ is smooth, and F̃ is continuous. (On a line
+//!   the slope lies in [0, 2], on the arc in [0, 2 + 2rκ]; `f_tilde_never_decreases` checks
+//!   it along random flights.)
 //!   Independently, any flight to j is at least the straight distance, so F ≥ t + |p(t) − j|/v.
 //! - A best-first branch and bound over time intervals (split at the search pieces' ends)
 //!   combines both: it stops when no interval's lower bound is below the best sampled F by more
@@ -149,13 +165,22 @@ impl Problem<'_> {
         // Any flight to the target is at least the straight distance.
         let mut bound = low + nearest.max(0.0) / self.speed;
         if nearest > 0.0 {
-            if let Some(length) = loop_length(&pose, self.target, self.radius) {
+            let start = self.pieces[piece].pose_at(low);
+            if let Some(length) = loop_length(&start, self.target, self.radius) {
                 let curvature = match self.pieces[piece].motion {
                     Motion::Line { .. } => 0.0,
                     Motion::Arc { .. } => self.radius / self.turn_radius,
                 };
                 let lipschitz = curvature + (1.0 + curvature) * (1.0 + g(nearest, self.radius));
-                bound = bound.max(mid + length / self.speed - (lipschitz - 1.0).max(0.0) * half);
+                // F̃ never decreases when the DLP radius is at most the search turn radius
+                // (module docs); otherwise dF̃/dt ≥ 1 − K, so from the interval's start F̃ falls
+                // at most at K − 1. Either way F̃(t) ≥ F̃(low) − fall on the whole interval.
+                let fall = if self.radius <= self.turn_radius {
+                    0.0
+                } else {
+                    (lipschitz - 1.0).max(0.0) * (high - low)
+                };
+                bound = bound.max(low + length / self.speed - fall);
             }
         }
         Interval {
@@ -203,6 +228,14 @@ impl Problem<'_> {
             }
         }
     }
+}
+
+/// A computed time (or length) lowered past any rounding error of the geometry that computed
+/// it: by a relative 10⁻¹² and an absolute 10⁻⁹. Every term a lower bound takes from the
+/// geometry goes through it, so a bound stays at or below the missions the engine computes from
+/// the same poses, whichever way their last bits fall.
+pub fn shaded(value: f64) -> f64 {
+    value * (1.0 - 1e-12) - 1e-9
 }
 
 /// Relative and absolute tolerance (seconds) of the search.
@@ -300,7 +333,7 @@ pub fn earliest_arrival_bound_within(
     };
     // Guard against rounding in the geometry: a bound is never reported above a sampled value
     // and is shaded by a relative hair.
-    let time = floor.min(problem.best).min(unexamined_from) * (1.0 - 1e-12) - 1e-9;
+    let time = shaded(floor.min(problem.best).min(unexamined_from));
     Ok(ArrivalBound {
         time: time.max(start_time),
         sampled: problem.best,
@@ -323,6 +356,17 @@ mod tests {
         }
     }
 
+    /// Uniform draws in [0, 1) from a fixed seed (a 64-bit LCG: enough for test poses).
+    fn uniform(seed: u64) -> impl FnMut() -> f64 {
+        let mut state = seed;
+        move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
     /// F sampled densely along the search flight (t, pose) — each sample is an arrival the model
     /// can realise, so the bound must not exceed any of them.
     fn dense_minimum(start: &Pose, target: &Point2<f64>, horizon: f64, steps: usize) -> f64 {
@@ -337,14 +381,88 @@ mod tests {
     }
 
     #[test]
-    fn never_above_dense_sampling_and_close_to_it() {
-        let mut state = 12345u64;
-        let mut next = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
+    fn f_tilde_never_decreases() {
+        // The module docs' monotonicity: along search flights from random poses, on lines and
+        // on boundary arcs, F̃ = t + L̃/v sampled densely never falls beyond rounding.
+        let rule = search();
+        let mut next = uniform(99);
+        let mut arcs = 0;
+        for _ in 0..200 {
+            let start = Pose::new(
+                100.0 + 1800.0 * next(),
+                100.0 + 1800.0 * next(),
+                TAU * next(),
+            );
+            let target = Point2::new(2000.0 * next(), 2000.0 * next());
+            let mut piece = rule.piece_from(&start, 0.0);
+            let mut previous = f64::NEG_INFINITY;
+            let mut t = 0.0;
+            while t < 150.0 {
+                if t > piece.end_time() {
+                    piece = rule.piece_from(&piece.end_pose(), piece.end_time());
+                    arcs += usize::from(matches!(piece.motion, Motion::Arc { .. }));
+                    continue;
+                }
+                let pose = piece.pose_at(t);
+                if let Some(length) = loop_length(&pose, &target, 50.0) {
+                    let f = t + length / rule.speed;
+                    assert!(
+                        f >= previous - 1e-9 * f.abs().max(1.0),
+                        "F̃ fell from {previous} to {f} at t = {t}"
+                    );
+                    previous = f;
+                }
+                t += 0.01;
+            }
+        }
+        assert!(arcs > 50, "{arcs} arcs flown");
+    }
+
+    #[test]
+    fn an_interval_bound_is_never_above_the_value_at_its_start() {
+        // The interval [0, 63.71] s of this line piece: a bound anchored at the midpoint with
+        // slope K − 1 gave 75.39 s there, above F(0) = 46.12 s.
+        let search = SearchRule {
+            low: 100.0,
+            high: 900.0,
+            turn_radius: 50.0,
+            speed: 10.0,
         };
+        let pose = Pose::new(379.955, 511.492, 5.667);
+        let target = Point2::new(142.989, 666.419);
+        let piece = search.piece_from(&pose, 0.0);
+        let mut problem = Problem {
+            pieces: vec![piece],
+            target: &target,
+            radius: 50.0,
+            turn_radius: 50.0,
+            speed: 10.0,
+            best: f64::INFINITY,
+        };
+        let at_start = dlp_length(&pose, &target, 50.0) / 10.0;
+        assert!((at_start - 46.12).abs() < 0.01, "{at_start}");
+        let high = piece.end_time.min(63.71);
+        for parts in [1, 2, 4, 16, 64] {
+            let width = high / parts as f64;
+            for i in 0..parts {
+                let (low, up) = (i as f64 * width, (i + 1) as f64 * width);
+                let bound = problem.interval(0, low, up).bound;
+                // F at dense instants of the interval: each is an arrival the model realises.
+                for step in 0..=50 {
+                    let t = low + (up - low) * step as f64 / 50.0;
+                    let f = t + dlp_length(&piece.pose_at(t), &target, 50.0) / 10.0;
+                    assert!(
+                        bound <= f + 1e-9,
+                        "[{low}, {up}]: bound {bound} above F({t}) = {f}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn never_above_dense_sampling_and_close_to_it() {
+        let mut next = uniform(12345);
         for _ in 0..300 {
             let start = Pose::new(
                 100.0 + 1800.0 * next(),

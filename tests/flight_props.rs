@@ -34,11 +34,8 @@ fn piece_strategy() -> impl Strategy<Value = Piece> {
         0.1..200.0f64,
         1.0..40.0f64,
     )
-        .prop_map(|(motion, start_time, duration, speed)| Piece {
-            motion,
-            start_time,
-            end_time: start_time + duration,
-            speed,
+        .prop_map(|(motion, start_time, duration, speed)| {
+            Piece::new(motion, start_time, start_time + duration, speed)
         })
 }
 
@@ -119,31 +116,31 @@ proptest! {
 /// The arc's centre as the point: every flown point is exactly one radius away.
 #[test]
 fn the_arc_centre_is_detected_exactly_when_the_range_reaches_the_radius() {
-    let piece = Piece {
-        motion: Motion::Arc {
+    let piece = Piece::new(
+        Motion::Arc {
             center: Point2::new(10.0, 20.0),
             radius: 50.0,
             start_angle: 1.0,
             sign: -1.0,
         },
-        start_time: 3.0,
-        end_time: 30.0,
-        speed: 10.0,
-    };
+        3.0,
+        30.0,
+        10.0,
+    );
     assert_eq!(
         piece.first_within(&Point2::new(10.0, 20.0), 50.0),
         Some(3.0)
     );
     assert_eq!(piece.first_within(&Point2::new(10.0, 20.0), 49.999), None);
-    let line = Piece {
-        motion: Motion::Line {
+    let line = Piece::new(
+        Motion::Line {
             start: Point2::new(0.0, 0.0),
             heading: 0.0,
         },
-        start_time: 0.0,
-        end_time: 10.0,
-        speed: 10.0,
-    };
+        0.0,
+        10.0,
+        10.0,
+    );
     // A point behind the start, out of range, is never reached.
     assert_eq!(
         line.first_within(&(Point2::new(0.0, 0.0) - Vector2::new(5.0, 0.0)), 1.0),

@@ -4,7 +4,7 @@
 
 use nalgebra::{Point2, Vector2};
 use proptest::prelude::*;
-use std::f64::consts::TAU;
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use uav_coalitions::geometry::{
     dubins_longest_path, dubins_pose_to_pose_length, dubins_shortest_path, normalize_angle,
     shortest_distance_to_point, shortest_path_to_point, stretch_to_length, GeometryError, Pose,
@@ -300,6 +300,58 @@ proptest! {
         prop_assert!((0.0..TAU).contains(&a), "{angle} ↦ {a}");
         if angle.abs() < 1e6 {
             prop_assert!(angle_diff(a, angle) <= 1e-9, "{angle} ↦ {a}");
+        }
+    }
+}
+
+/// `x` moved by `k` rounding units (units in the last place): up for k > 0, down for k < 0.
+fn ulps(x: f64, k: i32) -> f64 {
+    (0..k.unsigned_abs()).fold(x, |v, _| if k > 0 { v.next_up() } else { v.next_down() })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 20_000, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// The shortest two-segment path (DSP), the free-heading shortest distance and, behind the
+    /// UAV, the DLP are continuous where the target crosses the heading line: a target 0–4
+    /// rounding units off it, on either side, ahead or behind, at radii from 1 to 400 m, gives
+    /// the value on the line up to rounding (ahead: the straight distance). Only the DLP
+    /// ahead jumps, by the model's definition (straight exactly ahead, a loop a hair off).
+    #[test]
+    fn shortest_paths_are_continuous_across_the_heading_line(
+        x in -1000.0..1000.0f64,
+        y in -1000.0..1000.0f64,
+        heading in prop_oneof![Just(0.0), Just(FRAC_PI_2), Just(PI), Just(3.0 * FRAC_PI_2), 0.0..TAU],
+        distance in prop_oneof![1.0..2000.0f64, 0.01..1.0f64],
+        behind in any::<bool>(),
+        r in prop_oneof![Just(1.0), Just(30.0), Just(50.0), Just(400.0), 1.0..400.0f64],
+        k in -4..=4i32,
+        along_x in any::<bool>(),
+    ) {
+        let pose = Pose::new(x, y, heading);
+        let sign = if behind { -1.0 } else { 1.0 };
+        let on_line = pose.position + sign * distance * pose.direction();
+        let target = if along_x {
+            Point2::new(ulps(on_line.x, k), on_line.y)
+        } else {
+            Point2::new(on_line.x, ulps(on_line.y, k))
+        };
+        let tolerance = 1e-6 * scale_of(&pose, target, r);
+        let shortest = shortest_distance_to_point(&pose, &target, r).unwrap();
+        let reference = shortest_distance_to_point(&pose, &on_line, r).unwrap();
+        prop_assert!((shortest - reference).abs() <= tolerance, "shortest {shortest} against {reference}");
+        let dsp = dubins_shortest_path(&pose, &target, r).unwrap();
+        let dsp_on_line = dubins_shortest_path(&pose, &on_line, r).unwrap();
+        // On the heading line the target is √(d² + r²) > r from either centre: both exist.
+        let (dsp, dsp_on_line) = (dsp.unwrap(), dsp_on_line.unwrap());
+        prop_assert!((dsp.length - dsp_on_line.length).abs() <= tolerance, "DSP {} against {}", dsp.length, dsp_on_line.length);
+        if behind {
+            let dlp = dubins_longest_path(&pose, &target, r).unwrap().length;
+            let dlp_on_line = dubins_longest_path(&pose, &on_line, r).unwrap().length;
+            prop_assert!((dlp - dlp_on_line).abs() <= tolerance, "DLP {dlp} against {dlp_on_line}");
+        } else {
+            prop_assert!((dsp.length - distance).abs() <= tolerance, "DSP {} ahead at {distance}", dsp.length);
+            prop_assert!((shortest - distance).abs() <= tolerance, "shortest {shortest} ahead at {distance}");
         }
     }
 }

@@ -3,7 +3,7 @@
 
 use super::{angle_of, check_inputs, normalize_angle, GeometryError, Pose, Turn, TwoSegmentPath};
 use nalgebra::{Point2, Vector2};
-use std::f64::consts::TAU;
+use std::f64::consts::{PI, TAU};
 
 /// Which side of the UAV's heading line the target is on: `cross(heading, target − position)`.
 /// Negative: right; positive: left; zero: exactly ahead or behind.
@@ -78,6 +78,32 @@ fn central_angle(alpha0: f64, alpha3: f64, turn: Turn) -> f64 {
         Turn::Right if alpha0 > alpha3 => alpha0 - alpha3,
         Turn::Right => TAU + (alpha0 - alpha3),
         Turn::Straight => 0.0,
+    }
+}
+
+/// The central angle with its wrap decided by the target's side, not by rounding.
+///
+/// Where the exit lies within rounding of the start, the computed angle between the two radii
+/// can land a hair on the wrong side of zero, and the central angle then wraps: a vanishing arc
+/// comes out as a full turn (the path to a target a rounding unit off dead ahead, on the side
+/// it turns to, would loop), or a full turn as a vanishing arc. For a target ahead of the UAV
+/// the true angle is far from the wrap: below π/2 when the path turns toward the target's side
+/// (the heading reaches the target's bearing within a quarter turn) and above 3π/2 when it
+/// turns away or the target is on the heading line (the heading must swing past the opposite
+/// direction first). So with the target ahead, π decides: a turn toward it with an angle above π
+/// is a vanishing arc, a turn away with an angle below π a full one.
+fn unwrapped(omega: f64, pose: &Pose, target: &Point2<f64>, turn: Turn) -> f64 {
+    let ahead = (target - pose.position).dot(&pose.direction()) > 0.0;
+    if !ahead || turn == Turn::Straight {
+        return omega;
+    }
+    let toward = side_of(pose, target) * turn.sign() > 0.0;
+    if toward && omega > PI {
+        0.0
+    } else if !toward && omega < PI {
+        TAU
+    } else {
+        omega
     }
 }
 
@@ -172,7 +198,7 @@ fn arc_then_tangent_with(
     let from = pose.position - center;
     let to = exit - center;
     let relative = (from.x * to.y - from.y * to.x).atan2(from.dot(&to));
-    let omega = central_angle(0.0, relative, turn);
+    let omega = unwrapped(central_angle(0.0, relative, turn), pose, target, turn);
     let straight = (target - exit).norm();
     Some(TwoSegmentPath {
         start: *pose,
@@ -248,6 +274,24 @@ mod tests {
         assert_eq!(p.omega, 0.0);
         assert!((p.length - 300.0).abs() < 1e-12);
         assert!(p.incoming_heading.abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_target_a_rounding_unit_off_dead_ahead_is_reached_straight() {
+        // 239.99099999999999 is 239.991 less one rounding unit: the target a hair to the
+        // right of the heading line. The DSP turns right by a vanishing arc, not a full loop.
+        let pose = Pose::new(20.0, 239.991, 0.0);
+        for ty in [239.991, 239.99099999999999, 239.991f64.next_up(), 239.99] {
+            let target = Point2::new(170.0, ty);
+            let dsp = dubins_shortest_path(&pose, &target, 30.0).unwrap().unwrap();
+            assert!((dsp.length - 150.0).abs() < 1e-3, "{ty}: {}", dsp.length);
+            assert!(dsp.omega < 1e-4, "{ty}: ω = {}", dsp.omega);
+        }
+        // The DLP jumps there by the model's definition: straight exactly ahead, a loop off it.
+        let ahead = dubins_longest_path(&pose, &Point2::new(170.0, 239.991), 30.0).unwrap();
+        let off = dubins_longest_path(&pose, &Point2::new(170.0, 239.99099999999999), 30.0);
+        assert_eq!(ahead.length, 150.0);
+        assert!((off.unwrap().length - (150.0 + TAU * 30.0)).abs() < 1e-3);
     }
 
     #[test]

@@ -40,7 +40,7 @@ use std::str::FromStr;
 use std::time::Instant;
 use uav_coalitions::flight::SearchRule;
 use uav_coalitions::geometry::shortest_distance_to_point;
-use uav_coalitions::reach::earliest_arrival_bound;
+use uav_coalitions::reach::{earliest_arrival_bound, shaded};
 use uav_coalitions::{Scenario, SolveError};
 
 /// Declares the bound methods once: the enum, its names and its one-line descriptions.
@@ -205,8 +205,9 @@ fn reach_times(
         let mut row = Vec::with_capacity(scenario.locations.len());
         let mut shortest_row = Vec::with_capacity(scenario.locations.len());
         for l in &scenario.locations {
-            let shortest =
-                shortest_distance_to_point(&u.pose, &l.position, radius).map_err(backend)? / v;
+            let shortest = shaded(
+                shortest_distance_to_point(&u.pose, &l.position, radius).map_err(backend)? / v,
+            );
             let first = match method {
                 BoundMethod::Transport => shortest,
                 BoundMethod::DlpTransport | BoundMethod::DlpSequencing => {
@@ -226,7 +227,7 @@ fn reach_times(
             let first = row.clone();
             for (j, l) in scenario.locations.iter().enumerate() {
                 for (i, k) in scenario.locations.iter().enumerate() {
-                    row[j] = row[j].min(first[i] + (l.position - k.position).norm() / v);
+                    row[j] = row[j].min(shaded(first[i] + (l.position - k.position).norm() / v));
                 }
                 row[j] = row[j].max(shortest_row[j]);
             }

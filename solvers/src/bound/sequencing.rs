@@ -23,6 +23,7 @@
 use super::backend;
 use crate::Ptcfa;
 use good_lp::{constraint, variable, Expression, ProblemVariables, SolverModel};
+use uav_coalitions::reach::shaded;
 use uav_coalitions::{Objective, Scenario, SolveContext, SolveError, Solver};
 
 /// Binary variables (members and order bits) beyond which the MILP is not attempted.
@@ -77,8 +78,21 @@ pub fn binaries(scenario: &Scenario) -> usize {
         .sum()
 }
 
-/// The MILP's optimum, or `None` when it is too large, PTCFA gives no upper bound, or microlp
-/// reports it infeasible (capacities short).
+/// A detected contradiction between the proven terms and a real mission: an error that says
+/// so, never a silent fallback to a weaker bound.
+fn contradiction(detail: impl Into<String>) -> SolveError {
+    SolveError::Backend {
+        solver: "bound (dlp-sequencing)".into(),
+        reason: format!(
+            "contradiction, the bound would not be proven: {}",
+            detail.into()
+        ),
+    }
+}
+
+/// The MILP's optimum, or `None` when it is too large or PTCFA's mission leaves locations
+/// unserved (no upper bound). A reach above PTCFA's mission, or an infeasible MILP, contradicts
+/// the proofs and is an error.
 pub fn sequencing_bound(
     scenario: &Scenario,
     reach: &[Vec<f64>],
@@ -90,7 +104,9 @@ pub fn sequencing_bound(
     if !upper.unserved.is_empty() || !upper.mission_time.is_finite() {
         return Ok(None);
     }
-    let upper = upper.mission_time;
+    // A real mission: every arrival of the optimum is at or below it. Padded past rounding so
+    // that PTCFA's own mission satisfies every row, and an infeasible MILP is a contradiction.
+    let upper = upper.mission_time * (1.0 + 1e-9) + 1e-6;
     let useful = useful(scenario);
     let v = scenario.speed;
     let m = scenario.locations.len();
@@ -105,8 +121,13 @@ pub fn sequencing_bound(
                 .fold(f64::INFINITY, f64::min)
         })
         .collect();
-    if earliest.iter().any(|&e| e.is_nan() || e > upper) {
-        return Ok(None); // nobody can serve a location within the upper bound: not this bound's job
+    // PTCFA's complete mission brings a member that holds something j needs to every j by
+    // `upper`, so a reach above it is a broken proof, never a reason to give up quietly.
+    if let Some(j) = (0..m).find(|&j| earliest[j].is_nan() || earliest[j] > upper) {
+        return Err(contradiction(format!(
+            "no UAV can reach location {j} before {} s, yet PTCFA's complete mission ends at {} s",
+            earliest[j], upper
+        )));
     }
     let arrival: Vec<_> = earliest
         .iter()
@@ -150,8 +171,9 @@ pub fn sequencing_bound(
                 let (Some(yi), Some(yj)) = (member[k][i], member[k][j]) else {
                     continue;
                 };
-                let leg =
-                    (scenario.locations[i].position - scenario.locations[j].position).norm() / v;
+                let leg = shaded(
+                    (scenario.locations[i].position - scenario.locations[j].position).norm() / v,
+                );
                 // a_j − a_i ≥ earliest_j − upper always, so these Ms switch a row off exactly.
                 let big_j = leg + upper - earliest[j];
                 let big_i = leg + upper - earliest[i];
@@ -187,7 +209,11 @@ pub fn sequencing_bound(
     options.node_limit = Some(NODE_LIMIT);
     let outcome = match model.as_inner().solve_with(options) {
         Ok(outcome) => outcome,
-        Err(microlp::Error::Infeasible) => return Ok(None),
+        Err(microlp::Error::Infeasible) => {
+            return Err(contradiction(
+                "the sequencing MILP is infeasible, yet PTCFA's complete mission satisfies it",
+            ))
+        }
         Err(e) => return Err(backend(e)),
     };
     let stats = outcome.stats();

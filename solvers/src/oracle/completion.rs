@@ -21,7 +21,7 @@ use uav_coalitions::coalition::covers;
 use uav_coalitions::flight::SearchRule;
 use uav_coalitions::geometry::shortest_distance_to_point;
 use uav_coalitions::plan::{PlanSimulator, PlannedUav};
-use uav_coalitions::reach::earliest_arrival_bound_within;
+use uav_coalitions::reach::{earliest_arrival_bound_within, shaded};
 use uav_coalitions::{Objective, Scenario};
 
 /// Intervals each earliest-arrival search may examine: the bound stays valid with fewer, only
@@ -75,8 +75,11 @@ impl<'s> CompletionBound<'s> {
             memo.clear(); // bounded memory; the values are recomputed on demand
         }
         let entry = memo.entry(key).or_insert_with(|| Arrival {
-            shortest: u.free_at
-                + shortest_distance_to_point(p, target, s.min_turn_radius).unwrap_or(0.0) / s.speed,
+            shortest: shaded(
+                u.free_at
+                    + shortest_distance_to_point(p, target, s.min_turn_radius).unwrap_or(0.0)
+                        / s.speed,
+            ),
             dlp: None,
         });
         if !dlp {
@@ -151,7 +154,7 @@ impl<'s> CompletionBound<'s> {
                         let here = scenario.locations[j].position;
                         unserved.iter().enumerate().fold(first[a], |best, (b, &i)| {
                             let there = scenario.locations[i].position;
-                            best.min(first[b] + (here - there).norm() / v)
+                            best.min(shaded(first[b] + (here - there).norm() / v))
                         })
                     })
                     .collect()
@@ -167,7 +170,7 @@ impl<'s> CompletionBound<'s> {
                 !needs_any
                     || requirement
                         .iter()
-                        .zip(&sim.uavs()[k].remaining)
+                        .zip(sim.uavs()[k].remaining.iter())
                         .any(|(&r, &h)| r > 0 && h > 0)
             }));
             order.sort_by(|&x, &y| reach[x][a].total_cmp(&reach[y][a]));
