@@ -73,8 +73,13 @@ pub struct PlannedUav {
     pub free_at: f64,
     /// Its pose then.
     pub pose: Pose,
-    pub remaining: Vec<u32>,
+    /// Its resources left, shared between copies of a state until one of them changes them
+    /// (copying a state then allocates nothing per UAV).
+    pub remaining: Arc<Vec<u32>>,
 }
+
+/// A formation (or why it cannot form) as the cache shares it.
+type SharedFormation = Arc<Result<Formation, FormationError>>;
 
 /// Formations already computed, shared by a simulator and its clones (opt-in, see
 /// [`PlanSimulator::with_formation_cache`]).
@@ -85,7 +90,7 @@ pub struct PlannedUav {
 #[derive(Debug, Default)]
 pub struct FormationCache {
     // Fx: the keys are bit patterns of this process's own values, hashed on every preview.
-    map: Mutex<FxHashMap<Vec<u64>, Result<Formation, FormationError>>>,
+    map: Mutex<FxHashMap<Vec<u64>, SharedFormation>>,
     capacity: usize,
 }
 
@@ -115,9 +120,11 @@ pub struct PlanSimulator<'s> {
     search: SearchRule,
     cache: Option<Arc<FormationCache>>,
     uavs: Vec<PlannedUav>,
-    leaders: Vec<usize>,
+    leaders: Arc<[usize]>,
     served: Vec<bool>,
     records: Vec<CoalitionRecord>,
+    /// Whether commits append to `records` (off in a [`PlanSimulator::scoring_copy`]).
+    recording: bool,
     mission_time: f64,
     total_coalition_time: f64,
 }
@@ -142,12 +149,13 @@ impl<'s> PlanSimulator<'s> {
                 .map(|u| PlannedUav {
                     free_at: 0.0,
                     pose: u.pose,
-                    remaining: u.capacity.clone(),
+                    remaining: Arc::new(u.capacity.clone()),
                 })
                 .collect(),
             leaders,
             served: vec![false; scenario.locations.len()],
             records: Vec::new(),
+            recording: true,
             mission_time: 0.0,
             total_coalition_time: 0.0,
         })
@@ -178,6 +186,26 @@ impl<'s> PlanSimulator<'s> {
         self.served[location]
     }
 
+    /// A copy of this state for scoring plans: every UAV's state, the served locations and both
+    /// objectives are this simulator's and grow exactly as they would, but it holds no
+    /// per-coalition records and keeps none (so [`records`](Self::records) and
+    /// [`plan`](Self::plan) of it are empty). Copying it costs no allocation per coalition.
+    pub fn scoring_copy(&self) -> Self {
+        PlanSimulator {
+            scenario: self.scenario,
+            search: self.search,
+            cache: self.cache.clone(),
+            uavs: self.uavs.clone(),
+            leaders: self.leaders.clone(),
+            served: self.served.clone(),
+            records: Vec::new(),
+            recording: false,
+            mission_time: self.mission_time,
+            total_coalition_time: self.total_coalition_time,
+        }
+    }
+
+    /// The coalitions pushed so far, in order (none in a [`scoring copy`](Self::scoring_copy)).
     pub fn records(&self) -> &[CoalitionRecord] {
         &self.records
     }
@@ -229,10 +257,16 @@ impl<'s> PlanSimulator<'s> {
 
     /// The formation `members` would make for `location` next, without committing it.
     pub fn preview(&self, location: usize, members: &[usize]) -> Result<Formation, FormationError> {
+        (*self.shared_preview(location, members)).clone()
+    }
+
+    /// [`PlanSimulator::preview`] as the cache holds it: a hit costs no copy of the formation.
+    fn shared_preview(&self, location: usize, members: &[usize]) -> SharedFormation {
         let Some(cache) = &self.cache else {
-            return self.form(location, members);
+            return Arc::new(self.form(location, members));
         };
-        let mut key = Vec::with_capacity(1 + members.len() * 5);
+        let types = self.scenario.resource_types();
+        let mut key = Vec::with_capacity(1 + members.len() * (5 + types));
         key.push(location as u64);
         for &k in members {
             let u = &self.uavs[k];
@@ -248,10 +282,10 @@ impl<'s> PlanSimulator<'s> {
         if let Some(hit) = cache.map.lock().ok().and_then(|m| m.get(&key).cloned()) {
             return hit;
         }
-        let formation = self.form(location, members);
+        let formation = Arc::new(self.form(location, members));
         if let Ok(mut map) = cache.map.lock() {
             if map.len() < cache.capacity {
-                map.insert(key, formation.clone());
+                map.insert(key, Arc::clone(&formation));
             }
         }
         formation
@@ -276,32 +310,38 @@ impl<'s> PlanSimulator<'s> {
         form_coalition(self.scenario, location, &joining, t)
     }
 
-    /// Append a coalition to the plan. On error nothing changes.
-    pub fn push(
-        &mut self,
-        location: usize,
-        members: &[usize],
-    ) -> Result<&CoalitionRecord, FormationError> {
-        let formation = self.preview(location, members)?;
-        self.commit(formation);
-        Ok(self.records.last().expect("just pushed"))
+    /// Append a coalition to the plan and return its arrival instant. On error nothing changes.
+    pub fn push(&mut self, location: usize, members: &[usize]) -> Result<f64, FormationError> {
+        let shared = self.shared_preview(location, members);
+        let formation = shared.as_ref().as_ref().map_err(Clone::clone)?;
+        self.apply(formation);
+        Ok(formation.arrival)
     }
 
     /// Commit a formation obtained from [`PlanSimulator::preview`] on this same state.
     pub fn commit(&mut self, formation: Formation) {
+        self.apply(&formation);
+    }
+
+    fn apply(&mut self, formation: &Formation) {
         let location = formation.location;
         let target = self.scenario.locations[location].position;
         for release in formation.releases(target) {
             let u = &mut self.uavs[release.uav];
-            hand_over(&mut u.remaining, release.given);
+            hand_over(
+                Arc::make_mut(&mut u.remaining).as_mut_slice(),
+                release.given,
+            );
             u.free_at = formation.arrival;
             u.pose = release.pose;
         }
         self.served[location] = true;
         self.mission_time = self.mission_time.max(formation.arrival);
         self.total_coalition_time += formation.common_length / self.scenario.speed;
-        let record = formation.record(0.0, self.leaders[location], self.scenario.speed);
-        self.records.push(record);
+        if self.recording {
+            let record = formation.record(0.0, self.leaders[location], self.scenario.speed);
+            self.records.push(record);
+        }
     }
 }
 
@@ -355,11 +395,7 @@ mod tests {
             for j in 0..s.locations.len() {
                 let members: Vec<usize> = (0..s.uavs.len()).filter(|k| (k + j) % 2 == 0).collect();
                 assert_eq!(a.preview(j, &members), b.preview(j, &members));
-                let (ra, rb) = (
-                    a.push(j, &members).ok().cloned(),
-                    b.push(j, &members).ok().cloned(),
-                );
-                assert_eq!(ra, rb);
+                assert_eq!(a.push(j, &members).ok(), b.push(j, &members).ok());
             }
             assert_eq!(a.records(), b.records());
         }
@@ -372,6 +408,25 @@ mod tests {
             let _ = c.push(j, &[0, 1, 2, 3, 4]);
         }
         assert_eq!(tiny.formation_cache().unwrap().len(), 1);
+    }
+
+    #[test]
+    fn a_scoring_copy_grows_the_same_state_without_records() {
+        let s = generate(&GeneratorSettings::new(4, 6).unwrap(), 8).unwrap();
+        let mut full = PlanSimulator::new(&s).unwrap();
+        let _ = full.push(0, &[0, 1, 2, 3]);
+        let mut copy = full.scoring_copy();
+        assert!(copy.records().is_empty());
+        for j in 1..s.locations.len() {
+            let members: Vec<usize> = (0..s.uavs.len()).filter(|k| (k + j) % 2 == 0).collect();
+            assert_eq!(full.push(j, &members).ok(), copy.push(j, &members).ok());
+            assert_eq!(full.uavs(), copy.uavs());
+            assert_eq!(full.mission_time(), copy.mission_time());
+            assert_eq!(full.total_coalition_time(), copy.total_coalition_time());
+            assert_eq!(full.is_served(j), copy.is_served(j));
+        }
+        assert!(copy.records().is_empty() && copy.plan().coalitions.is_empty());
+        assert!(full.records().len() > 1);
     }
 
     #[test]

@@ -84,7 +84,8 @@ fn bench(c: &mut Criterion) {
         })
     });
     let ten_thousand = Alns::new(AlnsOptions {
-        evaluations: 10_000,
+        evaluations: Some(10_000),
+        formations: u64::MAX,
         ..AlnsOptions::default()
     })
     .unwrap();

@@ -192,25 +192,68 @@ pub fn decode<'s>(sim: &PlanSimulator<'s>, particle: &[f64]) -> PlanSimulator<'s
     sim
 }
 
-/// Fitness of a decoded plan (see the module docs).
-pub fn fitness(sim: &PlanSimulator<'_>, objective: Objective) -> f64 {
-    let value = match objective {
+/// What a plan leaves undone: how many locations it does not serve and how many resource
+/// units they require. The penalty of [`fitness`] depends on nothing else, so a search that
+/// knows which locations a finished plan will leave unserved knows its penalty in advance.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Shortfall {
+    pub unserved: f64,
+    pub uncovered: f64,
+}
+
+impl Shortfall {
+    /// The shortfall of leaving exactly `unserved` (location indices, in increasing order).
+    pub fn of(scenario: &Scenario, unserved: impl IntoIterator<Item = usize>) -> Shortfall {
+        let mut shortfall = Shortfall {
+            unserved: 0.0,
+            uncovered: 0.0,
+        };
+        for j in unserved {
+            shortfall.unserved += 1.0;
+            shortfall.uncovered += scenario.locations[j]
+                .requirement
+                .iter()
+                .map(|&r| r as f64)
+                .sum::<f64>();
+        }
+        shortfall
+    }
+
+    /// The shortfall of the plan grown on `sim` so far.
+    pub fn of_plan(sim: &PlanSimulator<'_>) -> Shortfall {
+        let m = sim.scenario().locations.len();
+        Shortfall::of(sim.scenario(), (0..m).filter(|&j| !sim.is_served(j)))
+    }
+
+    /// The fitness of a plan with this shortfall and objective value `value`: the value itself
+    /// when nothing is left undone, else the lexicographic penalty of [`Penalty`].
+    ///
+    /// Non-decreasing in `value`, also in floating point (rounding is monotone), so a lower
+    /// bound on the value with the final shortfall gives a lower bound on the final fitness.
+    pub fn fitness(&self, penalty: &Penalty, value: f64) -> f64 {
+        if self.unserved == 0.0 {
+            return value;
+        }
+        penalty.fitness(self.unserved, self.uncovered, value)
+    }
+}
+
+/// The objective value of the plan grown on `sim` so far; it never decreases as the plan grows
+/// (a maximum of arrivals, or a sum of non-negative coalition times).
+pub fn objective_value(sim: &PlanSimulator<'_>, objective: Objective) -> f64 {
+    match objective {
         Objective::MissionTime => sim.mission_time(),
         Objective::CoalitionTime => sim.total_coalition_time(),
-    };
+    }
+}
+
+/// Fitness of a decoded plan (see the module docs).
+pub fn fitness(sim: &PlanSimulator<'_>, objective: Objective) -> f64 {
+    let value = objective_value(sim, objective);
     if sim.all_served() {
         return value;
     }
-    let scenario = sim.scenario();
-    let mut unserved = 0.0;
-    let mut uncovered = 0.0;
-    for (j, l) in scenario.locations.iter().enumerate() {
-        if !sim.is_served(j) {
-            unserved += 1.0;
-            uncovered += l.requirement.iter().map(|&r| r as f64).sum::<f64>();
-        }
-    }
-    Penalty::for_scenario(scenario).fitness(unserved, uncovered, value)
+    Shortfall::of_plan(sim).fitness(&Penalty::for_scenario(sim.scenario()), value)
 }
 
 struct PlanCost<'a, 's> {

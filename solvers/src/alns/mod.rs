@@ -8,8 +8,12 @@
 //!   members), one UAV's queue — and puts them back with a repair operator — greedy cheapest
 //!   insertion, regret-2, random order with noisy costs and member choice. An insertion
 //!   tries every position of the plan where the location's useful UAVs change state, with
-//!   the member sets of [`schedule::member_options`] (every covering set with few UAVs,
+//!   the member sets of [`members::member_options`] (every covering set with few UAVs,
 //!   minimal covers by estimated arrival otherwise, and the best cover plus one member).
+//!   Previews stop early on a proven lower bound of the final cost (see [`schedule`]).
+//! - **Route moves**: the start and every new best plan are improved by a first-improvement
+//!   descent over moves along the UAVs' routes ([`routes`]: relocate a coalition with its
+//!   members, swap two, reverse a stretch of one UAV's route, trade UAVs between routes).
 //! - **Acceptance** is simulated annealing: the start temperature accepts a plan
 //!   `start_worse` worse than the start with probability ½ and cools geometrically to
 //!   `cooling_end` of it over the budget.
@@ -19,12 +23,33 @@
 //! Plans are scored by the plan simulator (the engine's own code), incrementally from the
 //! insertion point with its exact formation cache; the best plan is executed by the engine for
 //! the report. All draws come from a ChaCha8 generator seeded by the solve's seed, and the
-//! budget is a number of iterations and of plans scored, whichever ends first (the second
-//! gives small instances many iterations and large ones few), so results are reproducible bit
-//! for bit; a limit
-//! in seconds (`max_seconds`, or the solve's time limit) makes them depend on the machine.
+//! budget is deterministic, so results are reproducible bit for bit: a number of iterations
+//! and of coalitions formed while scoring plans (`formations`: the work every preview does,
+//! also one stopped early), and optionally of plans scored to the end (`evaluations`),
+//! whichever ends first. Counting work rather than plans gives small instances many iterations
+//! and large ones few. A limit in seconds (`max_seconds`, or the solve's time limit) makes
+//! results depend on the machine.
 
+/// Declares an operator enum once: its variants, names and the list the weights index.
+macro_rules! operators {
+    ($(#[$meta:meta])* $name:ident { $($(#[$vmeta:meta])* $variant:ident => $label:literal),* $(,)? }) => {
+        $(#[$meta])*
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        pub enum $name { $($(#[$vmeta])* $variant),* }
+
+        impl $name {
+            pub const ALL: &'static [$name] = &[$($name::$variant),*];
+
+            pub fn as_str(self) -> &'static str {
+                match self { $($name::$variant => $label),* }
+            }
+        }
+    };
+}
+
+pub mod members;
 pub mod operators;
+pub mod routes;
 pub mod schedule;
 
 use crate::descriptor::{SolverDescriptor, SolverInfo, SolverKind};
@@ -33,7 +58,8 @@ use crate::{plan_report, Ptcfa};
 use operators::{destroy, repair, Destroy, Repair, Weights};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use schedule::Schedule;
+use routes::{descend, Move};
+use schedule::{Previews, Schedule};
 use std::time::{Duration, Instant};
 use uav_coalitions::plan::{PlanSimulator, PlannedCoalition};
 use uav_coalitions::{
@@ -48,9 +74,14 @@ crate::solver_options! {
     pub struct AlnsOptions {
         /// Most destroy-and-repair iterations (a budget; reproducible).
         pub iterations: u64 = 20_000,
-        /// Most plans scored (a budget; reproducible): it makes the budget scale with the
-        /// instance, many iterations on small ones, fewer on large ones.
-        pub evaluations: u64 = 40_000,
+        /// Most coalitions formed while scoring plans (the work budget; reproducible): every
+        /// preview counts the coalitions it re-simulates, also one stopped early by its bound or
+        /// by a coalition that no longer forms. It scales the search with the instance: many
+        /// iterations on small ones, fewer on large ones.
+        pub formations: u64 = 500_000,
+        /// Most plans scored, i.e. previews carried to the end of the plan (a budget;
+        /// reproducible); none for no limit beside `formations`.
+        pub evaluations: Option<u64> = None,
         /// Wall-clock limit in seconds on top of the iterations (results then depend on the
         /// machine); none for no limit.
         pub max_seconds: Option<f64> = None,
@@ -68,16 +99,22 @@ crate::solver_options! {
         /// Iterations per weight-update segment.
         pub segment: u64 = 25,
         /// Relative worsening accepted with probability ½ at the start temperature.
-        pub start_worse: f64 = 0.05,
+        pub start_worse: f64 = 0.25,
         /// Final temperature as a share of the start temperature, in (0, 1].
         pub cooling_end: f64 = 0.01,
+        /// Whether every new best plan (and the start) is improved by a descent over the route
+        /// moves (relocate, swap, 2-opt, exchange), within the same budget.
+        pub route_moves: bool = true,
     }
 }
 
 impl SolverOptions for AlnsOptions {
     fn validate(&self) -> Result<(), ParameterError> {
         at_least_one("iterations", self.iterations)?;
-        at_least_one("evaluations", self.evaluations)?;
+        at_least_one("formations", self.formations)?;
+        if let Some(e) = self.evaluations {
+            at_least_one("evaluations", e)?;
+        }
         at_least_one("segment", self.segment)?;
         at_least_one("member_sets", self.member_sets as u64)?;
         if let Some(s) = self.max_seconds {
@@ -151,9 +188,14 @@ pub struct AlnsRun {
     /// The start plan's objective.
     pub start_value: f64,
     pub iterations: u64,
-    /// Plans scored by the search after its start (each insertion tried is one whole plan,
-    /// evaluated incrementally).
+    /// Plans scored by the search after its start (each insertion or route move carried to the
+    /// end of the plan is one whole plan, evaluated incrementally); the budget `evaluations`.
     pub evaluations: u64,
+    /// Every preview after the start by how it ended: scored (= `evaluations`), pruned by its
+    /// proven bound, or infeasible.
+    pub previews: Previews,
+    /// Route moves taken by the descents, in `Move::ALL` order.
+    pub route_moves: Vec<u64>,
     /// The final weights of the destroy and repair operators, in `Destroy::ALL` and
     /// `Repair::ALL` order.
     pub destroy_weights: Vec<f64>,
@@ -194,10 +236,26 @@ impl Alns {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
 
         let mut current = initial_schedule(scenario, &start, objective, o.member_sets, &mut rng)?;
+        let at_start = current.previews();
+        let spent = |s: &Schedule<'_>| s.evaluations() - at_start.scored;
+        let formed = |s: &Schedule<'_>| s.previews().formations - at_start.formations;
+        let exhausted = |s: &Schedule<'_>| {
+            formed(s) >= o.formations
+                || o.evaluations.is_some_and(|e| spent(s) >= e)
+                || deadline.is_some_and(|d| started.elapsed() >= d)
+        };
+        let start_value = objective_value(&current, objective);
+        let mut route_moves = vec![0; Move::ALL.len()];
+        let mut improve = |s: &mut Schedule<'_>| {
+            if o.route_moves {
+                let taken = descend(s, objective, &exhausted);
+                route_moves.iter_mut().zip(taken).for_each(|(t, n)| *t += n);
+            }
+        };
+        improve(&mut current);
         let mut current_cost = current.cost(objective);
         let mut best = current.clone();
         let mut best_cost = current_cost;
-        let start_value = objective_value(&current, objective);
 
         let m = scenario.locations.len();
         let removal = |share: f64| ((share * m as f64).round() as usize).clamp(1, m.max(1));
@@ -212,15 +270,20 @@ impl Alns {
         let mut repair_weights = Weights::new(Repair::ALL.len(), o.reaction);
         let mut iterations = 0;
 
-        let spent_at_start = current.evaluations();
         while iterations < o.iterations && m > 0 {
-            let spent = current.evaluations() - spent_at_start;
-            if spent >= o.evaluations || deadline.is_some_and(|d| started.elapsed() >= d) {
+            if exhausted(&current) {
                 break;
             }
             // Geometric cooling over whichever budget is used up faster.
-            let progress = (iterations as f64 / o.iterations as f64)
-                .max(spent as f64 / o.evaluations as f64);
+            let progress = [
+                Some((iterations, o.iterations)),
+                Some((formed(&current), o.formations)),
+                o.evaluations.map(|e| (spent(&current), e)),
+            ]
+            .into_iter()
+            .flatten()
+            .map(|(used, budget)| used as f64 / budget as f64)
+            .fold(0.0, f64::max);
             let temperature = start_temperature * o.cooling_end.powf(progress);
             iterations += 1;
             let d = destroy_weights.draw(&mut rng);
@@ -230,7 +293,11 @@ impl Alns {
             let mut candidate = current.clone();
             candidate.remove(&removed);
             repair(Repair::ALL[r], &mut candidate, &removed, objective, &mut rng);
-            let cost = candidate.cost(objective);
+            let mut cost = candidate.cost(objective);
+            if cost.better_than(&best_cost) {
+                improve(&mut candidate);
+                cost = candidate.cost(objective);
+            }
 
             let delta = cost.search_value() - current_cost.search_value();
             let accepted =
@@ -262,7 +329,9 @@ impl Alns {
             plan: best.plan(),
             start_value,
             iterations,
-            evaluations: current.evaluations() - spent_at_start,
+            evaluations: spent(&current),
+            previews: current.previews().since(&at_start),
+            route_moves,
             destroy_weights: destroy_weights.weights().to_vec(),
             repair_weights: repair_weights.weights().to_vec(),
         })
@@ -274,11 +343,7 @@ fn objective_value(schedule: &Schedule<'_>, objective: Objective) -> f64 {
     if !schedule.unserved().is_empty() {
         return f64::INFINITY;
     }
-    let last = schedule.last();
-    match objective {
-        Objective::MissionTime => last.mission_time(),
-        Objective::CoalitionTime => last.total_coalition_time(),
-    }
+    crate::pso::objective_value(schedule.last(), objective)
 }
 
 /// The better of PTCFA's mission as a plan and a regret-2 construction.
@@ -415,6 +480,10 @@ mod tests {
             assert!(a.value <= a.start_value);
             assert_eq!(a.iterations, 60);
             assert_eq!(cost_of(&s, &a.plan, objective).primary, a.value);
+            // Only previews carried to the end are evaluations; every preview did some work.
+            assert_eq!(a.evaluations, a.previews.scored);
+            assert!(a.previews.formations >= a.previews.scored);
+            assert!(a.previews.pruned > 0);
         }
     }
 
@@ -450,7 +519,7 @@ mod tests {
         let s = generate(&settings(10, 10), 2).unwrap();
         let alns = Alns::new(AlnsOptions {
             iterations: 1_000_000,
-            evaluations: u64::MAX,
+            formations: u64::MAX,
             ..AlnsOptions::default()
         })
         .unwrap();

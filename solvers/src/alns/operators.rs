@@ -5,23 +5,6 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use uav_coalitions::Objective;
 
-/// Declares an operator enum once: its variants, names and the list the weights index.
-macro_rules! operators {
-    ($(#[$meta:meta])* $name:ident { $($(#[$vmeta:meta])* $variant:ident => $label:literal),* $(,)? }) => {
-        $(#[$meta])*
-        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-        pub enum $name { $($(#[$vmeta])* $variant),* }
-
-        impl $name {
-            pub const ALL: &'static [$name] = &[$($name::$variant),*];
-
-            pub fn as_str(self) -> &'static str {
-                match self { $($name::$variant => $label),* }
-            }
-        }
-    };
-}
-
 operators! {
     /// How locations are taken out of the plan.
     Destroy {

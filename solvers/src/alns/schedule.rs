@@ -1,15 +1,39 @@
 //! A plan with the simulator state after each of its prefixes, and the evaluation of inserting
-//! one location's coalition at every useful position (the repair operators' inner loop).
+//! one location's coalition at every useful position (the repair operators' inner loop) or of
+//! replacing the plan's tail (the route moves).
 //!
 //! Inserting at position p only re-simulates the plan from p on, and the plan simulator's exact
 //! formation cache answers every later coalition whose members the insertion did not touch, so
 //! an insertion costs about as many fresh formations as coalitions it actually moves.
+//!
+//! # Pruning a preview
+//!
+//! A preview re-simulates the tail one coalition at a time and stops as soon as the plan's final
+//! cost is sure not to beat the threshold. That final cost is bounded from below by the cost of
+//! the partial simulation *with the final plan's shortfall*:
+//!
+//! - a preview that finishes serves exactly the schedule's locations plus the inserted one (a
+//!   coalition that does not form ends the preview as infeasible), so the locations the final
+//!   plan leaves unserved, and with them PSO's penalty ([`Shortfall`]), are known before it
+//!   starts;
+//! - the objective value only grows as coalitions are pushed (a maximum of arrivals, or a sum of
+//!   non-negative coalition times), and so does the secondary criterion (a sum of non-negative
+//!   arrivals, or the makespan);
+//! - the search value is a sum of terms that are each non-decreasing in those, and rounding to
+//!   nearest is monotone, so the bound holds in floating point, term by term, exactly as
+//!   [`Cost::search_value`] computes it.
+//!
+//! A kept insertion must be strictly cheaper than the threshold (ties keep the earlier one), so
+//! a preview whose bound reaches the threshold is stopped. The penalised fitness of the partial
+//! plan would not do: it charges every coalition of the tail not yet pushed as unserved.
 
+use super::members::member_options;
+use super::members::EXHAUSTIVE_UP_TO;
+use crate::pso::{objective_value, Penalty, Shortfall};
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use std::cell::Cell;
 use std::rc::Rc;
-use uav_coalitions::coalition::covers;
 use uav_coalitions::plan::{PlanSimulator, PlannedCoalition};
 use uav_coalitions::{Objective, Plan};
 
@@ -28,14 +52,25 @@ pub struct Cost {
 
 impl Cost {
     pub fn of(sim: &PlanSimulator<'_>, objective: Objective) -> Cost {
+        let arrivals: f64 = sim.records().iter().map(|r| r.arrival).sum();
+        Cost::from_parts(sim, objective, arrivals, &FinalShortfall::of_plan(sim))
+    }
+
+    /// The cost with a given shortfall and sum of arrivals (in record order, from 0).
+    fn from_parts(
+        sim: &PlanSimulator<'_>,
+        objective: Objective,
+        arrivals: f64,
+        shortfall: &FinalShortfall,
+    ) -> Cost {
         let m = sim.scenario().locations.len().max(1) as f64;
         let secondary = match objective {
             // The mean arrival: how early the coalitions that do not set the makespan end.
-            Objective::MissionTime => sim.records().iter().map(|r| r.arrival).sum::<f64>() / m,
+            Objective::MissionTime => arrivals / m,
             Objective::CoalitionTime => sim.mission_time(),
         };
         Cost {
-            primary: crate::pso::fitness(sim, objective),
+            primary: shortfall.fitness(objective_value(sim, objective)),
             secondary,
         }
     }
@@ -53,15 +88,69 @@ impl Cost {
     }
 }
 
+/// The shortfall a finished plan will have, with the scenario's penalty weights computed once.
+#[derive(Debug, Clone, Copy)]
+struct FinalShortfall {
+    shortfall: Shortfall,
+    penalty: Penalty,
+}
+
+impl FinalShortfall {
+    fn of_plan(sim: &PlanSimulator<'_>) -> Self {
+        FinalShortfall {
+            shortfall: Shortfall::of_plan(sim),
+            penalty: Penalty::for_scenario(sim.scenario()),
+        }
+    }
+
+    fn fitness(&self, value: f64) -> f64 {
+        self.shortfall.fitness(&self.penalty, value)
+    }
+}
+
+/// How the previews of a schedule and of its clones ended. Only `scored` previews are plan
+/// evaluations (ALNS's `evaluations` budget); the other two are reported beside them.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Previews {
+    /// Carried to the end of the plan and scored: the plans evaluated.
+    pub scored: u64,
+    /// Stopped early: a lower bound on the final cost already reached the threshold.
+    pub pruned: u64,
+    /// Stopped because a coalition no longer formed (no plan to score).
+    pub infeasible: u64,
+    /// Coalitions the previews formed (or tried to form), whichever way they ended: the work
+    /// they did, and ALNS's `formations` budget.
+    pub formations: u64,
+}
+
+impl Previews {
+    /// What ran between `earlier` and this count.
+    pub fn since(&self, earlier: &Previews) -> Previews {
+        Previews {
+            scored: self.scored - earlier.scored,
+            pruned: self.pruned - earlier.pruned,
+            infeasible: self.infeasible - earlier.infeasible,
+            formations: self.formations - earlier.formations,
+        }
+    }
+}
+
 /// An ordered plan and `states[i]`, the simulator after its first i coalitions.
 #[derive(Debug, Clone)]
 pub struct Schedule<'s> {
     coalitions: Vec<PlannedCoalition>,
     states: Vec<PlanSimulator<'s>>,
-    /// Plans scored by this schedule and every clone of it.
-    evaluations: Rc<Cell<u64>>,
+    /// `arrivals[i]`: the sum of the first i coalitions' arrivals, in plan order from 0 (as
+    /// [`Cost::of`] adds them).
+    arrivals: Vec<f64>,
+    /// Previews run by this schedule and every clone of it.
+    previews: Rc<Cell<Previews>>,
     /// Member sets tried per insertion position (see [`member_options`]).
     member_sets: usize,
+    /// Whether previews stop early on their lower bound (see the module docs).
+    prune: bool,
+    /// The scenario's penalty weights of unserved locations.
+    penalty: Penalty,
 }
 
 /// One way to serve a location: where it goes in the plan, who flies, and what the plan then
@@ -84,18 +173,33 @@ impl<'s> Schedule<'s> {
     ) -> Self {
         let mut schedule = Schedule {
             coalitions,
+            arrivals: vec![start.records().iter().map(|r| r.arrival).sum()],
             states: vec![start.clone()],
-            evaluations: Rc::default(),
+            previews: Rc::default(),
             member_sets: member_sets.max(1),
+            prune: true,
+            penalty: Penalty::for_scenario(start.scenario()),
         };
         schedule.rebuild_from(0);
         schedule
     }
 
-    /// Plans scored so far by this schedule and its clones: each insertion tried is one whole
-    /// plan, evaluated incrementally.
+    /// The same schedule whose previews never stop early: every preview is carried to the end
+    /// (for checking the pruned scan, which must return exactly the same insertions).
+    pub fn without_pruning(mut self) -> Self {
+        self.prune = false;
+        self
+    }
+
+    /// Plans scored so far by this schedule and its clones: each preview carried to the end of
+    /// the plan is one whole plan, evaluated incrementally.
     pub fn evaluations(&self) -> u64 {
-        self.evaluations.get()
+        self.previews.get().scored
+    }
+
+    /// Every preview so far, by how it ended.
+    pub fn previews(&self) -> Previews {
+        self.previews.get()
     }
 
     pub fn coalitions(&self) -> &[PlannedCoalition] {
@@ -128,12 +232,14 @@ impl<'s> Schedule<'s> {
     /// Recompute the states after coalition `from` on (dropping coalitions that no longer form).
     fn rebuild_from(&mut self, from: usize) {
         self.states.truncate(from + 1);
+        self.arrivals.truncate(from + 1);
         let mut index = from;
         while index < self.coalitions.len() {
             let mut next = self.states[index].clone();
             let c = &self.coalitions[index];
-            if next.push(c.location, &c.members).is_ok() {
+            if let Ok(arrival) = next.push(c.location, &c.members) {
                 self.states.push(next);
+                self.arrivals.push(self.arrivals[index] + arrival);
                 index += 1;
             } else {
                 self.coalitions.remove(index);
@@ -168,6 +274,43 @@ impl<'s> Schedule<'s> {
         self.rebuild_from(insertion.position);
     }
 
+    /// The final shortfall of a plan that leaves exactly `unserved` unserved.
+    fn shortfall_of(&self, unserved: impl IntoIterator<Item = usize>) -> FinalShortfall {
+        FinalShortfall {
+            shortfall: Shortfall::of(self.last().scenario(), unserved),
+            penalty: self.penalty,
+        }
+    }
+
+    /// The UAVs' states just before the coalition at `position`.
+    pub fn state_before(&self, position: usize) -> &PlanSimulator<'s> {
+        &self.states[position]
+    }
+
+    /// Replace the plan by `coalitions`, which agrees with it before position `from`, when the
+    /// new plan forms whole and its search value is strictly below `threshold`; returns its
+    /// cost then. Otherwise the schedule is unchanged (a route move that does not pay).
+    pub fn replace_if_below(
+        &mut self,
+        coalitions: Vec<PlannedCoalition>,
+        from: usize,
+        objective: Objective,
+        threshold: f64,
+    ) -> Option<Cost> {
+        debug_assert_eq!(coalitions[..from], self.coalitions[..from]);
+        // A plan that forms whole serves what this one serves.
+        let last = self.last();
+        let m = last.scenario().locations.len();
+        let shortfall = self.shortfall_of((0..m).filter(|&j| !last.is_served(j)));
+        let tail = coalitions[from..]
+            .iter()
+            .map(|c| (c.location, c.members.as_slice()));
+        let cost = self.preview(from, tail, objective, &shortfall, Some(threshold))?;
+        self.coalitions = coalitions;
+        self.rebuild_from(from);
+        Some(cost)
+    }
+
     /// The best `keep` insertions of `location` (one per position, best first), each with the
     /// cost of the whole plan after it. `noise` (a relative amplitude) perturbs the order in
     /// which members are picked, for diversification. Empty when no position can serve it.
@@ -179,6 +322,7 @@ impl<'s> Schedule<'s> {
         noise: Option<(&mut ChaCha8Rng, f64)>,
     ) -> Vec<Insertion> {
         let scenario = self.last().scenario();
+        let keep = keep.max(1);
         let requirement = &scenario.locations[location].requirement;
         let needs_any = requirement.iter().any(|&r| r > 0);
         // UAVs whose resources could ever count for this location; only they can be members.
@@ -203,6 +347,11 @@ impl<'s> Schedule<'s> {
                 .collect(),
             None => vec![1.0; scenario.uavs.len()],
         };
+        // Whatever finishes serves the plan's locations and this one: the rest stays unserved.
+        let last = self.last();
+        let shortfall = self.shortfall_of(
+            (0..scenario.locations.len()).filter(|&j| j != location && !last.is_served(j)),
+        );
         let mut found: Vec<Insertion> = Vec::with_capacity(keep + 1);
         for position in 0..=self.coalitions.len() {
             // Between two positions separated only by coalitions of non-useful UAVs, the useful
@@ -219,15 +368,14 @@ impl<'s> Schedule<'s> {
             let state = &self.states[position];
             for members in member_options(state, location, &useful, &factors, self.member_sets)
             {
-                // The threshold: a plan costlier than the keep-th best so far is not kept.
-                let threshold = if found.len() >= keep {
-                    found[keep - 1].cost.search_value()
-                } else {
-                    f64::INFINITY
-                };
-                if let Some(cost) =
-                    self.cost_with(position, location, &members, objective, threshold)
-                {
+                // A plan not strictly cheaper than the keep-th best so far is not kept.
+                let threshold = (found.len() >= keep).then(|| found[keep - 1].cost.search_value());
+                let tail = std::iter::once((location, members.as_slice())).chain(
+                    self.coalitions[position..]
+                        .iter()
+                        .map(|c| (c.location, c.members.as_slice())),
+                );
+                if let Some(cost) = self.preview(position, tail, objective, &shortfall, threshold) {
                     let at = found
                         .iter()
                         .position(|f| cost.search_value() < f.cost.search_value())
@@ -248,172 +396,49 @@ impl<'s> Schedule<'s> {
         found
     }
 
-    /// The cost of the plan with `(location, members)` at `position`, or `None` when a later
-    /// coalition no longer forms or the cost is sure to exceed `threshold` (the objective only
-    /// grows as a plan grows, and the search value is at least the objective).
-    fn cost_with(
+    /// The cost of the plan made of this schedule's first `from` coalitions followed by `tail`,
+    /// when every coalition of the tail forms and the cost's search value is strictly below
+    /// `threshold` (if any); `None` otherwise. `shortfall` is what the finished plan leaves
+    /// unserved; with pruning on, the preview stops as soon as its lower bound (see the module
+    /// docs) reaches the threshold.
+    fn preview<'a>(
         &self,
-        position: usize,
-        location: usize,
-        members: &[usize],
+        from: usize,
+        tail: impl Iterator<Item = (usize, &'a [usize])>,
         objective: Objective,
-        threshold: f64,
+        shortfall: &FinalShortfall,
+        threshold: Option<f64>,
     ) -> Option<Cost> {
-        self.evaluations.set(self.evaluations.get() + 1);
-        let mut sim = self.states[position].clone();
-        sim.push(location, members).ok()?;
-        for c in &self.coalitions[position..] {
-            if crate::pso::fitness(&sim, objective) > threshold {
+        let mut counts = self.previews.get();
+        let mut sim = self.states[from].scoring_copy();
+        let mut arrivals = self.arrivals[from];
+        let reached = |sim: &PlanSimulator<'_>, arrivals: f64| {
+            threshold.is_some_and(|t| {
+                Cost::from_parts(sim, objective, arrivals, shortfall).search_value() >= t
+            })
+        };
+        for (location, members) in tail {
+            if self.prune && reached(&sim, arrivals) {
+                counts.pruned += 1;
+                self.previews.set(counts);
                 return None;
             }
-            sim.push(c.location, &c.members).ok()?;
-        }
-        let cost = Cost::of(&sim, objective);
-        (cost.search_value() <= threshold).then_some(cost)
-    }
-}
-
-/// UAVs at most this many: every set of UAVs that covers the location is tried, whatever they
-/// hold (a member that gives nothing still moves, and changes who gives what), as the oracle
-/// does.
-pub const EXHAUSTIVE_UP_TO: usize = 4;
-
-/// Candidate UAVs at most this many: every minimal covering set is enumerated; more: greedy
-/// sets by estimated arrival, each leaving out one of the earliest candidates.
-pub const ENUMERATE_UP_TO: usize = 6;
-
-/// Member sets for `location` from `state`. With at most [`EXHAUSTIVE_UP_TO`] UAVs, every
-/// covering set. Otherwise up to `limit` minimal covers (no member can leave
-/// while the rest still covers), best estimated arrival first, then up to ⌈limit/2⌉ of the best
-/// cover with one more candidate. The
-/// estimate of a set is its latest free time plus the longest straight distance of a member at
-/// cruise speed, each member's term scaled by its noise factor.
-pub fn member_options(
-    state: &PlanSimulator<'_>,
-    location: usize,
-    useful: &[bool],
-    factors: &[f64],
-    limit: usize,
-) -> Vec<Vec<usize>> {
-    let scenario = state.scenario();
-    let target = scenario.locations[location].position;
-    let requirement = &scenario.locations[location].requirement;
-    let needs_any = requirement.iter().any(|&r| r > 0);
-    let uavs = state.uavs();
-    let flight_of = |k: usize| (uavs[k].pose.position - target).norm() / scenario.speed;
-    if uavs.len() <= EXHAUSTIVE_UP_TO {
-        return (1u32..(1u32 << uavs.len()))
-            .map(|mask| (0..uavs.len()).filter(|&k| mask & (1 << k) != 0).collect::<Vec<_>>())
-            .filter(|set| covers(requirement, set.iter().map(|&m| uavs[m].remaining.as_slice())))
-            .collect();
-    }
-    // (free time, flight time) of each candidate, noisy.
-    let mut candidates: Vec<(f64, f64, usize)> = (0..uavs.len())
-        .filter(|&k| useful[k])
-        .filter(|&k| {
-            !needs_any
-                || uavs[k]
-                    .remaining
-                    .iter()
-                    .zip(requirement)
-                    .any(|(&h, &r)| h > 0 && r > 0)
-        })
-        .map(|k| {
-            (uavs[k].free_at * factors[k], flight_of(k) * factors[k], k)
-        })
-        .collect();
-    candidates.sort_by(|a, b| (a.0 + a.1).total_cmp(&(b.0 + b.1)).then(a.2.cmp(&b.2)));
-    let covered = |set: &[usize]| {
-        covers(requirement, set.iter().map(|&m| uavs[m].remaining.as_slice()))
-    };
-    let estimate = |set: &[usize]| {
-        let of = |k: usize| candidates.iter().find(|c| c.2 == k).expect("a candidate");
-        let free = set.iter().map(|&k| of(k).0).fold(0.0, f64::max);
-        let flight = set.iter().map(|&k| of(k).1).fold(0.0, f64::max);
-        free + flight
-    };
-    let mut sets: Vec<Vec<usize>> = Vec::new();
-    if !needs_any {
-        sets.extend(candidates.iter().take(limit).map(|c| vec![c.2]));
-        return sets;
-    }
-    if candidates.len() <= ENUMERATE_UP_TO {
-        let c = candidates.len();
-        for mask in 1u32..(1u32 << c) {
-            let set: Vec<usize> = (0..c)
-                .filter(|&i| mask & (1 << i) != 0)
-                .map(|i| candidates[i].2)
-                .collect();
-            let minimal = covered(&set)
-                && (0..set.len()).all(|i| {
-                    let without: Vec<usize> = [&set[..i], &set[i + 1..]].concat();
-                    without.is_empty() || !covered(&without)
-                });
-            if minimal {
-                sets.push(set);
-            }
-        }
-    } else {
-        for skip in std::iter::once(None).chain((0..limit.saturating_sub(1)).map(Some)) {
-            let order = candidates
-                .iter()
-                .enumerate()
-                .filter(|&(i, _)| Some(i) != skip)
-                .map(|(_, c)| c.2);
-            if let Some(set) = greedy_cover(order, &covered) {
-                if !sets.contains(&set) {
-                    sets.push(set);
+            counts.formations += 1;
+            match sim.push(location, members) {
+                Ok(arrival) => arrivals += arrival,
+                Err(_) => {
+                    counts.infeasible += 1;
+                    self.previews.set(counts);
+                    return None;
                 }
             }
         }
+        counts.scored += 1;
+        self.previews.set(counts);
+        // The plan finished: it serves exactly what the shortfall assumed.
+        let cost = Cost::from_parts(&sim, objective, arrivals, shortfall);
+        (!reached(&sim, arrivals)).then_some(cost)
     }
-    let ranked = |sets: Vec<Vec<usize>>, take: usize| {
-        let mut keyed: Vec<(f64, Vec<usize>)> =
-            sets.into_iter().map(|s| (estimate(&s), s)).collect();
-        keyed.sort_by(|a, b| a.0.total_cmp(&b.0).then_with(|| a.1.cmp(&b.1)));
-        keyed.into_iter().take(take).map(|(_, s)| s).collect::<Vec<_>>()
-    };
-    let mut options = ranked(sets, limit);
-    // A member beyond a minimal cover changes who gives what (members give in order of their
-    // path length), which can keep another member's resources for a later location.
-    if let Some(best) = options.first() {
-        let extended: Vec<Vec<usize>> = candidates
-            .iter()
-            .filter(|c| !best.contains(&c.2))
-            .map(|c| {
-                let mut set = best.clone();
-                set.push(c.2);
-                set
-            })
-            .collect();
-        options.extend(ranked(extended, limit.div_ceil(2)));
-    }
-    options
-}
-
-/// Members taken in `order` until `covered`, then each member whose removal still covers
-/// dropped, latest first; `None` when the whole order does not cover.
-fn greedy_cover(
-    order: impl Iterator<Item = usize>,
-    covered: &impl Fn(&[usize]) -> bool,
-) -> Option<Vec<usize>> {
-    let mut members: Vec<usize> = Vec::new();
-    for k in order {
-        members.push(k);
-        if covered(&members) {
-            break;
-        }
-    }
-    if !covered(&members) {
-        return None;
-    }
-    for i in (0..members.len()).rev() {
-        let without: Vec<usize> = [&members[..i], &members[i + 1..]].concat();
-        if !without.is_empty() && covered(&without) {
-            members = without;
-        }
-    }
-    Some(members)
 }
 
 #[cfg(test)]
@@ -465,5 +490,109 @@ mod tests {
         assert!(schedule.coalitions().iter().all(|c| ![1, 3, 4].contains(&c.location)));
         let rebuilt = Schedule::new(&start, schedule.coalitions().to_vec(), 4);
         assert_eq!(rebuilt.cost(Objective::MissionTime), schedule.cost(Objective::MissionTime));
+    }
+
+    /// Random instances with some locations left out of the plan (and some that no coalition
+    /// can serve any more), both objectives, several `keep`.
+    fn scan_cases() -> Vec<(uav_coalitions::Scenario, Vec<usize>)> {
+        let mut cases = Vec::new();
+        for (uavs, locations, seed) in [(2, 6, 1), (3, 5, 2), (3, 7, 3), (5, 6, 4), (8, 8, 5)] {
+            for extra in 0..3 {
+                let settings = GeneratorSettings {
+                    sensor_range: 1500.0,
+                    // Tight capacities, unfiltered, leave locations no coalition can serve.
+                    capacity_max: Some(1 + extra),
+                    feasibility_filter: false,
+                    ..GeneratorSettings::new(uavs, locations).unwrap()
+                };
+                let s = generate(&settings, seed * 10 + extra as u64).unwrap();
+                cases.push((s, vec![extra as usize, (extra as usize + 3) % locations]));
+            }
+        }
+        cases
+    }
+
+    #[test]
+    fn the_pruned_scan_returns_exactly_what_an_unpruned_scan_returns() {
+        let mut with_unserved = 0;
+        for (s, removed) in scan_cases() {
+            let start = PlanSimulator::new(&s).unwrap().with_formation_cache(10_000);
+            let mut full = Schedule::new(&start, Vec::new(), 4);
+            let mut rng = <ChaCha8Rng as rand::SeedableRng>::seed_from_u64(1);
+            super::super::operators::repair(
+                super::super::operators::Repair::Greedy,
+                &mut full,
+                &[],
+                Objective::MissionTime,
+                &mut rng,
+            );
+            full.remove(&removed);
+            let unserved = full.unserved();
+            with_unserved += usize::from(unserved.len() > removed.len());
+            let pruned = Schedule::new(&start, full.coalitions().to_vec(), 4);
+            // Built apart, not cloned: clones share their preview counts.
+            let plain = Schedule::new(&start, full.coalitions().to_vec(), 4).without_pruning();
+            for objective in Objective::ALL {
+                for keep in [1, 2, 3] {
+                    for &j in &unserved {
+                        let a = pruned.insertions(j, objective, keep, None);
+                        let b = plain.insertions(j, objective, keep, None);
+                        assert_eq!(a, b, "location {j}, keep {keep}, {objective:?}");
+                    }
+                }
+            }
+            // Every preview the plain scan ran, the pruned one ran too, and ended one way.
+            let (p, q) = (pruned.previews(), plain.previews());
+            assert_eq!(q.pruned, 0);
+            assert_eq!(p.scored + p.pruned + p.infeasible, q.scored + q.infeasible);
+            assert!(p.scored <= q.scored && p.infeasible <= q.infeasible);
+            // Only scored previews count as evaluations.
+            assert_eq!(pruned.evaluations(), p.scored);
+            assert_eq!(plain.evaluations(), q.scored);
+        }
+        assert!(with_unserved > 0, "some cases leave locations unserved beyond the removed");
+    }
+
+    #[test]
+    fn pruning_stops_previews_of_a_full_scan() {
+        let s = generate(&GeneratorSettings::new(10, 12).unwrap(), 7).unwrap();
+        let start = PlanSimulator::new(&s).unwrap();
+        let mut schedule = Schedule::new(&start, Vec::new(), 4);
+        for j in 0..s.locations.len() {
+            let best = schedule.insertions(j, Objective::MissionTime, 1, None);
+            schedule.insert(&best[0]);
+        }
+        schedule.remove(&[0, 5]);
+        let before = schedule.previews();
+        let _ = schedule.insertions(0, Objective::MissionTime, 1, None);
+        let after = schedule.previews();
+        let (scored, pruned) = (after.scored - before.scored, after.pruned - before.pruned);
+        assert!(pruned > 0 && scored > 0, "scored {scored}, pruned {pruned}");
+    }
+
+    #[test]
+    fn a_replacement_is_taken_only_below_the_threshold() {
+        let s = generate(&GeneratorSettings::new(3, 5).unwrap(), 3).unwrap();
+        let start = PlanSimulator::new(&s).unwrap();
+        let mut schedule = Schedule::new(&start, Vec::new(), 4);
+        for j in 0..s.locations.len() {
+            let best = schedule.insertions(j, Objective::MissionTime, 1, None);
+            schedule.insert(&best[0]);
+        }
+        let cost = schedule.cost(Objective::MissionTime);
+        let mut reversed = schedule.coalitions().to_vec();
+        reversed.reverse();
+        let mut probe = schedule.clone();
+        // At its own value a plan is not below itself; with room above, the reversal is
+        // taken exactly when it scores below, and then it is what the schedule holds.
+        let same = schedule.coalitions().to_vec();
+        assert!(probe.replace_if_below(same, 0, Objective::MissionTime, cost.search_value()).is_none());
+        match probe.replace_if_below(reversed.clone(), 0, Objective::MissionTime, f64::INFINITY) {
+            Some(c) => {
+                assert_eq!(probe.cost(Objective::MissionTime), c);
+                assert_eq!(probe.coalitions(), reversed.as_slice());
+            }
+            None => assert_eq!(probe.coalitions(), schedule.coalitions()),
+        }
     }
 }

@@ -10,9 +10,10 @@
 //!   unserved location still needs a covering coalition whose members can be there no earlier
 //!   than their Dubins-longest-path reach (mission-time objective; for coalition time only the
 //!   prefix's sum is used, since waiting UAVs move);
-//! - **a warm start**: ALNS's plan is the first incumbent (only a value to beat; the search still
-//!   proves it or finds better), and with the mission-time objective the search stops at once
-//!   when the incumbent meets the model-aware lower bound ([`crate::bound`]).
+//! - **a warm start**: the plan of a short ALNS run ([`WARM_START_FORMATIONS`]) is the first
+//!   incumbent (only a value to beat; the search still proves it or finds better), and with the
+//!   mission-time objective the search stops at once when the incumbent meets the model-aware
+//!   lower bound ([`crate::bound`]).
 //!
 //! A budget of previewed coalitions (and optionally seconds) turns an unfinished search into
 //! `budget-exceeded` with the best plan found.
@@ -28,7 +29,7 @@ pub use completion::CompletionBound;
 use crate::bound::{lower_bound, BoundMethod};
 use crate::descriptor::{SolverDescriptor, SolverInfo, SolverKind};
 use crate::options::{at_least_one, positive_seconds, ParameterError, SolverOptions};
-use crate::{plan_report, Alns};
+use crate::{plan_report, Alns, AlnsOptions};
 use std::time::{Duration, Instant};
 use uav_coalitions::coalition::covers;
 use uav_coalitions::plan::PlanSimulator;
@@ -127,7 +128,15 @@ impl Oracle {
             completion: CompletionBound::new(scenario),
         };
         if self.options.prune && self.options.warm_start {
-            let incumbent = Alns::default().search(scenario, objective, 0, time_limit)?;
+            let incumbent = Alns::new(AlnsOptions {
+                formations: WARM_START_FORMATIONS,
+                ..AlnsOptions::default()
+            })
+            .map_err(|e| SolveError::InvalidParameter {
+                parameter: format!("warm start: alns.{}", e.parameter),
+                reason: e.reason,
+            })?
+            .search(scenario, objective, 0, time_limit)?;
             if incumbent.plan.coalitions.len() == scenario.locations.len() {
                 search.best_value = incumbent.value;
                 search.best_plan = Some(incumbent.plan);
@@ -168,6 +177,10 @@ struct Search<'o> {
 /// Most UAVs the oracle accepts: it enumerates member subsets (2^N per location and node), and
 /// refuses larger scenarios rather than run for ever.
 pub const MAX_UAVS: usize = 24;
+
+/// The warm start's ALNS budget in coalitions formed: a tenth of ALNS's default, since the
+/// incumbent only has to be good enough to prune, and the search proves the rest.
+pub const WARM_START_FORMATIONS: u64 = 50_000;
 
 /// Formations remembered across the search: the same coalition from the same member states recurs
 /// in many branches (the cache is exact, see [`PlanSimulator::with_formation_cache`]).

@@ -1,0 +1,344 @@
+//! Moves along the UAVs' routes, and the descent that applies them to ALNS's new best plans.
+//!
+//! Where a few UAVs serve many locations, a plan is mostly each UAV's route (the coalitions it
+//! joins, in plan order), and every leg is a Dubins longest path whose length depends on the
+//! heading the UAV arrives with: the order of a route matters more than who serves what. The
+//! destroy-and-repair operators re-insert locations one at a time with fresh members; these
+//! moves keep a coalition's members while they change its place, reverse a stretch of one
+//! route, or trade UAVs between routes.
+//!
+//! Every move is scored as a whole plan by [`Schedule::replace_if_below`], incrementally from the
+//! first coalition it changes and pruned on the same proven bound as the insertions; a move is
+//! taken only when the plan's search value strictly drops, so a descent always ends.
+
+use super::schedule::Schedule;
+use uav_coalitions::plan::PlannedCoalition;
+use uav_coalitions::Objective;
+
+operators! {
+    /// The route moves of [`descend`], in the order it tries them.
+    Move {
+        /// One coalition, with its members, moved to another position of the plan (or-opt).
+        Relocate => "relocate",
+        /// Two coalitions, with their members, exchange their positions.
+        Swap => "swap",
+        /// A stretch of one UAV's route flown in reverse order (2-opt): the coalitions at its
+        /// positions, with their members, take each other's places.
+        Reverse => "2-opt",
+        /// UAVs traded between routes: one member of a coalition replaced by another UAV, a UAV
+        /// joining or leaving a coalition, or two UAVs exchanged in every coalition from some
+        /// position on (a cross-exchange of the tails of their routes).
+        Exchange => "exchange",
+    }
+}
+
+/// One neighbour of a plan, as the positions and UAVs it touches.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Step {
+    /// Take the coalition at `from` out and put it back at index `to` of the shortened plan.
+    Relocate { from: usize, to: usize },
+    /// Exchange the coalitions at `first < second`.
+    Swap { first: usize, second: usize },
+    /// Reverse the coalitions at `uav`'s positions `start..=end` (indices into its route).
+    Reverse { uav: usize, start: usize, end: usize },
+    /// In the coalition at `at`, member `out` replaced by `into` (not a member).
+    Replace { at: usize, out: usize, into: usize },
+    /// UAV `into` joins the coalition at `at`.
+    Join { at: usize, into: usize },
+    /// Member `out` leaves the coalition at `at` (which keeps at least one member).
+    Leave { at: usize, out: usize },
+    /// UAVs `a` and `b` exchanged in every coalition from `from` on that holds one of them.
+    CrossTail { a: usize, b: usize, from: usize },
+}
+
+/// The positions of the coalitions `uav` joins, in plan order.
+fn route(coalitions: &[PlannedCoalition], uav: usize) -> Vec<usize> {
+    (0..coalitions.len())
+        .filter(|&i| coalitions[i].members.contains(&uav))
+        .collect()
+}
+
+/// Every neighbour of `schedule`'s plan under `kind`, in a fixed order.
+fn neighbours(kind: Move, schedule: &Schedule<'_>) -> Vec<Step> {
+    let coalitions = schedule.coalitions();
+    let scenario = schedule.last().scenario();
+    let uavs = scenario.uavs.len();
+    let length = coalitions.len();
+    let mut steps = Vec::new();
+    match kind {
+        Move::Relocate => {
+            for from in 0..length {
+                for to in 0..length {
+                    if to != from {
+                        steps.push(Step::Relocate { from, to });
+                    }
+                }
+            }
+        }
+        Move::Swap => {
+            for first in 0..length {
+                // Adjacent coalitions with moved members only: neighbours with disjoint members
+                // commute, the same mission.
+                for second in first + 1..length {
+                    let disjoint = !coalitions[first]
+                        .members
+                        .iter()
+                        .any(|k| coalitions[second].members.contains(k));
+                    if second > first + 1 || !disjoint {
+                        steps.push(Step::Swap { first, second });
+                    }
+                }
+            }
+        }
+        Move::Reverse => {
+            // Stretches of two are swaps; reverse three or more of one route.
+            for uav in 0..uavs {
+                let stops = route(coalitions, uav).len();
+                for start in 0..stops {
+                    for end in start + 2..stops {
+                        steps.push(Step::Reverse { uav, start, end });
+                    }
+                }
+            }
+        }
+        Move::Exchange => {
+            for (at, c) in coalitions.iter().enumerate() {
+                // A newcomer that holds nothing the location needs cannot stand in for a member
+                // that gives (and for one that gives nothing, a join and a leave do as well).
+                let requirement = &scenario.locations[c.location].requirement;
+                let state = schedule.state_before(at);
+                let useful = |k: usize| {
+                    requirement.iter().all(|&r| r == 0)
+                        || requirement
+                            .iter()
+                            .zip(state.uavs()[k].remaining.iter())
+                            .any(|(&r, &h)| r > 0 && h > 0)
+                };
+                let newcomers: Vec<usize> = (0..uavs)
+                    .filter(|&k| !c.members.contains(&k) && useful(k))
+                    .collect();
+                for &out in &c.members {
+                    for &into in &newcomers {
+                        steps.push(Step::Replace { at, out, into });
+                    }
+                    if c.members.len() > 1 {
+                        steps.push(Step::Leave { at, out });
+                    }
+                }
+                // Any UAV may join: one that gives nothing still flies there, which places it
+                // for its next coalition.
+                for into in (0..uavs).filter(|k| !c.members.contains(k)) {
+                    steps.push(Step::Join { at, into });
+                }
+            }
+            for a in 0..uavs {
+                for b in a + 1..uavs {
+                    // A cut just before each coalition that holds one of them but not both
+                    // (a cut anywhere else repeats one of these).
+                    let cuts = (0..length).filter(|&i| {
+                        let m = &coalitions[i].members;
+                        m.contains(&a) != m.contains(&b)
+                    });
+                    for from in cuts {
+                        steps.push(Step::CrossTail { a, b, from });
+                    }
+                }
+            }
+        }
+    }
+    steps
+}
+
+/// The plan after `step`, and the first position it changes.
+fn apply(step: Step, coalitions: &[PlannedCoalition]) -> (Vec<PlannedCoalition>, usize) {
+    let mut plan = coalitions.to_vec();
+    let first = match step {
+        Step::Relocate { from, to } => {
+            let moved = plan.remove(from);
+            plan.insert(to, moved);
+            from.min(to)
+        }
+        Step::Swap { first, second } => {
+            plan.swap(first, second);
+            first
+        }
+        Step::Reverse { uav, start, end } => {
+            let stops = route(coalitions, uav);
+            let slots = &stops[start..=end];
+            for (&slot, &source) in slots.iter().zip(slots.iter().rev()) {
+                plan[slot] = coalitions[source].clone();
+            }
+            slots[0]
+        }
+        Step::Replace { at, out, into } => {
+            for k in &mut plan[at].members {
+                if *k == out {
+                    *k = into;
+                }
+            }
+            at
+        }
+        Step::Join { at, into } => {
+            plan[at].members.push(into);
+            at
+        }
+        Step::Leave { at, out } => {
+            plan[at].members.retain(|&k| k != out);
+            at
+        }
+        Step::CrossTail { a, b, from } => {
+            for c in &mut plan[from..] {
+                if c.members.contains(&a) != c.members.contains(&b) {
+                    for k in &mut c.members {
+                        if *k == a {
+                            *k = b;
+                        } else if *k == b {
+                            *k = a;
+                        }
+                    }
+                }
+            }
+            from
+        }
+    };
+    (plan, first)
+}
+
+/// Improve `schedule` by first-improvement descent over the route moves: each pass tries the
+/// kinds in [`Move::ALL`] order and takes the first neighbour whose search value is strictly
+/// lower, until a pass finds none or `exhausted` (checked before every neighbour) says the
+/// budget is spent. Returns how many moves of each kind were taken, in [`Move::ALL`] order.
+pub fn descend(
+    schedule: &mut Schedule<'_>,
+    objective: Objective,
+    exhausted: &dyn Fn(&Schedule<'_>) -> bool,
+) -> Vec<u64> {
+    let mut taken = vec![0; Move::ALL.len()];
+    'pass: loop {
+        let current = schedule.cost(objective).search_value();
+        for (index, &kind) in Move::ALL.iter().enumerate() {
+            for step in neighbours(kind, schedule) {
+                if exhausted(schedule) {
+                    break 'pass;
+                }
+                let (plan, first) = apply(step, schedule.coalitions());
+                if schedule
+                    .replace_if_below(plan, first, objective, current)
+                    .is_some()
+                {
+                    taken[index] += 1;
+                    continue 'pass;
+                }
+            }
+        }
+        break;
+    }
+    taken
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use uav_coalitions::plan::PlanSimulator;
+    use uav_coalitions::{generate, GeneratorSettings};
+
+    fn coalition(location: usize, members: &[usize]) -> PlannedCoalition {
+        PlannedCoalition {
+            location,
+            members: members.to_vec(),
+        }
+    }
+
+    #[test]
+    fn steps_move_whole_coalitions_and_trade_uavs() {
+        let plan = vec![
+            coalition(0, &[0]),
+            coalition(1, &[1]),
+            coalition(2, &[0, 1]),
+            coalition(3, &[0]),
+        ];
+        let locations = |p: &[PlannedCoalition]| p.iter().map(|c| c.location).collect::<Vec<_>>();
+        let (p, first) = apply(Step::Relocate { from: 3, to: 0 }, &plan);
+        assert_eq!((locations(&p), first), (vec![3, 0, 1, 2], 0));
+        let (p, first) = apply(Step::Swap { first: 1, second: 3 }, &plan);
+        assert_eq!((locations(&p), first), (vec![0, 3, 2, 1], 1));
+        // UAV 0's route is positions 0, 2, 3: reversed, its locations run 3, 2, 0.
+        let (p, first) = apply(Step::Reverse { uav: 0, start: 0, end: 2 }, &plan);
+        assert_eq!((locations(&p), first), (vec![3, 1, 2, 0], 0));
+        assert_eq!(p[1], plan[1], "UAV 1's coalition stays where it was");
+        let (p, _) = apply(Step::Replace { at: 2, out: 1, into: 2 }, &plan);
+        assert_eq!(p[2].members, vec![0, 2]);
+        let (p, _) = apply(Step::Join { at: 1, into: 2 }, &plan);
+        assert_eq!(p[1].members, vec![1, 2]);
+        let (p, _) = apply(Step::Leave { at: 2, out: 0 }, &plan);
+        assert_eq!(p[2].members, vec![1]);
+        // From position 1 on, UAVs 0 and 1 trade routes, except where both fly.
+        let (p, first) = apply(Step::CrossTail { a: 0, b: 1, from: 1 }, &plan);
+        assert_eq!(first, 1);
+        let crews: Vec<_> = p.iter().map(|c| c.members.clone()).collect();
+        assert_eq!(crews, vec![vec![0], vec![0], vec![0, 1], vec![1]]);
+    }
+
+    #[test]
+    fn every_neighbour_keeps_every_location_once() {
+        let s = generate(&GeneratorSettings::new(3, 6).unwrap(), 4).unwrap();
+        let start = PlanSimulator::new(&s).unwrap();
+        let mut schedule = Schedule::new(&start, Vec::new(), 4);
+        let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(0);
+        let greedy = super::super::operators::Repair::Greedy;
+        super::super::operators::repair(greedy, &mut schedule, &[], Objective::MissionTime, &mut rng);
+        let planned = |p: &[PlannedCoalition]| {
+            let mut l: Vec<usize> = p.iter().map(|c| c.location).collect();
+            l.sort_unstable();
+            l
+        };
+        let before = planned(schedule.coalitions());
+        for &kind in Move::ALL {
+            let steps = neighbours(kind, &schedule);
+            assert!(!steps.is_empty() || kind == Move::Reverse, "{}", kind.as_str());
+            for step in steps {
+                let (plan, first) = apply(step, schedule.coalitions());
+                assert_eq!(planned(&plan), before, "{step:?}");
+                assert_eq!(plan[..first], schedule.coalitions()[..first], "{step:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_descent_never_worsens_and_ends_in_a_local_optimum() {
+        for seed in 0..6 {
+            let s = generate(
+                &GeneratorSettings {
+                    sensor_range: 1500.0,
+                    ..GeneratorSettings::new(3, 7).unwrap()
+                },
+                seed,
+            )
+            .unwrap();
+            let start = PlanSimulator::new(&s).unwrap();
+            // Every location by all three UAVs, in index order (later ones run short).
+            let naive: Vec<PlannedCoalition> = (0..s.locations.len())
+                .map(|j| coalition(j, &[0, 1, 2]))
+                .collect();
+            let mut schedule = Schedule::new(&start, naive, 4);
+            let before = schedule.cost(Objective::MissionTime).search_value();
+            let taken = descend(&mut schedule, Objective::MissionTime, &|_| false);
+            let after = schedule.cost(Objective::MissionTime).search_value();
+            assert!(after <= before, "seed {seed}");
+            assert_eq!(after < before, taken.iter().sum::<u64>() > 0, "seed {seed}");
+            // No single move improves the result any more.
+            for &kind in Move::ALL {
+                for step in neighbours(kind, &schedule) {
+                    let (plan, first) = apply(step, schedule.coalitions());
+                    let mut probe = schedule.clone().without_pruning();
+                    assert!(
+                        probe
+                            .replace_if_below(plan, first, Objective::MissionTime, after)
+                            .is_none(),
+                        "seed {seed}: {step:?} still improves"
+                    );
+                }
+            }
+        }
+    }
+}
