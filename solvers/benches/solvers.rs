@@ -5,8 +5,9 @@
 //!   and 300 m: median ≤ 1 ms (the paper's Table 1 reports 19–30 ms);
 //! - PSO on 20 × 20 with the default swarm: ≤ 2 s (the paper's Table 1: 50–90 s);
 //! - the oracle on 4 × 4, proven optimal: ≤ 1 s;
-//! - ALNS on 20 × 20 with its default budget: no slower than PSO's default on the same
-//!   instance (about 200 ms here), i.e. ≤ 250 ms;
+//! - ALNS on 20 × 20 with its default budget (500 000 coalitions formed): no slower than
+//!   PSO's default on the same instance, run in the same invocation (measured 148–161 ms
+//!   against PSO's 177–201 ms here), and ≤ 250 ms;
 //! - ALNS plan evaluations at 20 × 20 (insertions scored incrementally): ≥ 50 000 per second,
 //!   measured as one 10 000-evaluation search (≤ 200 ms);
 //! - the default lower bound (`dlp-sequencing`) on 20 × 20: ≤ 5 s per instance (about 0.1 s

@@ -77,8 +77,8 @@ fn neighbours(kind: Move, schedule: &Schedule<'_>) -> Vec<Step> {
         }
         Move::Swap => {
             for first in 0..length {
-                // Adjacent coalitions with moved members only: neighbours with disjoint members
-                // commute, the same mission.
+                // Adjacent coalitions with disjoint members commute (the same mission), so of
+                // adjacent pairs only those that share a member are swapped.
                 for second in first + 1..length {
                     let disjoint = !coalitions[first]
                         .members
