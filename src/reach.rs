@@ -30,9 +30,10 @@
 //!   (so an anchor at the midpoint would need (1 + K) for the half before it).
 //! - **Monotonicity.** When the DLP radius r is at most the search flight's turn radius R (the
 //!   model's case: both are the minimum turn radius), F̃ never decreases, so F̃ ≥ F̃(a) on
-//!   [a, b] and no slope is charged. Proof: write L̃ = r ω + T as h(c) − r α₀ for a left turn
-//!   (h(c) − r α₀ → r α₀ − h(c) for a right one), where h(c) = r α₂ + T depends on the centre
-//!   c alone and α₀ is the angle of the start on the circle. As c moves with velocity V,
+//!   [a, b] and no slope is charged. Proof: write L̃ = r ω + T as h(c) − r α₀ (up to a
+//!   constant) with h(c) = r α₂ + T for a left turn, and as r α₀ + h(c) with the mirror
+//!   h(c) = T − r α₂ (α₂ = α₁ − β) for a right one; h depends on the centre c alone and α₀ is
+//!   the angle of the start on the circle. As c moves with velocity V,
 //!   |dh| ≤ |V| ds: moving c towards j shortens T by (D/T) dD and turns α₂ by r dD/(DT), a net
 //!   −(T/D) per unit, and moving it sideways turns α₁ by 1/D per unit, r/D of length; the two
 //!   add in quadrature to (T² + r²)/D² = 1. On a straight piece V = ψ̂ and α₀ is fixed, so
@@ -41,8 +42,11 @@
 //!   right-turn centre moves with |V| = 1 + rκ while ω grows by rκ, so dL̃/ds ≥ rκ − (1 + rκ)
 //!   = −1. Hence dF̃/dt = 1 + dL̃/ds ≥ 0 wherever F̃ is smooth, and F̃ is continuous. (On a line
 //!   the slope lies in [0, 2], on the arc in [0, 2 + 2rκ]; `f_tilde_never_decreases` checks
-//!   it along random flights.)
-//!   Independently, any flight to j is at least the straight distance, so F ≥ t + |p(t) − j|/v.
+//!   it along random flights.) Within rounding of a pointing instant the computed side of the
+//!   target can flip and L̃ come out a hair short; such instants are bounded by the pointing
+//!   candidate itself, a whole loop below.
+//! - **Straight distance.** Independently, any flight to j is at least the straight distance,
+//!   so F ≥ t + |p(t) − j|/v.
 //! - A best-first branch and bound over time intervals (split at the search pieces' ends)
 //!   combines both: it stops when no interval's lower bound is below the best sampled F by more
 //!   than the tolerance, and reports the smallest lower bound left, never a sampled value. Times
@@ -83,8 +87,9 @@ const MAX_PIECES: usize = 10_000;
 pub struct ArrivalBound {
     /// Seconds: no next coalition of this UAV arrives at the target earlier.
     pub time: f64,
-    /// The smallest F sampled (an arrival the model can realise, up to the search's resolution):
-    /// `time` is within the tolerance of it unless `exhausted`.
+    /// The smallest F sampled: at the start, at interval midpoints, and at the pointing instants
+    /// (where the heading points exactly at the target, which a mission realises only if its
+    /// rounded heading does too); `time` is within the tolerance of it unless `exhausted`.
     pub sampled: f64,
     /// Intervals examined.
     pub intervals: usize,
