@@ -18,12 +18,9 @@ use std::collections::VecDeque;
 /// Events closer than this (seconds) are one instant.
 pub const SAME_INSTANT: f64 = 1e-9;
 
-/// Default horizon: a mission still unfinished at this time (seconds) is `incomplete`.
-pub const DEFAULT_HORIZON: f64 = 100_000.0;
-
 /// Default of [`EngineOptions::max_events`]. A mission of the largest allowed scenario within
-/// the default horizon takes far fewer; reaching it means pieces so short that time no longer
-/// advances.
+/// its horizon ([`Scenario::mission_horizon`]) takes far fewer; reaching it means pieces so
+/// short that time no longer advances.
 pub const MAX_EVENTS: usize = 10_000_000;
 
 /// Most pieces one UAV may end within one event instant ([`EngineError::PieceLimit`] past it).
@@ -32,7 +29,10 @@ pub const MAX_PIECES_PER_INSTANT: usize = 1000;
 /// Engine settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EngineOptions {
-    pub horizon: f64,
+    /// When to stop a mission that is still unfinished; `None` (the default) takes the
+    /// scenario's own, [`Scenario::mission_horizon`], which no mission whose locations are all
+    /// detected in time can reach.
+    pub horizon: Option<f64>,
     /// Keep every UAV's flown pieces in the outcome (for checks and drawings).
     pub record_trajectories: bool,
     /// Most event instants before the mission stops with [`EngineError::EventLimit`].
@@ -42,7 +42,7 @@ pub struct EngineOptions {
 impl Default for EngineOptions {
     fn default() -> Self {
         EngineOptions {
-            horizon: DEFAULT_HORIZON,
+            horizon: None,
             record_trajectories: false,
             max_events: MAX_EVENTS,
         }
@@ -110,6 +110,48 @@ pub enum EngineError {
     PieceLimit { uav: usize, time: f64 },
     #[error("the simulation reached a non-finite time after t = {time} s")]
     NonFiniteTime { time: f64 },
+    #[error("the mission reached its horizon t = {horizon} s with every location detected by t = {last_detection} s, although no mission lasts longer than {chain} s after its last detection: the engine contradicts its own bound")]
+    HorizonContradiction {
+        horizon: f64,
+        last_detection: f64,
+        chain: f64,
+    },
+}
+
+/// Why a location was left unserved when a mission stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum UnservedCause {
+    /// No search flight came within sensor range of it before the mission stopped.
+    NotDetected,
+    /// Known, but the UAVs free at the end could not cover its requirement with what they had
+    /// left.
+    NotCovered,
+    /// Known, but the solver's plan has no coalition for it.
+    NotPlanned,
+    /// Known, but its coalition had not formed or arrived when the mission reached its horizon.
+    Horizon,
+}
+
+impl UnservedCause {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            UnservedCause::NotDetected => "not-detected",
+            UnservedCause::NotCovered => "not-covered",
+            UnservedCause::NotPlanned => "not-planned",
+            UnservedCause::Horizon => "horizon",
+        }
+    }
+
+    /// The cause in words, for messages.
+    pub fn describe(self) -> &'static str {
+        match self {
+            UnservedCause::NotDetected => "never detected: no search flight came within sensor range",
+            UnservedCause::NotCovered => "known, but the free UAVs' remaining resources cannot cover its requirement",
+            UnservedCause::NotPlanned => "left out of the solver's plan",
+            UnservedCause::Horizon => "still pending when the mission reached its horizon",
+        }
+    }
 }
 
 /// What happened in one mission.
@@ -121,6 +163,10 @@ pub struct MissionOutcome {
     /// The formations behind `coalitions` (same order): paths, radii, hand-overs.
     pub formations: Vec<Formation>,
     pub unserved: Vec<usize>,
+    /// Why each location of `unserved` was left (same order).
+    pub unserved_causes: Vec<UnservedCause>,
+    /// The horizon the mission ran under, seconds.
+    pub horizon: f64,
     /// Detection instant and detecting UAV of each location.
     pub detections: Vec<Option<(f64, usize)>>,
     /// When the simulation stopped.
@@ -242,6 +288,10 @@ fn run(
     }
     mission.decide(&mut mode, 0.0)?;
 
+    let horizon = options
+        .horizon
+        .unwrap_or_else(|| scenario.mission_horizon());
+    let mut at_horizon = false;
     let mut t: f64 = 0.0;
     let mut events = 1usize;
     let mut complete = mission.served.iter().all(|&s| s);
@@ -261,8 +311,12 @@ fn run(
         if next.is_nan() {
             return Err(EngineError::NonFiniteTime { time: t });
         }
-        if next > options.horizon {
-            t = t.max(options.horizon);
+        if next > horizon {
+            t = t.max(horizon);
+            at_horizon = true;
+            if options.horizon.is_none() {
+                mission.check_horizon(horizon)?;
+            }
             break;
         }
         if events >= options.max_events {
@@ -287,7 +341,32 @@ fn run(
     } else {
         t
     };
-    Ok(mission.finish(complete, end_time, events))
+    let in_plan = match &mode {
+        Mode::Online(_) => None,
+        Mode::Plan { plan, .. } => {
+            let mut planned = vec![false; m];
+            for c in &plan.coalitions {
+                planned[c.location] = true;
+            }
+            Some(planned)
+        }
+    };
+    let causes = (0..m)
+        .map(|j| {
+            if mission.served[j] {
+                None
+            } else if mission.detections[j].is_none() {
+                Some(UnservedCause::NotDetected)
+            } else if in_plan.as_ref().is_some_and(|p| !p[j]) {
+                Some(UnservedCause::NotPlanned)
+            } else if at_horizon {
+                Some(UnservedCause::Horizon)
+            } else {
+                Some(UnservedCause::NotCovered)
+            }
+        })
+        .collect();
+    Ok(mission.finish(complete, end_time, events, causes, horizon))
 }
 
 impl Mission<'_> {
@@ -576,7 +655,35 @@ impl Mission<'_> {
         Ok(())
     }
 
-    fn finish(self, complete: bool, end_time: f64, events: usize) -> MissionOutcome {
+    /// At the scenario's horizon with every location detected: by the bound behind
+    /// [`Scenario::mission_horizon`] the mission should have ended, so this is an error.
+    fn check_horizon(&self, horizon: f64) -> Result<(), EngineError> {
+        let mut last_detection: f64 = 0.0;
+        for d in &self.detections {
+            match d {
+                Some((t, _)) => last_detection = last_detection.max(*t),
+                None => return Ok(()),
+            }
+        }
+        let chain = self.scenario.mission_chain_bound();
+        if last_detection + chain < horizon {
+            return Err(EngineError::HorizonContradiction {
+                horizon,
+                last_detection,
+                chain,
+            });
+        }
+        Ok(())
+    }
+
+    fn finish(
+        self,
+        complete: bool,
+        end_time: f64,
+        events: usize,
+        causes: Vec<Option<UnservedCause>>,
+        horizon: f64,
+    ) -> MissionOutcome {
         let speed = self.scenario.speed;
         let mut coalitions = Vec::new();
         let mut formations = Vec::new();
@@ -591,6 +698,7 @@ impl Mission<'_> {
         let unserved = (0..self.served.len())
             .filter(|&j| !self.served[j])
             .collect();
+        let unserved_causes = causes.into_iter().flatten().collect();
         let mut trajectories = self.trajectories;
         if self.options.record_trajectories {
             for traj in trajectories.iter_mut() {
@@ -606,6 +714,8 @@ impl Mission<'_> {
             coalitions,
             formations,
             unserved,
+            unserved_causes,
+            horizon,
             detections: self.detections,
             end_time,
             remaining: self.uavs.into_iter().map(|u| u.remaining).collect(),

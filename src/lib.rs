@@ -46,7 +46,7 @@ pub use generator::{derive_seed, generate, GeneratorSettings};
 pub use plan::{Plan, PlannedCoalition};
 pub use report::{MissionReport, Objective, Status};
 pub use scenario::{Location, Scenario, Uav};
-pub use solver::{SolveContext, SolveError, Solver};
+pub use solver::{Progress, ProgressSink, SolveContext, SolveError, Solver};
 
 /// The toolkit's version, written into every results table.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

@@ -1,7 +1,7 @@
 //! Mission reports, objectives and statuses: what every solver returns.
 
 use crate::coalition::CoalitionRecord;
-use crate::engine::{FlightKind, MissionOutcome};
+use crate::engine::{FlightKind, MissionOutcome, UnservedCause};
 use crate::flight::Piece;
 use crate::scenario::Scenario;
 use serde::{Deserialize, Serialize};
@@ -71,16 +71,29 @@ pub enum Status {
     Infeasible,
     /// The mission stopped with locations left unserved.
     Incomplete,
+    /// The search was interrupted (Ctrl-C); the report holds the best mission found.
+    Interrupted,
 }
 
 impl Status {
-    pub fn as_str(self) -> &'static str {
+    /// Every status, in declaration order.
+    pub const ALL: [Status; 6] = [
+        Status::Optimal,
+        Status::Heuristic,
+        Status::BudgetExceeded,
+        Status::Infeasible,
+        Status::Incomplete,
+        Status::Interrupted,
+    ];
+
+    pub const fn as_str(self) -> &'static str {
         match self {
             Status::Optimal => "optimal",
             Status::Heuristic => "heuristic",
             Status::BudgetExceeded => "budget-exceeded",
             Status::Infeasible => "infeasible",
             Status::Incomplete => "incomplete",
+            Status::Interrupted => "interrupted",
         }
     }
 }
@@ -114,6 +127,8 @@ pub struct MissionReport {
     pub compute_ms: f64,
     pub coalitions: Vec<CoalitionRecord>,
     pub unserved: Vec<usize>,
+    /// Why each location of `unserved` was left (same order).
+    pub unserved_causes: Vec<UnservedCause>,
     /// Each UAV's flown pieces with what it was doing, when the solve was asked to record them
     /// ([`crate::SolveContext::record_trajectories`]); empty otherwise. Not serialised.
     #[serde(skip)]
@@ -139,13 +154,16 @@ impl MissionReport {
             objective,
             status,
             mission_time,
-            total_coalition_time: coalitions.iter().map(|c| c.coalition_time).sum(),
-            total_coalition_path_length: coalitions.iter().map(|c| c.path_length).sum(),
+            // `+ 0.0`: an empty sum of floats is −0.0, which would print as "-0.00".
+            total_coalition_time: coalitions.iter().map(|c| c.coalition_time).sum::<f64>() + 0.0,
+            total_coalition_path_length: coalitions.iter().map(|c| c.path_length).sum::<f64>()
+                + 0.0,
             total_distance: scenario.uavs.len() as f64 * scenario.speed * mission_time,
             total_member_path_length: coalitions
                 .iter()
                 .map(|c| c.members.len() as f64 * c.path_length)
-                .sum(),
+                .sum::<f64>()
+                + 0.0,
             coalition_count: count,
             mean_coalition_size: if count == 0 {
                 0.0
@@ -155,6 +173,7 @@ impl MissionReport {
             compute_ms,
             coalitions,
             unserved: outcome.unserved.clone(),
+            unserved_causes: outcome.unserved_causes.clone(),
             trajectories: if outcome.trajectories.iter().any(|t| !t.is_empty()) {
                 outcome.trajectories.clone()
             } else {
@@ -163,8 +182,52 @@ impl MissionReport {
         }
     }
 
-    /// The report as one JSON object.
+    /// Whether every location was served: only then is `mission_time` a mission's time.
+    pub fn is_complete(&self) -> bool {
+        self.unserved.is_empty()
+    }
+
+    /// Why the mission is incomplete, in words: how many locations were left and why each was;
+    /// `None` for a complete mission.
+    pub fn incomplete_reason(&self) -> Option<String> {
+        if self.is_complete() {
+            return None;
+        }
+        let total = self.coalition_count + self.unserved.len();
+        let mut groups: Vec<(UnservedCause, Vec<usize>)> = Vec::new();
+        for (&location, &cause) in self.unserved.iter().zip(&self.unserved_causes) {
+            match groups.iter_mut().find(|(c, _)| *c == cause) {
+                Some((_, list)) => list.push(location),
+                None => groups.push((cause, vec![location])),
+            }
+        }
+        let parts: Vec<String> = groups
+            .iter()
+            .map(|(cause, list)| {
+                let names: Vec<String> = list.iter().map(usize::to_string).collect();
+                let noun = if list.len() == 1 { "location" } else { "locations" };
+                format!("{noun} {} {}", names.join(", "), cause.describe())
+            })
+            .collect();
+        Some(format!(
+            "{} of {total} locations unserved: {}",
+            self.unserved.len(),
+            parts.join("; ")
+        ))
+    }
+
+    /// The report as one JSON object. An incomplete mission has no mission time:
+    /// `mission_time` is `null`, `last_arrival` holds the served part's last arrival, and
+    /// `incomplete_reason` says why (see `docs/output.md`).
     pub fn to_json(&self) -> String {
-        serde_json::to_string_pretty(self).expect("reports always serialise")
+        let mut value = serde_json::to_value(self).expect("reports always serialise");
+        let object = value.as_object_mut().expect("a report is an object");
+        object.insert("complete".into(), self.is_complete().into());
+        object.insert("last_arrival".into(), self.mission_time.into());
+        if !self.is_complete() {
+            object.insert("mission_time".into(), serde_json::Value::Null);
+            object.insert("incomplete_reason".into(), self.incomplete_reason().into());
+        }
+        serde_json::to_string_pretty(&value).expect("reports always serialise")
     }
 }

@@ -18,6 +18,14 @@ pub const DEFAULT_MIN_TURN_RADIUS: f64 = 50.0;
 /// Default sensor range, metres: covers the whole default area (full knowledge).
 pub const DEFAULT_SENSOR_RANGE: f64 = 1500.0;
 
+/// The JSON Schema (draft 2020-12) of the scenario file, as shipped in
+/// `docs/scenario.schema.json` and printed by `uavc schema`.
+pub const SCENARIO_SCHEMA: &str = include_str!("../docs/scenario.schema.json");
+
+/// How many crossings of the area (its side plus one turn each) the search flight is given to
+/// detect every location ([`Scenario::detection_window`]).
+pub const DETECTION_CROSSINGS: f64 = 1000.0;
+
 /// Most UAVs a scenario may have. Every solver's work grows at least quadratically in the
 /// counts; past these limits a run would exhaust memory or time rather than answer.
 pub const MAX_UAVS: usize = 1000;
@@ -273,6 +281,47 @@ impl Scenario {
         warnings
     }
 
+    /// An upper bound on the length of any coalition flight, metres:
+    /// `L = 2πr + 2r + √2 (side + 2r)`. A member turns at most once around its circle, then flies
+    /// straight from a point of its circle to the location; it joins from a point of its search
+    /// flight, which stays within 2r of the area, so that straight is at most `√2 (side + 2r) + r`
+    /// long. A stretched flight is no longer than the longest member's turning path, which the
+    /// same bound covers.
+    pub fn coalition_path_bound(&self) -> f64 {
+        let r = self.min_turn_radius;
+        std::f64::consts::TAU * r + 2.0 * r + std::f64::consts::SQRT_2 * (self.side + 2.0 * r)
+    }
+
+    /// An upper bound, seconds, on how long any mission goes on after its last detection:
+    /// `M · L / v`, padded past rounding. Every coalition forms at a detection or at another
+    /// coalition's arrival and flies at most `L`, so after the last detection at most M
+    /// coalitions follow one another.
+    pub fn mission_chain_bound(&self) -> f64 {
+        let bound = self.locations.len() as f64 * self.coalition_path_bound() / self.speed;
+        bound * (1.0 + 1e-9) + 1e-6
+    }
+
+    /// How long the search may take to detect every location before a mission is stopped,
+    /// seconds: zero with full knowledge (all are known at t = 0), otherwise the time to fly
+    /// [`DETECTION_CROSSINGS`] times the area's side and one turn. A location no search flight
+    /// reached by then is reported never detected.
+    pub fn detection_window(&self) -> f64 {
+        if self.is_full_knowledge() {
+            0.0
+        } else {
+            DETECTION_CROSSINGS
+                * (self.side + std::f64::consts::TAU * self.min_turn_radius)
+                / self.speed
+        }
+    }
+
+    /// The engine's horizon for this scenario, seconds: the detection window plus the chain
+    /// bound. A mission whose locations are all detected within the window ends before it (with
+    /// full knowledge: every mission), so the horizon never cuts a mission that can finish.
+    pub fn mission_horizon(&self) -> f64 {
+        self.detection_window() + self.mission_chain_bound()
+    }
+
     /// Total capacity per type over all UAVs.
     pub fn total_capacity(&self) -> Vec<u64> {
         let mut total = vec![0u64; self.resource_types()];
@@ -327,11 +376,22 @@ impl Scenario {
         })
     }
 
-    /// Parse and validate the JSON form. Omitted fields with defaults take them; unknown fields
-    /// are an error.
+    /// Parse and validate the JSON form. Every field is required and unknown fields are an
+    /// error; a parse error names the path of the value it stopped at (`uavs[2]`, say).
     pub fn from_json(text: &str) -> Result<Self, ScenarioError> {
-        let file: ScenarioFile =
-            serde_json::from_str(text).map_err(|e| ScenarioError::Json(e.to_string()))?;
+        let mut reader = serde_json::Deserializer::from_str(text);
+        let file: ScenarioFile = serde_path_to_error::deserialize(&mut reader).map_err(|e| {
+            let path = e.path().to_string();
+            let inner = e.into_inner();
+            if path == "." || path.is_empty() {
+                ScenarioError::Json(inner.to_string())
+            } else {
+                ScenarioError::Json(format!("{path}: {inner}"))
+            }
+        })?;
+        reader
+            .end()
+            .map_err(|e| ScenarioError::Json(e.to_string()))?;
         file.into_scenario()
     }
 
@@ -342,20 +402,17 @@ impl Scenario {
     }
 }
 
-/// The JSON form of a scenario (`uavc generate` writes it, `uavc solve` reads it). Amounts are read as signed integers so a negative
-/// one is reported with its field instead of as a parse error.
+/// The JSON form of a scenario (`uavc generate` writes it, `uavc solve` reads it), documented
+/// in `docs/scenario.md` with its JSON Schema `docs/scenario.schema.json`. Every field is
+/// required: a value the model depends on is never assumed. Amounts are read as signed integers
+/// so a negative one is reported with its field instead of as a parse error.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ScenarioFile {
-    #[serde(default = "default_side")]
     pub side: f64,
-    #[serde(default = "default_margin")]
     pub margin: f64,
-    #[serde(default = "default_speed")]
     pub speed: f64,
-    #[serde(default = "default_radius")]
     pub min_turn_radius: f64,
-    #[serde(default = "default_range")]
     pub sensor_range: f64,
     pub uavs: Vec<UavFile>,
     pub locations: Vec<LocationFile>,
@@ -366,7 +423,6 @@ pub struct ScenarioFile {
 pub struct UavFile {
     pub x: f64,
     pub y: f64,
-    #[serde(default)]
     pub heading_deg: f64,
     pub capacity: Vec<i64>,
 }
@@ -377,22 +433,6 @@ pub struct LocationFile {
     pub x: f64,
     pub y: f64,
     pub requirement: Vec<i64>,
-}
-
-fn default_side() -> f64 {
-    DEFAULT_SIDE
-}
-fn default_margin() -> f64 {
-    DEFAULT_MARGIN
-}
-fn default_speed() -> f64 {
-    DEFAULT_SPEED
-}
-fn default_radius() -> f64 {
-    DEFAULT_MIN_TURN_RADIUS
-}
-fn default_range() -> f64 {
-    DEFAULT_SENSOR_RANGE
 }
 
 fn amounts(field: String, values: &[i64]) -> Result<Vec<u32>, ScenarioError> {
@@ -476,16 +516,87 @@ impl From<&Scenario> for ScenarioFile {
 mod tests {
     use super::*;
 
-    const MINIMAL: &str = r#"{ "uavs": [ { "x": 120.0, "y": 300.5, "heading_deg": 90.0, "capacity": [1, 0, 2] } ],
+    const MINIMAL: &str = r#"{ "side": 1000.0, "margin": 100.0, "speed": 10.0, "min_turn_radius": 50.0,
+        "sensor_range": 1500.0,
+        "uavs": [ { "x": 120.0, "y": 300.5, "heading_deg": 90.0, "capacity": [1, 0, 2] } ],
         "locations": [ { "x": 400.0, "y": 410.0, "requirement": [1, 0, 1] } ] }"#;
 
+    const SCHEMA: &str = SCENARIO_SCHEMA;
+
     #[test]
-    fn defaults_fill_omitted_fields() {
+    fn a_complete_file_reads() {
         let s = Scenario::from_json(MINIMAL).unwrap();
-        assert_eq!(s.side, DEFAULT_SIDE);
-        assert_eq!(s.sensor_range, DEFAULT_SENSOR_RANGE);
+        assert_eq!(s.side, 1000.0);
+        assert_eq!(s.sensor_range, 1500.0);
         assert!((s.uavs[0].pose.heading - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
         assert_eq!(s.resource_types(), 3);
+    }
+
+    /// Every field is required: removing any one, at any level, is refused with its name and
+    /// the path of the object that lacks it; nothing is filled in.
+    #[test]
+    fn every_missing_field_is_refused_by_name() {
+        let full: serde_json::Value = serde_json::from_str(MINIMAL).unwrap();
+        let mut cases = Vec::new();
+        for key in full.as_object().unwrap().keys() {
+            let mut v = full.clone();
+            v.as_object_mut().unwrap().remove(key);
+            cases.push((v, key.clone(), String::new()));
+        }
+        for (list, path) in [("uavs", "uavs[0]"), ("locations", "locations[0]")] {
+            for key in full[list][0].as_object().unwrap().keys() {
+                let mut v = full.clone();
+                v[list][0].as_object_mut().unwrap().remove(key);
+                cases.push((v, key.clone(), path.to_string()));
+            }
+        }
+        assert_eq!(cases.len(), 7 + 4 + 3);
+        for (value, key, path) in cases {
+            let err = Scenario::from_json(&value.to_string()).unwrap_err().to_string();
+            assert!(err.contains(&format!("missing field `{key}`")), "{key}: {err}");
+            assert!(err.contains(&path), "{key}: {err}");
+        }
+    }
+
+    /// The shipped schema lists exactly the fields the reader knows, all of them required, with
+    /// unknown ones refused, at every level.
+    #[test]
+    fn the_shipped_schema_matches_the_reader() {
+        let schema: serde_json::Value = serde_json::from_str(SCHEMA).unwrap();
+        let full: serde_json::Value = serde_json::from_str(MINIMAL).unwrap();
+        let check = |schema: &serde_json::Value, instance: &serde_json::Value, at: &str| {
+            let mut properties: Vec<&String> =
+                schema["properties"].as_object().unwrap().keys().collect();
+            let mut required: Vec<&str> = schema["required"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|k| k.as_str().unwrap())
+                .collect();
+            let mut fields: Vec<&String> = instance.as_object().unwrap().keys().collect();
+            properties.sort();
+            required.sort();
+            fields.sort();
+            assert_eq!(properties, fields, "{at}");
+            assert_eq!(
+                required,
+                fields.iter().map(|f| f.as_str()).collect::<Vec<_>>(),
+                "{at}"
+            );
+            assert_eq!(schema["additionalProperties"], false, "{at}");
+        };
+        check(&schema, &full, "scenario");
+        check(&schema["$defs"]["uav"], &full["uavs"][0], "uav");
+        check(&schema["$defs"]["location"], &full["locations"][0], "location");
+        assert_eq!(schema["properties"]["uavs"]["maxItems"], MAX_UAVS);
+        assert_eq!(schema["properties"]["locations"]["maxItems"], MAX_LOCATIONS);
+        assert_eq!(schema["properties"]["side"]["maximum"], MAX_LENGTH);
+        assert_eq!(schema["properties"]["speed"]["maximum"], MAX_SPEED);
+        assert_eq!(
+            schema["$defs"]["amounts"]["items"]["maximum"],
+            MAX_AMOUNT as u64
+        );
+        assert_eq!(schema["$defs"]["amounts"]["maxItems"], MAX_RESOURCE_TYPES);
     }
 
     #[test]
@@ -552,13 +663,13 @@ mod tests {
     #[test]
     fn bad_numbers_are_named() {
         for (text, field) in [
-            (MINIMAL.replacen("{", "{ \"speed\": 0,", 1), "speed"),
+            (MINIMAL.replacen("\"speed\": 10.0", "\"speed\": 0", 1), "speed"),
             (
-                MINIMAL.replacen("{", "{ \"min_turn_radius\": -5,", 1),
+                MINIMAL.replacen("\"min_turn_radius\": 50.0", "\"min_turn_radius\": -5", 1),
                 "min_turn_radius",
             ),
-            (MINIMAL.replacen("{", "{ \"margin\": 500,", 1), "margin"),
-            (MINIMAL.replacen("{", "{ \"side\": -1,", 1), "side"),
+            (MINIMAL.replacen("\"margin\": 100.0", "\"margin\": 500", 1), "margin"),
+            (MINIMAL.replacen("\"side\": 1000.0", "\"side\": -1", 1), "side"),
             (
                 MINIMAL.replace("\"x\": 400.0", "\"x\": 1400.0"),
                 "locations[0].x",

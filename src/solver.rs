@@ -4,14 +4,39 @@
 use crate::engine::{EngineError, EngineOptions};
 use crate::report::{MissionReport, Objective};
 use crate::scenario::{Scenario, ScenarioError};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
+/// Where a solver reports how its search goes: each new best and, now and then, that it is
+/// still working. The sink decides what to show and how often (`uavc solve` prints to stderr
+/// after two seconds, and `--trace` writes the improvements to a file).
+pub trait ProgressSink: Sync {
+    fn update(&self, update: &Progress);
+}
+
+/// One progress report of a running search.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Progress {
+    /// Since the solve started.
+    pub elapsed: Duration,
+    /// The solver's own count of plans scored (PSO: particles decoded; ALNS: whole plans
+    /// scored; the oracle: plans formed).
+    pub evaluations: u64,
+    /// The best complete mission's objective so far, if one was found.
+    pub best: Option<f64>,
+    /// A proven lower bound on the objective, where the solver has one.
+    pub bound: Option<f64>,
+    /// Whether `best` has just improved (otherwise a report that the search goes on).
+    pub improved: bool,
+}
+
 /// What a solve call carries besides the scenario: the objective, the seed of the solver's own
-/// random draws, an optional wall-clock limit, and whether to record the flown pieces.
+/// random draws, an optional wall-clock limit, whether to record the flown pieces, and where to
+/// look for an interruption and report progress.
 ///
 /// The seed comes from the caller (the sweep runner passes each instance's seed), so a seeded
 /// solver's draws follow the instance, never the list of solvers or the thread count.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Clone, Copy)]
 pub struct SolveContext {
     pub objective: Objective,
     /// Seed of the solver's random draws; solvers without draws ignore it.
@@ -22,6 +47,24 @@ pub struct SolveContext {
     /// Keep every UAV's flown pieces in the report ([`MissionReport::trajectories`]), for
     /// drawings; a solver passes it to the engine through [`SolveContext::engine_options`].
     pub record_trajectories: bool,
+    /// Set (by a Ctrl-C handler, say) to stop the search: it then returns the best mission
+    /// found with status `interrupted`.
+    pub interrupt: Option<&'static AtomicBool>,
+    /// Where the search reports its progress.
+    pub progress: Option<&'static dyn ProgressSink>,
+}
+
+impl std::fmt::Debug for SolveContext {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SolveContext")
+            .field("objective", &self.objective)
+            .field("seed", &self.seed)
+            .field("time_limit", &self.time_limit)
+            .field("record_trajectories", &self.record_trajectories)
+            .field("interrupt", &self.interrupt.is_some())
+            .field("progress", &self.progress.is_some())
+            .finish()
+    }
 }
 
 impl SolveContext {
@@ -32,6 +75,34 @@ impl SolveContext {
             seed: 0,
             time_limit: None,
             record_trajectories: false,
+            interrupt: None,
+            progress: None,
+        }
+    }
+
+    pub fn with_interrupt(self, interrupt: &'static AtomicBool) -> Self {
+        SolveContext {
+            interrupt: Some(interrupt),
+            ..self
+        }
+    }
+
+    pub fn with_progress(self, progress: &'static dyn ProgressSink) -> Self {
+        SolveContext {
+            progress: Some(progress),
+            ..self
+        }
+    }
+
+    /// Whether the search was asked to stop.
+    pub fn interrupted(&self) -> bool {
+        self.interrupt.is_some_and(|i| i.load(Ordering::Relaxed))
+    }
+
+    /// Pass `update` to the progress sink, if there is one.
+    pub fn report(&self, update: Progress) {
+        if let Some(sink) = self.progress {
+            sink.update(&update);
         }
     }
 

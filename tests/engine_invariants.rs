@@ -5,6 +5,7 @@ use nalgebra::Point2;
 use std::f64::consts::{FRAC_PI_2, PI};
 use uav_coalitions::engine::{
     run_online, Candidate, CoalitionRule, EngineError, EngineOptions, FlightKind, MissionOutcome,
+    UnservedCause,
 };
 use uav_coalitions::geometry::Pose;
 use uav_coalitions::{
@@ -316,11 +317,12 @@ fn same_seed_gives_an_identical_report() {
 fn the_event_limit_is_an_error_that_says_so() {
     // The location sits in a corner of the margin, which search flight (the fly zone and the
     // turns at most 2r = 100 m beyond it) never comes near, with a sensor range of 1 m.
-    let text = r#"{ "sensor_range": 1.0, "margin": 300.0, "uavs": [ { "x": 500.0, "y": 500.0, "capacity": [1] } ],
+    let text = r#"{ "side": 1000.0, "speed": 10.0, "min_turn_radius": 50.0, "sensor_range": 1.0, "margin": 300.0,
+        "uavs": [ { "x": 500.0, "y": 500.0, "heading_deg": 0.0, "capacity": [1] } ],
         "locations": [ { "x": 1.0, "y": 1.0, "requirement": [1] } ] }"#;
     let s = Scenario::from_json(text).unwrap();
     let options = EngineOptions {
-        horizon: f64::INFINITY,
+        horizon: Some(f64::INFINITY),
         max_events: 500,
         ..EngineOptions::default()
     };
@@ -331,7 +333,48 @@ fn the_event_limit_is_an_error_that_says_so() {
         }
         other => panic!("expected the event limit, got {other:?}"),
     }
-    // Within the default horizon the same mission ends as an incomplete outcome.
+    // Within the scenario's own horizon the same mission ends as an incomplete outcome that
+    // says why: the location was never detected.
     let outcome = run_online(&s, &mut rule, EngineOptions::default()).unwrap();
     assert!(!outcome.complete && outcome.unserved == vec![0]);
+    assert_eq!(outcome.unserved_causes, vec![UnservedCause::NotDetected]);
+    assert_eq!(outcome.horizon, s.mission_horizon());
+    assert!(s.mission_horizon() > s.detection_window());
+}
+
+/// A valid scenario far slower than the paper's: its missions are long but finish. (A fixed
+/// horizon of 10⁵ s once cut them off, reporting every location unserved.)
+#[test]
+fn slow_missions_finish_within_the_scenario_horizon() {
+    for speed in [0.001, 0.01] {
+        let mut s = uav_coalitions::generate(
+            &uav_coalitions::GeneratorSettings::new(3, 4).unwrap(),
+            12,
+        )
+        .unwrap();
+        s.speed = speed;
+        s.validate().unwrap();
+        let mut rule = uav_coalitions_solvers::PtcfaRule;
+        let outcome = run_online(&s, &mut rule, EngineOptions::default()).unwrap();
+        assert!(outcome.complete, "speed {speed}: {:?}", outcome.unserved);
+        let mission = outcome.coalitions.iter().map(|c| c.arrival).fold(0.0, f64::max);
+        assert!(mission > 1e5, "speed {speed}: {mission}");
+        assert!(mission <= s.mission_chain_bound(), "speed {speed}: {mission}");
+    }
+}
+
+/// Locations the UAVs cannot cover, with full knowledge: the mission ends when nothing can
+/// change, and each unserved location says it could not be covered.
+#[test]
+fn uncoverable_locations_say_so() {
+    let text = r#"{ "side": 1000.0, "margin": 100.0, "speed": 10.0, "min_turn_radius": 50.0,
+        "sensor_range": 1500.0,
+        "uavs": [ { "x": 500.0, "y": 500.0, "heading_deg": 0.0, "capacity": [1] } ],
+        "locations": [ { "x": 300.0, "y": 300.0, "requirement": [1] },
+                       { "x": 700.0, "y": 700.0, "requirement": [1] } ] }"#;
+    let s = Scenario::from_json(text).unwrap();
+    let mut rule = uav_coalitions_solvers::PtcfaRule;
+    let outcome = run_online(&s, &mut rule, EngineOptions::default()).unwrap();
+    assert_eq!(outcome.unserved.len(), 1);
+    assert_eq!(outcome.unserved_causes, vec![UnservedCause::NotCovered]);
 }

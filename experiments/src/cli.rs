@@ -1,8 +1,9 @@
 //! The `uavc` command line: the subcommands, the solver names the registry accepts, and exit
-//! codes (0 success, 2 bad input with one message naming the field, 1 any other failure).
+//! codes (0 success, 2 bad input with one message naming the field, 130 interrupted by Ctrl-C,
+//! 1 any other failure).
 
 use crate::commands;
-use crate::error::{is_broken_pipe, BadInput};
+use crate::error::{is_broken_pipe, BadInput, Interrupted};
 use clap::builder::PossibleValuesParser;
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::process::ExitCode;
@@ -46,6 +47,8 @@ enum Command {
     Paper(commands::paper::PaperArgs),
     /// Paired comparison of the solvers of a results folder: tests, effect sizes, profiles.
     Compare(commands::compare::CompareArgs),
+    /// Print the JSON Schema of the scenario file (docs/scenario.md describes the format).
+    Schema,
     /// Redraw the charts of a results folder (other formats, sizes, styles) without solving.
     Plot(commands::plot::PlotArgs),
 }
@@ -113,6 +116,7 @@ where
         Command::Paper(args) => commands::paper::run(args, &registry),
         Command::Compare(args) => commands::compare::run(args, &registry),
         Command::Plot(args) => commands::plot::run(args, &registry),
+        Command::Schema => commands::schema::run(),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -122,6 +126,9 @@ where
             if let Some(bad) = e.downcast_ref::<BadInput>() {
                 eprintln!("error: {bad}");
                 ExitCode::from(2)
+            } else if let Some(stopped) = e.downcast_ref::<Interrupted>() {
+                eprintln!("{stopped}");
+                ExitCode::from(130)
             } else {
                 eprintln!("error: {e:#}");
                 ExitCode::from(1)

@@ -8,6 +8,12 @@ use std::path::Path;
 #[error("{0}")]
 pub struct BadInput(pub String);
 
+/// Work stopped by Ctrl-C: reported with exit code 130 and a message that says what was kept
+/// and how to go on.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct Interrupted(pub String);
+
 /// Shorthand for returning a [`BadInput`].
 pub fn bad_input<T>(message: impl Into<String>) -> anyhow::Result<T> {
     Err(BadInput(message.into()).into())

@@ -49,7 +49,7 @@ fn parameter_column(column: &ParameterColumn, rows: &[ResultRow]) -> Column {
     match column.parameter.ty {
         ParameterType::Count | ParameterType::OptionalCount => Column::new(
             name,
-            values.map(|v| v.as_u64()).collect::<Vec<Option<u64>>>(),
+            values.map(|v| v.as_i64()).collect::<Vec<Option<i64>>>(),
         ),
         ParameterType::Number | ParameterType::OptionalNumber => Column::new(
             name,
@@ -68,15 +68,20 @@ pub fn results_frame(experiment: &Experiment, rows: &[ResultRow]) -> PolarsResul
     let s = |name: &str, f: &dyn Fn(&ResultRow) -> String| {
         Column::new(name.into(), rows.iter().map(f).collect::<Vec<String>>())
     };
+    // Counts and indices are signed 64-bit, as a CSV reader infers them, so differences of
+    // counts stay signed in pandas; only the seed, which uses all 64 bits, is unsigned.
     let u = |name: &str, f: &dyn Fn(&ResultRow) -> u64| {
-        Column::new(name.into(), rows.iter().map(f).collect::<Vec<u64>>())
+        Column::new(
+            name.into(),
+            rows.iter().map(|r| f(r) as i64).collect::<Vec<i64>>(),
+        )
     };
     let mut columns = vec![
         s("experiment", &|r| r.experiment.clone()),
         u("unit", &|r| r.unit as u64),
         u("cell", &|r| r.cell as u64),
         u("rep", &|r| r.rep as u64),
-        u("seed", &|r| r.seed),
+        Column::new("seed".into(), rows.iter().map(|r| r.seed).collect::<Vec<u64>>()),
         s("solver", &|r| r.solver.clone()),
         s("objective", &|r| r.objective.clone()),
         u("uavs", &|r| r.uavs as u64),
@@ -109,10 +114,16 @@ pub fn results_frame(experiment: &Experiment, rows: &[ResultRow]) -> PolarsResul
         column_f64("coalition_path_length", rows, |r| r.coalition_path_length),
         column_f64("total_distance", rows, |r| r.total_distance),
         column_f64("member_path_length", rows, |r| r.member_path_length),
-        column_f64("coalition_count", rows, |r| r.coalition_count),
+        Column::new(
+            "coalition_count".into(),
+            rows.iter()
+                .map(|r| r.coalition_count.map(|c| c as i64))
+                .collect::<Vec<Option<i64>>>(),
+        ),
         column_f64("mean_coalition_size", rows, |r| r.mean_coalition_size),
         column_f64("compute_ms", rows, |r| r.compute_ms),
         u("unserved", &|r| r.unserved as u64),
+        s("unserved_cause", &|r| r.unserved_cause.clone()),
         s("version", &|r| r.version.clone()),
     ]);
     DataFrame::new_infer_height(columns)
@@ -198,7 +209,7 @@ pub fn summarise(experiment: &Experiment, rows: &[ResultRow]) -> Vec<SummaryRow>
 pub fn summary_frame(experiment: &Experiment, summary: &[SummaryRow]) -> PolarsResult<DataFrame> {
     let mut columns = vec![Column::new(
         "cell".into(),
-        summary.iter().map(|s| s.cell as u64).collect::<Vec<u64>>(),
+        summary.iter().map(|s| s.cell as i64).collect::<Vec<i64>>(),
     )];
     if let Some(first) = summary.first() {
         for (i, (name, _)) in first.parameters.iter().enumerate() {
@@ -209,8 +220,8 @@ pub fn summary_frame(experiment: &Experiment, summary: &[SummaryRow]) -> PolarsR
                 ColumnType::Integer => Column::new(
                     name,
                     values
-                        .map(|v| v.is_finite().then_some(v as u64))
-                        .collect::<Vec<Option<u64>>>(),
+                        .map(|v| v.is_finite().then_some(v as i64))
+                        .collect::<Vec<Option<i64>>>(),
                 ),
                 ColumnType::Flag => Column::new(
                     name,
@@ -238,14 +249,14 @@ pub fn summary_frame(experiment: &Experiment, summary: &[SummaryRow]) -> PolarsR
     ));
     columns.push(Column::new(
         "n".into(),
-        summary.iter().map(|s| s.n as u64).collect::<Vec<u64>>(),
+        summary.iter().map(|s| s.n as i64).collect::<Vec<i64>>(),
     ));
     columns.push(Column::new(
         "incomplete".into(),
         summary
             .iter()
-            .map(|s| s.incomplete as u64)
-            .collect::<Vec<u64>>(),
+            .map(|s| s.incomplete as i64)
+            .collect::<Vec<i64>>(),
     ));
     for (m, metric) in METRICS.iter().enumerate() {
         for (suffix, pick) in [("mean", 0usize), ("std", 1), ("ci95", 2)] {
@@ -266,34 +277,48 @@ pub fn summary_frame(experiment: &Experiment, summary: &[SummaryRow]) -> PolarsR
 /// Read back a `summary.csv` that [`summary_frame`] wrote for `experiment` (for redrawing its
 /// charts); a missing column or an unreadable file is named in the error.
 pub fn read_summary(experiment: &Experiment, path: &Path) -> anyhow::Result<Vec<SummaryRow>> {
+    // Every column as text, so that a damaged value is refused, naming its line and column,
+    // rather than read as missing.
     let df = CsvReadOptions::default()
         .with_has_header(true)
-        .with_infer_schema_length(None)
+        .with_infer_schema_length(Some(0))
         .try_into_reader_with_file_path(Some(path.into()))
         .and_then(|r| r.finish())
         .map_err(|e| {
             let first = e.to_string().lines().next().unwrap_or("").to_string();
             anyhow::anyhow!("{}: {first}", path.display())
         })?;
-    let numbers = |name: &str| -> anyhow::Result<Vec<f64>> {
+    let column = |name: &str| -> anyhow::Result<Vec<Option<String>>> {
         let column = df
             .column(name)
-            .map_err(|_| anyhow::anyhow!("{}: no column '{name}'", path.display()))?
-            .cast(&DataType::Float64)?;
-        let values = column.f64()?;
-        Ok((0..values.len())
-            .map(|i| values.get(i).unwrap_or(f64::NAN))
-            .collect())
-    };
-    let texts = |name: &str| -> anyhow::Result<Vec<String>> {
-        let column = df
-            .column(name)
-            .map_err(|_| anyhow::anyhow!("{}: no column '{name}'", path.display()))?
-            .cast(&DataType::String)?;
+            .map_err(|_| anyhow::anyhow!("{}: no column '{name}'", path.display()))?;
         let values = column.str()?;
         Ok((0..values.len())
-            .map(|i| values.get(i).unwrap_or("").to_string())
+            .map(|i| values.get(i).filter(|v| !v.is_empty()).map(str::to_string))
             .collect())
+    };
+    let damaged = |row: usize, name: &str, what: String| {
+        anyhow::anyhow!("{}: line {}, column '{name}': {what}", path.display(), row + 2)
+    };
+    // An empty field is a value the summary has none of (a std of one mission): NaN.
+    let numbers = |name: &str| -> anyhow::Result<Vec<f64>> {
+        column(name)?
+            .into_iter()
+            .enumerate()
+            .map(|(i, v)| match v {
+                None => Ok(f64::NAN),
+                Some(t) => t
+                    .parse::<f64>()
+                    .map_err(|_| damaged(i, name, format!("'{t}' is not a number"))),
+            })
+            .collect()
+    };
+    let texts = |name: &str| -> anyhow::Result<Vec<String>> {
+        column(name)?
+            .into_iter()
+            .enumerate()
+            .map(|(i, v)| v.ok_or_else(|| damaged(i, name, "no value (a row cut short?)".into())))
+            .collect()
     };
     let names = experiment.cell_parameter_names();
     let parameters: Vec<Vec<f64>> = names
@@ -308,11 +333,21 @@ pub fn read_summary(experiment: &Experiment, path: &Path) -> anyhow::Result<Vec<
             numbers(&format!("{m}_ci95"))?,
         ]);
     }
-    let (cell, n, incomplete) = (numbers("cell")?, numbers("n")?, numbers("incomplete")?);
+    let counts = |name: &str| -> anyhow::Result<Vec<usize>> {
+        texts(name)?
+            .into_iter()
+            .enumerate()
+            .map(|(i, t)| {
+                t.parse::<usize>()
+                    .map_err(|_| damaged(i, name, format!("'{t}' is not a count")))
+            })
+            .collect()
+    };
+    let (cell, n, incomplete) = (counts("cell")?, counts("n")?, counts("incomplete")?);
     let (solver, objective) = (texts("solver")?, texts("objective")?);
     Ok((0..df.height())
         .map(|i| SummaryRow {
-            cell: cell[i] as usize,
+            cell: cell[i],
             parameters: names
                 .iter()
                 .zip(&parameters)
@@ -320,8 +355,8 @@ pub fn read_summary(experiment: &Experiment, path: &Path) -> anyhow::Result<Vec<
                 .collect(),
             solver: solver[i].clone(),
             objective: objective[i].clone(),
-            n: n[i] as usize,
-            incomplete: incomplete[i] as usize,
+            n: n[i],
+            incomplete: incomplete[i],
             metrics: METRICS
                 .iter()
                 .zip(&metrics)

@@ -15,7 +15,7 @@ use std::io::{BufRead, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use uav_coalitions::generator::GeneratorError;
-use uav_coalitions::{generate, MissionReport, Objective, SolveContext, SolveError};
+use uav_coalitions::{generate, MissionReport, Objective, SolveContext, SolveError, Status};
 use uav_coalitions_solvers::mission_time_lower_bound;
 
 /// One finished unit: every parameter, every metric, the status, the seed and the version.
@@ -53,6 +53,10 @@ pub struct ResultRow {
     pub mean_coalition_size: Option<f64>,
     pub compute_ms: Option<f64>,
     pub unserved: usize,
+    /// Why the unserved locations were left: each cause once, in order of first location
+    /// (`not-detected+not-planned`); empty for a complete mission.
+    #[serde(default)]
+    pub unserved_cause: String,
     pub version: String,
 }
 
@@ -139,6 +143,7 @@ impl ResultRow {
             mean_coalition_size: None,
             compute_ms: None,
             unserved: 0,
+            unserved_cause: String::new(),
             version: uav_coalitions::VERSION.into(),
         }
     }
@@ -146,7 +151,8 @@ impl ResultRow {
     /// Fill the metrics from a solver's report.
     fn record(&mut self, report: &MissionReport) {
         self.status = report.status.as_str().into();
-        self.mission_time = Some(report.mission_time);
+        // An incomplete mission has no mission time; its other metrics describe the served part.
+        self.mission_time = report.is_complete().then_some(report.mission_time);
         self.coalition_time = Some(report.total_coalition_time);
         self.coalition_path_length = Some(report.total_coalition_path_length);
         self.total_distance = Some(report.total_distance);
@@ -155,6 +161,13 @@ impl ResultRow {
         self.mean_coalition_size = Some(report.mean_coalition_size);
         self.compute_ms = Some(report.compute_ms);
         self.unserved = report.unserved.len();
+        let mut causes: Vec<&str> = Vec::new();
+        for cause in &report.unserved_causes {
+            if !causes.contains(&cause.as_str()) {
+                causes.push(cause.as_str());
+            }
+        }
+        self.unserved_cause = causes.join("+");
     }
 
     /// Take the measured columns (status, metrics, unserved) of `other`.
@@ -169,6 +182,7 @@ impl ResultRow {
         self.mean_coalition_size = other.mean_coalition_size;
         self.compute_ms = other.compute_ms;
         self.unserved = other.unserved;
+        self.unserved_cause = other.unserved_cause.clone();
     }
 
     /// Whether the mission served every location (its metrics describe a whole mission).
@@ -186,6 +200,21 @@ pub struct Unit {
     pub solver: String,
     pub objective: Objective,
 }
+
+/// Every status a results row may carry: a solver's ([`Status`]) and the runner's own for
+/// units that gave no mission (no instance, no bound, a bound, a refused scenario).
+pub const ROW_STATUSES: [&str; 10] = [
+    Status::ALL[0].as_str(),
+    Status::ALL[1].as_str(),
+    Status::ALL[2].as_str(),
+    Status::ALL[3].as_str(),
+    Status::ALL[4].as_str(),
+    Status::ALL[5].as_str(),
+    "no-instance",
+    "bound",
+    "no-bound",
+    "needs-full-knowledge",
+];
 
 /// The pseudo-solver name of the LP bound in gap experiments.
 pub const BOUND: &str = "bound";
@@ -230,11 +259,27 @@ pub struct SharedRuns {
     memo: Mutex<HashMap<String, ResultRow>>,
 }
 
+/// A run stopped by its interrupt (Ctrl-C): the units finished before it are in the journal.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("interrupted: {saved} of {total} units are saved")]
+pub struct RunInterrupted {
+    /// Units of this shard in the journal, from earlier runs included.
+    pub saved: usize,
+    pub total: usize,
+}
+
+fn interrupted(options: &RunOptions) -> bool {
+    options
+        .interrupt
+        .is_some_and(|i| i.load(std::sync::atomic::Ordering::Relaxed))
+}
+
 fn run_unit(
     experiment: &Experiment,
     cell: &Cell,
     unit: &Unit,
     shared: Option<&SharedRuns>,
+    options: &RunOptions,
 ) -> anyhow::Result<ResultRow> {
     let seed = cell.instance_seed(experiment.seed, unit.rep);
     let mut row = ResultRow::new(experiment, cell, unit, seed);
@@ -279,8 +324,14 @@ fn run_unit(
         let solver = experiment.registry.get(&unit.solver)?.build(parameters)?;
         // The instance seed drives the solver's own draws: they follow the instance, never
         // the list of solvers, the thread count or the shard.
-        let context = SolveContext::new(unit.objective).with_seed(seed);
+        let mut context = SolveContext::new(unit.objective).with_seed(seed);
+        context.interrupt = options.interrupt;
         match solver.solve(&scenario, &context) {
+            // A solve cut short by the interrupt is no measurement: it is neither journaled
+            // nor shared, and runs again on resume.
+            Ok(_) if interrupted(options) => {
+                return Err(RunInterrupted { saved: 0, total: 0 }.into())
+            }
             Ok(report) => row.record(&report),
             Err(SolveError::NeedsFullKnowledge { .. }) => {
                 row.status = "needs-full-knowledge".into();
@@ -337,16 +388,24 @@ fn read_journal(path: &Path) -> anyhow::Result<Journal> {
     Ok(journal)
 }
 
-/// How to run: threads, shard, resume, progress (default: all cores, no shard, a fresh run,
-/// no progress bar).
+/// How to run: threads, shard, resume, progress, interrupt (default: all cores, no shard, a
+/// fresh run, no progress report, no interrupt).
 #[derive(Debug, Clone, Default)]
 pub struct RunOptions {
     pub jobs: Option<usize>,
     /// `(index, count)`: run units with `unit % count == index`.
     pub shard: Option<(usize, usize)>,
     pub resume: bool,
+    /// Report progress on stderr: a bar on a terminal, otherwise a line every
+    /// [`PROGRESS_EVERY`].
     pub progress: bool,
+    /// Set to stop the run: no unit starts after it, the running ones stop, and
+    /// [`run_units`] fails with [`RunInterrupted`].
+    pub interrupt: Option<&'static std::sync::atomic::AtomicBool>,
 }
+
+/// How often a run off a terminal (a batch job's log) prints a progress line.
+pub const PROGRESS_EVERY: std::time::Duration = std::time::Duration::from_secs(10);
 
 /// Run `units` on a rayon pool with a progress bar (`already` of the total done before), calling
 /// `on_row` as each finishes; the rows come back in the order of `units`.
@@ -359,8 +418,10 @@ pub fn execute_units(
     shared: Option<&SharedRuns>,
     on_row: &(dyn Fn(&ResultRow) -> anyhow::Result<()> + Sync),
 ) -> anyhow::Result<Vec<ResultRow>> {
-    let progress = if options.progress {
-        indicatif::ProgressBar::new((units.len() + already) as u64)
+    let total = units.len() + already;
+    let on_terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let progress = if options.progress && on_terminal {
+        indicatif::ProgressBar::new(total as u64)
     } else {
         indicatif::ProgressBar::hidden()
     };
@@ -370,6 +431,27 @@ pub fn execute_units(
     );
     progress.set_message(experiment.name.clone());
     progress.set_position(already as u64);
+    // Off a terminal the bar is hidden; a line now and then says how far the run is.
+    let started = std::time::Instant::now();
+    let finished = std::sync::atomic::AtomicUsize::new(already);
+    let last_line = Mutex::new(started);
+    let log_line = || {
+        let done = finished.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+        if !options.progress || on_terminal {
+            return;
+        }
+        let mut last = last_line.lock().expect("progress lock");
+        if last.elapsed() >= PROGRESS_EVERY || done == total {
+            *last = std::time::Instant::now();
+            let seconds = started.elapsed().as_secs_f64();
+            let fresh = done - already;
+            let left = (total - done) as f64 * seconds / fresh.max(1) as f64;
+            eprintln!(
+                "{}: {done}/{total} units, {seconds:.0} s, about {left:.0} s left",
+                experiment.name
+            );
+        }
+    };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(options.jobs.unwrap_or(0))
         .build()?;
@@ -380,19 +462,27 @@ pub fn execute_units(
         units
             .par_iter()
             .map(|unit| {
-                let row =
-                    run_unit(experiment, &cells[unit.cell], unit, shared).with_context(|| {
-                        format!(
+                if interrupted(options) {
+                    return Err(RunInterrupted { saved: 0, total: 0 }.into());
+                }
+                let row = run_unit(experiment, &cells[unit.cell], unit, shared, options)
+                    .map_err(|e| {
+                        // An interruption is not the unit's failure: it is not named.
+                        if e.is::<RunInterrupted>() {
+                            return e;
+                        }
+                        e.context(format!(
                             "unit {} (cell {}, repetition {}, solver {}, objective {})",
                             unit.index,
                             cells[unit.cell].describe(),
                             unit.rep,
                             unit.solver,
                             unit.objective
-                        )
+                        ))
                     })?;
                 on_row(&row)?;
                 progress.inc(1);
+                log_line();
                 Ok(row)
             })
             .collect()
@@ -453,6 +543,7 @@ pub fn run_units(
         .copied()
         .filter(|u| !done.contains_key(&u.index))
         .collect();
+    let written = std::sync::atomic::AtomicUsize::new(0);
     let writer = Mutex::new(
         std::fs::OpenOptions::new()
             .create(true)
@@ -473,9 +564,22 @@ pub fn run_units(
             let mut f = writer.lock().expect("writer lock");
             f.write_all(&line)?;
             f.flush()?;
+            written.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
             Ok(())
         },
-    )?;
+    )
+    .map_err(|e| {
+        if e.is::<RunInterrupted>() {
+            let saved = done.len() + written.load(std::sync::atomic::Ordering::Relaxed);
+            RunInterrupted {
+                saved,
+                total: mine.len(),
+            }
+            .into()
+        } else {
+            e
+        }
+    })?;
     let mut rows: BTreeMap<usize, ResultRow> = done;
     for r in results {
         rows.insert(r.unit, r);

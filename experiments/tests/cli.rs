@@ -121,7 +121,7 @@ fn bad_input_exits_2_naming_the_field() {
                 write_scenario(
                     dir.path(),
                     "unknown.json",
-                    r#"{"uavs":[{"x":1,"y":1,"capacity":[1]}],"locations":[{"x":5,"y":5,"requirement":[1]}],"wind":3}"#,
+                    r#"{"side":1000,"margin":100,"speed":10,"min_turn_radius":50,"sensor_range":1500,"uavs":[{"x":1,"y":1,"heading_deg":0,"capacity":[1]}],"locations":[{"x":5,"y":5,"requirement":[1]}],"wind":3}"#,
                 ),
                 "--solver".into(),
                 "ptcfa".into(),
@@ -134,12 +134,38 @@ fn bad_input_exits_2_naming_the_field() {
                 write_scenario(
                     dir.path(),
                     "negative.json",
-                    r#"{"min_turn_radius":-5,"uavs":[{"x":1,"y":1,"capacity":[1]}],"locations":[{"x":5,"y":5,"requirement":[1]}]}"#,
+                    r#"{"side":1000,"margin":100,"speed":10,"min_turn_radius":-5,"sensor_range":1500,"uavs":[{"x":1,"y":1,"heading_deg":0,"capacity":[1]}],"locations":[{"x":5,"y":5,"requirement":[1]}]}"#,
                 ),
                 "--solver".into(),
                 "ocfa".into(),
             ],
             "min_turn_radius",
+        ),
+        (
+            vec![
+                "solve".into(),
+                write_scenario(
+                    dir.path(),
+                    "no_speed.json",
+                    r#"{"side":1000,"margin":100,"min_turn_radius":50,"sensor_range":1500,"uavs":[{"x":1,"y":1,"heading_deg":0,"capacity":[1]}],"locations":[{"x":5,"y":5,"requirement":[1]}]}"#,
+                ),
+                "--solver".into(),
+                "ptcfa".into(),
+            ],
+            "missing field `speed`",
+        ),
+        (
+            vec![
+                "solve".into(),
+                write_scenario(
+                    dir.path(),
+                    "no_heading.json",
+                    r#"{"side":1000,"margin":100,"speed":10,"min_turn_radius":50,"sensor_range":1500,"uavs":[{"x":1,"y":1,"heading_deg":0,"capacity":[1]},{"x":1,"y":1,"capacity":[1]}],"locations":[{"x":5,"y":5,"requirement":[1]}]}"#,
+                ),
+                "--solver".into(),
+                "ptcfa".into(),
+            ],
+            "uavs[1]: missing field `heading_deg`",
         ),
         (
             vec![
@@ -156,7 +182,7 @@ fn bad_input_exits_2_naming_the_field() {
                 write_scenario(
                     dir.path(),
                     "ok.json",
-                    r#"{"uavs":[{"x":1,"y":1,"capacity":[1]}],"locations":[{"x":5,"y":5,"requirement":[1]}]}"#,
+                    r#"{"side":1000,"margin":100,"speed":10,"min_turn_radius":50,"sensor_range":1500,"uavs":[{"x":1,"y":1,"heading_deg":0,"capacity":[1]}],"locations":[{"x":5,"y":5,"requirement":[1]}]}"#,
                 ),
                 "--solver".into(),
                 "simplex".into(),
@@ -608,14 +634,15 @@ fn no_input_panics_aborts_or_hangs() {
         );
     }
     // Scenario files past the model's limits name the field.
-    let big = r#"{ "uavs": [ { "x": 120.0, "y": 300.0, "capacity": [2000000] } ],
+    let big = r#"{ "side": 1000, "margin": 100, "speed": 10, "min_turn_radius": 50, "sensor_range": 1500,
+        "uavs": [ { "x": 120.0, "y": 300.0, "heading_deg": 0, "capacity": [2000000] } ],
         "locations": [ { "x": 400.0, "y": 410.0, "requirement": [1] } ] }"#;
     let path = write_scenario(dir.path(), "big.json", big);
     let o = uavc(&["solve", &path, "--solver", "ptcfa"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("uavs[0].capacity[0]"), "{}", stderr(&o));
     let far = big
-        .replace("\"uavs\"", "\"side\": 1e30, \"uavs\"")
+        .replace("\"side\": 1000", "\"side\": 1e30")
         .replace("2000000", "2");
     let path = write_scenario(dir.path(), "far.json", &far);
     let o = uavc(&["solve", &path, "--solver", "ptcfa"]);

@@ -8,12 +8,13 @@
 
 use crate::descriptor::{SolverDescriptor, SolverInfo, SolverKind};
 use crate::options::NoOptions;
-use crate::ptcfa::covering_prefix;
+use crate::ptcfa::{covering_prefix, PtcfaRule};
+use std::time::Instant;
 use crate::run_online_solver;
 use good_lp::{constraint, variable, Expression, ProblemVariables, Solution, SolverModel};
 use uav_coalitions::coalition::covers;
 use uav_coalitions::engine::{Candidate, CoalitionRule, RuleError};
-use uav_coalitions::{MissionReport, Scenario, SolveContext, SolveError, Solver};
+use uav_coalitions::{MissionReport, Scenario, SolveContext, SolveError, Solver, Status};
 
 /// The MILP backend, chosen by cargo feature (see `solvers/Cargo.toml`).
 #[cfg(not(feature = "highs"))]
@@ -131,13 +132,62 @@ pub fn descriptor() -> SolverDescriptor {
     )
 }
 
+/// OCFA within a wall-clock limit: once it has passed (or the solve is interrupted), the
+/// remaining decisions take PTCFA's coalition (the same arrival T*, without the MILP's smallest
+/// cover), so the mission still completes, and the report says `budget-exceeded` (or
+/// `interrupted`).
+struct WithDeadline<'c> {
+    deadline: Option<Instant>,
+    context: &'c SolveContext,
+    late: bool,
+    interrupted: bool,
+}
+
+impl CoalitionRule for WithDeadline<'_> {
+    fn choose(
+        &mut self,
+        location: usize,
+        requirement: &[u32],
+        candidates: &[Candidate],
+    ) -> Result<Option<Vec<usize>>, RuleError> {
+        if !self.late && self.context.interrupted() {
+            self.late = true;
+            self.interrupted = true;
+        }
+        if !self.late && self.deadline.is_some_and(|d| Instant::now() >= d) {
+            self.late = true;
+        }
+        if self.late {
+            PtcfaRule.choose(location, requirement, candidates)
+        } else {
+            OcfaRule.choose(location, requirement, candidates)
+        }
+    }
+}
+
 impl Solver for Ocfa {
     fn solve(
         &self,
         scenario: &Scenario,
         context: &SolveContext,
     ) -> Result<MissionReport, SolveError> {
-        run_online_solver(Ocfa::NAME, scenario, context, &mut OcfaRule)
+        let mut rule = WithDeadline {
+            deadline: context
+                .time_limit
+                .and_then(|t| Instant::now().checked_add(t)),
+            context,
+            late: false,
+            interrupted: false,
+        };
+        let mut report = run_online_solver(Ocfa::NAME, scenario, context, &mut rule)?;
+        if rule.late && report.status == Status::Heuristic {
+            report.status = if rule.interrupted {
+                Status::Interrupted
+            } else {
+                Status::BudgetExceeded
+            };
+        }
+        Ok(report)
     }
 }
 

@@ -19,6 +19,7 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use std::time::Instant;
 use uav_coalitions::coalition::covers;
 use uav_coalitions::plan::PlanSimulator;
+use uav_coalitions::solver::Progress;
 use uav_coalitions::{
     MissionReport, Objective, Plan, Scenario, SolveContext, SolveError, Solver, Status,
 };
@@ -40,10 +41,8 @@ pub const UNSERVED_PENALTY: f64 = 1e9;
 /// `offset + per_unserved · unserved + per_uncovered · uncovered + objective`.
 ///
 /// Lexicographic by construction. Any (partial) plan's objective is below the scenario's
-/// bound `B = M · L / v`, where `L = 2πr + 2r + √2 (side + 2r)` bounds one coalition's
-/// stretched path (an arc of at most a turn, then a straight from a point of the search flight,
-/// which stays within `2r` of the area, to a location) and each of the M coalitions waits at
-/// most for the previous arrivals. So with `per_uncovered ≥ 2B`, `per_unserved ≥
+/// bound `B = M · L / v`, where `L` ([`Scenario::coalition_path_bound`]) bounds one coalition's
+/// stretched path and each of the M coalitions waits at most for the previous arrivals. So with `per_uncovered ≥ 2B`, `per_unserved ≥
 /// per_uncovered · (U + 1)` (U the scenario's total requirement) and `offset ≥ 2B`, one more
 /// unserved location outweighs any uncovered units and objective, and one more uncovered unit
 /// outweighs any objective. For scenarios where the fixed weights 10⁹, 10⁶ and 10⁴ already
@@ -57,10 +56,7 @@ pub struct Penalty {
 
 impl Penalty {
     pub fn for_scenario(scenario: &Scenario) -> Penalty {
-        let r = scenario.min_turn_radius;
-        let path_bound = std::f64::consts::TAU * r
-            + 2.0 * r
-            + std::f64::consts::SQRT_2 * (scenario.side + 2.0 * r);
+        let path_bound = scenario.coalition_path_bound();
         let objective_bound = scenario.locations.len() as f64 * path_bound / scenario.speed;
         let total_requirement: f64 = scenario
             .locations
@@ -259,13 +255,55 @@ pub fn fitness(sim: &PlanSimulator<'_>, objective: Objective) -> f64 {
 struct PlanCost<'a, 's> {
     start: &'a PlanSimulator<'s>,
     objective: Objective,
+    /// Past it, particles are not decoded: they cost +∞, so the best found before stands, and
+    /// the executor's timeout ends the run at the iteration's end.
+    deadline: Option<Instant>,
+    context: &'a SolveContext,
+    started: Instant,
+    stop: &'a Stop,
+    /// Particles decoded, and the best complete plan's objective so far (for progress reports).
+    seen: std::sync::Mutex<(u64, f64)>,
+}
+
+/// Why a swarm stopped before its iterations: the time limit or an interruption.
+#[derive(Default)]
+struct Stop {
+    timed_out: std::sync::atomic::AtomicBool,
+    interrupted: std::sync::atomic::AtomicBool,
 }
 
 impl CostFunction for PlanCost<'_, '_> {
     type Param = Vec<f64>;
     type Output = f64;
     fn cost(&self, particle: &Vec<f64>) -> Result<f64, argmin::core::Error> {
-        Ok(fitness(&decode(self.start, particle), self.objective))
+        use std::sync::atomic::Ordering::Relaxed;
+        if self.context.interrupted() {
+            self.stop.interrupted.store(true, Relaxed);
+            return Ok(f64::INFINITY);
+        }
+        if self.deadline.is_some_and(|d| Instant::now() >= d) {
+            self.stop.timed_out.store(true, Relaxed);
+            return Ok(f64::INFINITY);
+        }
+        let decoded = decode(self.start, particle);
+        let value = fitness(&decoded, self.objective);
+        if self.context.progress.is_some() {
+            let objective = objective_value(&decoded, self.objective);
+            let mut seen = self.seen.lock().expect("progress lock");
+            seen.0 += 1;
+            let improved = decoded.all_served() && objective < seen.1;
+            if improved {
+                seen.1 = objective;
+            }
+            self.context.report(Progress {
+                elapsed: self.started.elapsed(),
+                evaluations: seen.0,
+                best: seen.1.is_finite().then_some(seen.1),
+                bound: None,
+                improved,
+            });
+        }
+        Ok(value)
     }
 }
 
@@ -277,6 +315,22 @@ impl Pso {
         objective: Objective,
         seed: u64,
     ) -> Result<(Plan, f64), SolveError> {
+        let context = SolveContext::new(objective).with_seed(seed);
+        self.best_plan_in(scenario, &context)
+            .map(|(plan, value, _)| (plan, value))
+    }
+
+    /// [`Pso::best_plan`] with the context's objective, seed, time limit, interrupt and
+    /// progress sink; the status says whether the limit (`budget-exceeded`) or an interruption
+    /// ended the run before its iterations, `heuristic` otherwise.
+    pub fn best_plan_in(
+        &self,
+        scenario: &Scenario,
+        context: &SolveContext,
+    ) -> Result<(Plan, f64, Status), SolveError> {
+        let (objective, seed, time_limit) = (context.objective, context.seed, context.time_limit);
+        let started = Instant::now();
+        let deadline = time_limit.and_then(|t| started.checked_add(t));
         scenario.validate()?;
         let start = crate::full_knowledge_simulator("pso", scenario, FORMATION_CACHE_ENTRIES)?;
         let dims = scenario.uavs.len() * scenario.locations.len();
@@ -303,14 +357,35 @@ impl Pso {
             .with_social_factor(o.social)
             .map_err(backend)?
             .with_rng_generator(Xoshiro256PlusPlus::seed_from_u64(seed));
+        let stop = Stop::default();
         let problem = PlanCost {
             start: &start,
             objective,
+            deadline,
+            context,
+            started,
+            stop: &stop,
+            seen: std::sync::Mutex::new((0, f64::INFINITY)),
         };
-        let result = Executor::new(problem, swarm)
-            .configure(|state| state.max_iters(o.iterations))
-            .run()
-            .map_err(backend)?;
+        let mut executor =
+            Executor::new(problem, swarm).configure(|state| state.max_iters(o.iterations));
+        if let Some(limit) = time_limit {
+            executor = executor.timeout(limit.saturating_sub(started.elapsed()));
+        }
+        let result = executor.run().map_err(backend)?;
+        use std::sync::atomic::Ordering::Relaxed;
+        let status = if stop.interrupted.load(Relaxed) {
+            Status::Interrupted
+        } else if stop.timed_out.load(Relaxed)
+            || matches!(
+                result.state().get_termination_reason(),
+                Some(argmin::core::TerminationReason::Timeout)
+            )
+        {
+            Status::BudgetExceeded
+        } else {
+            Status::Heuristic
+        };
         let best = result
             .state()
             .get_best_param()
@@ -319,7 +394,7 @@ impl Pso {
                 reason: "the swarm returned no particle".into(),
             })?;
         let decoded = decode(&start, &best.position);
-        Ok((decoded.plan(), fitness(&decoded, objective)))
+        Ok((decoded.plan(), fitness(&decoded, objective), status))
     }
 }
 
@@ -330,15 +405,8 @@ impl Solver for Pso {
         context: &SolveContext,
     ) -> Result<MissionReport, SolveError> {
         let started = Instant::now();
-        let (plan, _) = self.best_plan(scenario, context.objective, context.seed)?;
-        plan_report(
-            Pso::NAME,
-            scenario,
-            context,
-            &plan,
-            Status::Heuristic,
-            started,
-        )
+        let (plan, _, status) = self.best_plan_in(scenario, context)?;
+        plan_report(Pso::NAME, scenario, context, &plan, status, started)
     }
 }
 

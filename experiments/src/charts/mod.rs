@@ -11,6 +11,7 @@
 //!
 //! [`SeriesStyle`]: crate::figure::style::SeriesStyle
 
+mod errorbar;
 mod render;
 
 pub use render::Look;

@@ -1,6 +1,7 @@
 //! Drawing a line chart's panels: the look (canvas, fonts, legend), the axis ranges, points set
 //! apart, lines clipped to the axes, markers and error bars.
 
+use super::errorbar::ErrorBarElement;
 use super::{axis_title, format_value, tick_label, Panel};
 use crate::figure::style::{
     DashedPolyline, LegendPosition, LegendSample, Length, MarkerElement, Polyline, SeriesStyle,
@@ -386,14 +387,13 @@ impl LineChart {
                         .iter()
                         .filter(|p| inside(p.0, p.1))
                         .map(|&(x, y, ci)| {
-                            // Error bars stop at the axis' ends (0, or the log axis' lower end).
-                            let low = (y - ci).max(y_low);
-                            let high = (y + ci).min(y_high);
-                            ErrorBar::new_vertical(
+                            // Error bars stop at the axis' ends (0, or the log axis' lower
+                            // end), and an end cut there is drawn as cut.
+                            let (low, high) = (y - ci, y + ci);
+                            ErrorBarElement::new(
                                 x,
-                                low,
-                                y,
-                                high,
+                                (low.max(y_low), low < y_low),
+                                (high.min(y_high), high > y_high),
                                 style.color.stroke_width(canvas.px_u32(0.6)),
                                 (radius * 2.0) as u32,
                             )

@@ -37,61 +37,117 @@ pub struct CompareArgs {
     out: Option<PathBuf>,
 }
 
-/// The observations of `metric` in a results table (read once).
-pub(crate) struct ResultsTable(DataFrame);
+/// The observations of `metric` in a results table (read once, every value checked).
+pub(crate) struct ResultsTable {
+    path: PathBuf,
+    /// Every column as text, so that a damaged value is refused rather than read as missing.
+    frame: DataFrame,
+}
 
 impl ResultsTable {
     pub(crate) fn read(path: &Path) -> anyhow::Result<Self> {
-        // Instance seeds use all 64 bits.
-        let seed = Schema::from_iter([Field::new("seed".into(), DataType::UInt64)]);
-        let df = CsvReadOptions::default()
+        let frame = CsvReadOptions::default()
             .with_has_header(true)
-            .with_infer_schema_length(None)
-            .with_schema_overwrite(Some(Arc::new(seed)))
+            .with_infer_schema_length(Some(0))
             .try_into_reader_with_file_path(Some(path.into()))
             .and_then(|r| r.finish())
             .or_else(|e| {
                 let first = e.to_string().lines().next().unwrap_or("").to_string();
                 bad_input(format!("{}: {first}", path.display()))
             })?;
-        Ok(ResultsTable(df))
+        Ok(ResultsTable {
+            path: path.to_path_buf(),
+            frame,
+        })
     }
 
-    fn column(&self, name: &str, dtype: &DataType) -> anyhow::Result<Column> {
-        match self.0.column(name) {
-            Ok(c) => Ok(c.cast(dtype)?),
-            Err(_) => bad_input(format!("the results table has no column '{name}'")),
+    /// A column's values as text, `None` where the field is empty; a missing column is bad
+    /// input naming it.
+    fn texts(&self, name: &str) -> anyhow::Result<Vec<Option<String>>> {
+        let Ok(column) = self.frame.column(name) else {
+            return bad_input(format!(
+                "{}: the results table has no column '{name}'",
+                self.path.display()
+            ));
+        };
+        let values = column.str()?;
+        Ok((0..values.len())
+            .map(|i| values.get(i).filter(|v| !v.is_empty()).map(str::to_string))
+            .collect())
+    }
+
+    /// A damaged field: the file, its line (the header is line 1) and the column.
+    fn damaged<T>(&self, row: usize, name: &str, what: String) -> anyhow::Result<T> {
+        bad_input(format!(
+            "{}: line {}, column '{name}': {what}",
+            self.path.display(),
+            row + 2
+        ))
+    }
+
+    /// A column every row must fill, parsed with `parse`.
+    fn required<T>(
+        &self,
+        name: &str,
+        parse: impl Fn(&str) -> Option<T>,
+        expected: &str,
+    ) -> anyhow::Result<Vec<T>> {
+        let mut out = Vec::new();
+        for (i, v) in self.texts(name)?.into_iter().enumerate() {
+            match v.as_deref().map(|t| (t, parse(t))) {
+                Some((_, Some(x))) => out.push(x),
+                Some((t, None)) => return self.damaged(i, name, format!("'{t}' is not {expected}")),
+                None => {
+                    return self.damaged(i, name, "no value (a row cut short?)".to_string())
+                }
+            }
         }
+        Ok(out)
+    }
+
+    /// A column whose empty fields mean "no value" (a metric of a unit that did not run).
+    fn optional_numbers(&self, name: &str) -> anyhow::Result<Vec<Option<f64>>> {
+        let mut out = Vec::new();
+        for (i, v) in self.texts(name)?.into_iter().enumerate() {
+            match v {
+                None => out.push(None),
+                Some(t) => match t.parse::<f64>() {
+                    Ok(x) if !x.is_nan() => out.push(Some(x)),
+                    _ => return self.damaged(i, name, format!("'{t}' is not a number")),
+                },
+            }
+        }
+        Ok(out)
     }
 
     pub(crate) fn observations(&self, metric: &str) -> anyhow::Result<Vec<Observation>> {
-        let u = |name: &str| -> anyhow::Result<Vec<Option<u64>>> {
-            let c = self.column(name, &DataType::UInt64)?;
-            let ca = c.u64()?;
-            Ok((0..ca.len()).map(|i| ca.get(i)).collect())
-        };
-        let f = |name: &str| -> anyhow::Result<Vec<Option<f64>>> {
-            let c = self.column(name, &DataType::Float64)?;
-            let ca = c.f64()?;
-            Ok((0..ca.len()).map(|i| ca.get(i)).collect())
-        };
-        let s = |name: &str| -> anyhow::Result<Vec<String>> {
-            let c = self.column(name, &DataType::String)?;
-            let ca = c.str()?;
-            Ok((0..ca.len())
-                .map(|i| ca.get(i).unwrap_or("").to_string())
-                .collect())
-        };
-        let (cell, rep, seed, unserved) = (u("cell")?, u("rep")?, u("seed")?, u("unserved")?);
-        let (solver, objective, status) = (s("solver")?, s("objective")?, s("status")?);
-        let (mission_time, value) = (f("mission_time")?, f(metric)?);
-        Ok((0..self.0.height())
+        let count = |t: &str| t.parse::<u64>().ok();
+        let text = |t: &str| Some(t.to_string());
+        let cell = self.required("cell", count, "a count")?;
+        let rep = self.required("rep", count, "a count")?;
+        let seed = self.required("seed", count, "a seed (an unsigned 64-bit integer)")?;
+        let unserved = self.required("unserved", count, "a count")?;
+        let solver = self.required("solver", text, "a solver name")?;
+        let objective = self.required(
+            "objective",
+            |t| t.parse::<Objective>().ok().map(|_| t.to_string()),
+            "an objective (mission-time, coalition-time)",
+        )?;
+        let known = crate::runner::ROW_STATUSES.join(", ");
+        let status = self.required(
+            "status",
+            |t| crate::runner::ROW_STATUSES.contains(&t).then(|| t.to_string()),
+            &format!("a status ({known})"),
+        )?;
+        let mission_time = self.optional_numbers("mission_time")?;
+        let value = self.optional_numbers(metric)?;
+        Ok((0..self.frame.height())
             .map(|i| {
-                let complete = unserved[i] == Some(0) && mission_time[i].is_some();
+                let complete = unserved[i] == 0 && mission_time[i].is_some();
                 Observation {
-                    cell: cell[i].unwrap_or(0) as usize,
-                    rep: rep[i].unwrap_or(0) as usize,
-                    seed: seed[i].unwrap_or(0),
+                    cell: cell[i] as usize,
+                    rep: rep[i] as usize,
+                    seed: seed[i],
                     solver: solver[i].clone(),
                     objective: objective[i].clone(),
                     status: status[i].clone(),

@@ -143,8 +143,14 @@ pub fn run(args: GapArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
         shard: None,
         resume: false,
         progress: true,
+        interrupt: Some(crate::interrupt::install()),
     };
-    let rows = execute_units(&experiment, cells, &pending, &options, 0, None, &|_| Ok(()))?;
+    let rows = execute_units(&experiment, cells, &pending, &options, 0, None, &|_| Ok(()))
+        .map_err(|e| match e.downcast::<crate::runner::RunInterrupted>() {
+            // Nothing is kept: `uavc gap` writes its table only at the end.
+            Ok(_) => crate::error::Interrupted("interrupted: nothing was written".into()).into(),
+            Err(e) => e,
+        })?;
     if let Some(r) = rows.iter().find(|r| r.status == "no-instance") {
         return bad_input(format!(
             "--uavs {} --locations {} --types {}: the generator's feasibility filter cannot be met",

@@ -12,6 +12,7 @@ pub mod merge;
 pub mod paper;
 pub mod plot;
 pub mod run;
+pub mod schema;
 pub mod solve;
 pub mod solvers;
 

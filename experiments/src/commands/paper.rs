@@ -2,7 +2,8 @@
 
 use crate::paper::paper_experiments;
 use crate::pipeline::execute;
-use crate::runner::{RunOptions, SharedRuns};
+use crate::error::Interrupted;
+use crate::runner::{RunInterrupted, RunOptions, SharedRuns};
 use clap::Args;
 use std::num::NonZeroUsize;
 use std::path::PathBuf;
@@ -34,6 +35,7 @@ pub fn run(args: PaperArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
         shard: None,
         resume: true,
         progress: true,
+        interrupt: Some(crate::interrupt::install()),
     };
     for (i, experiment) in experiments.iter().enumerate() {
         let dir = args.out.join(&experiment.name);
@@ -48,7 +50,25 @@ pub fn run(args: PaperArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
             }
         }
         let t = std::time::Instant::now();
-        execute(experiment, &dir, &options, Some(&shared))?;
+        execute(experiment, &dir, &options, Some(&shared)).map_err(|e| {
+            match e.downcast::<RunInterrupted>() {
+                Ok(stopped) => {
+                    let mut command = format!("uavc paper --out {} --resume", args.out.display());
+                    if let Some(reps) = args.reps {
+                        command.push_str(&format!(" --reps {reps}"));
+                    }
+                    Interrupted(format!(
+                        "{}: {stopped} in {} ({} of {} manifests done before it); resume with: {command}",
+                        experiment.name,
+                        dir.join("rows.jsonl").display(),
+                        i,
+                        experiments.len()
+                    ))
+                    .into()
+                }
+                Err(e) => e,
+            }
+        })?;
         eprintln!(
             "[{}/{}] {:<22} {:>8.1} s  {}",
             i + 1,

@@ -102,7 +102,14 @@ pub fn run(args: PlotArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
         None
     };
     let table = match comparison {
-        Some(_) => Some(ResultsTable::read(&results_path)?),
+        Some(_) => {
+            let table = ResultsTable::read(&results_path)?;
+            // Every value is checked before any file is written.
+            for metric in crate::manifest::METRICS {
+                table.observations(metric)?;
+            }
+            Some(table)
+        }
         None => None,
     };
     let out = args.out.clone().unwrap_or_else(|| args.dir.clone());

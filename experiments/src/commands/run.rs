@@ -2,7 +2,8 @@
 
 use super::{load_manifest, parse_shard};
 use crate::pipeline::execute;
-use crate::runner::RunOptions;
+use crate::error::Interrupted;
+use crate::runner::{RunInterrupted, RunOptions};
 use clap::Args;
 use std::num::NonZeroUsize;
 use std::path::PathBuf;
@@ -42,9 +43,34 @@ pub fn run(args: RunArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
         shard,
         resume: args.resume,
         progress: true,
+        interrupt: Some(crate::interrupt::install()),
     };
     let started = std::time::Instant::now();
-    execute(&experiment, &out, &options, None)?;
+    execute(&experiment, &out, &options, None).map_err(|e| {
+        match e.downcast::<RunInterrupted>() {
+            Ok(stopped) => {
+                // The exact command that finishes the run, with the options of this one.
+                let mut command = format!(
+                    "uavc run {} --out {} --resume",
+                    args.manifest.display(),
+                    out.display()
+                );
+                if let Some(reps) = args.reps {
+                    command.push_str(&format!(" --reps {reps}"));
+                }
+                if let Some(shard) = &args.shard {
+                    command.push_str(&format!(" --shard {shard}"));
+                }
+                Interrupted(format!(
+                    "{}: {stopped} in {}; resume with: {command}",
+                    experiment.name,
+                    out.join("rows.jsonl").display()
+                ))
+                .into()
+            }
+            Err(e) => e,
+        }
+    })?;
     eprintln!(
         "{}: done in {:.1} s, written to {}",
         experiment.name,

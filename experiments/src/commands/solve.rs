@@ -7,7 +7,11 @@ use clap::Args;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Duration;
-use uav_coalitions::{Objective, SolveContext};
+use crate::error::Interrupted;
+use crate::output::write_atomic;
+use crate::progress::{SolveProgress, TracePoint};
+use std::path::Path;
+use uav_coalitions::{MissionReport, Objective, SolveContext, Status};
 use uav_coalitions_solvers::Registry;
 
 /// An objective flag: `mission-time` or `coalition-time`.
@@ -28,13 +32,18 @@ pub struct SolveArgs {
     /// Seed of the solver's random draws (seeded solvers only).
     #[arg(long, default_value_t = 0, alias = "pso-seed")]
     seed: u64,
-    /// Wall-clock limit in seconds; a search that reaches it reports `budget-exceeded` (results
-    /// then depend on the machine).
+    /// Wall-clock limit in seconds, honoured by every built-in solver; a search that reaches it
+    /// reports `budget-exceeded` with the best mission found (results then depend on the
+    /// machine). OCFA takes PTCFA's coalitions for the decisions left after it.
     #[arg(long)]
     time_limit: Option<f64>,
     /// Print the report as JSON.
     #[arg(long)]
     json: bool,
+    /// Write each improvement of the best mission to this CSV file: elapsed seconds, the
+    /// solver's evaluations, the best objective and the bound where the solver has one.
+    #[arg(long)]
+    trace: Option<PathBuf>,
     #[command(flatten)]
     parameters: SolverArgs,
 }
@@ -45,30 +54,83 @@ pub fn run(args: SolveArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
             Ok(d) if s > 0.0 => Some(d),
             _ => {
                 return bad_input(format!(
-                    "--time-limit must be a positive number of seconds, got {s:e}"
+                    "--time-limit must be a positive number of seconds, got {s}"
                 ))
             }
         },
         None => None,
     };
+    if let Some(path) = &args.trace {
+        check_writable(path)?;
+    }
     let scenario = load_scenario(&args.scenario)?;
     for w in scenario.warnings() {
         eprintln!("warning: {w}");
     }
+    // The sink lives as long as the process; a solve reports to it from its own thread.
+    let progress: &'static SolveProgress = Box::leak(Box::new(SolveProgress::new(&args.solver)));
     let context = SolveContext::new(args.objective)
         .with_seed(args.seed)
-        .with_time_limit(time_limit);
-    let report = solve_with(
+        .with_time_limit(time_limit)
+        .with_interrupt(crate::interrupt::install())
+        .with_progress(progress);
+    let solved = solve_with(
         registry,
         &args.solver,
         &args.parameters,
         &scenario,
         &context,
-    )?;
+    );
+    progress.finish();
+    let report = solved?;
+    if let Some(path) = &args.trace {
+        write_atomic(path, trace_csv(&progress.trace()).as_bytes())?;
+    }
     if args.json {
         outln!("{}", report.to_json());
-        return Ok(());
+    } else {
+        print_report(&report)?;
     }
+    if report.status == Status::Interrupted {
+        return Err(Interrupted(
+            "interrupted: the best mission found before Ctrl-C is printed above".into(),
+        )
+        .into());
+    }
+    Ok(())
+}
+
+/// A file that can be written: its folder exists (checked before any work is done).
+fn check_writable(path: &Path) -> anyhow::Result<()> {
+    let parent = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    if !parent.is_dir() {
+        return bad_input(format!(
+            "--trace {}: the folder {} does not exist",
+            path.display(),
+            parent.display()
+        ));
+    }
+    Ok(())
+}
+
+/// The incumbent trace as CSV, full precision.
+fn trace_csv(points: &[TracePoint]) -> String {
+    let mut csv = String::from("seconds,evaluations,best,bound\n");
+    for p in points {
+        let bound = p.bound.map_or(String::new(), |b| b.to_string());
+        csv.push_str(&format!(
+            "{},{},{},{bound}\n",
+            p.seconds, p.evaluations, p.best
+        ));
+    }
+    csv
+}
+
+/// The report as text: the coalitions, then the totals.
+fn print_report(report: &MissionReport) -> anyhow::Result<()> {
     let mut table = Table::new(&[
         "location",
         "agents",
@@ -105,7 +167,17 @@ pub fn run(args: SolveArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
         report.status
     );
     out!("{}", table.render());
-    outln!("mission time            {:.2} s", report.mission_time);
+    match report.incomplete_reason() {
+        None => outln!("mission time            {:.2} s", report.mission_time),
+        Some(reason) => {
+            // No mission time: what follows describes only the served part.
+            outln!("mission time            none: INCOMPLETE, {reason}");
+            outln!(
+                "last arrival            {:.2} s (served part only)",
+                report.mission_time
+            );
+        }
+    }
     outln!(
         "total coalition time    {:.2} s",
         report.total_coalition_time
@@ -121,8 +193,5 @@ pub fn run(args: SolveArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
         report.mean_coalition_size
     );
     outln!("compute time            {:.3} ms", report.compute_ms);
-    if !report.unserved.is_empty() {
-        outln!("unserved locations      {:?}", report.unserved);
-    }
     Ok(())
 }

@@ -55,13 +55,14 @@ pub mod schedule;
 use crate::descriptor::{SolverDescriptor, SolverInfo, SolverKind};
 use crate::options::{at_least_one, positive_seconds, ParameterError, SolverOptions};
 use crate::{plan_report, Ptcfa};
-use operators::{destroy, repair, Destroy, Repair, Weights};
+use operators::{destroy, repair_until, Destroy, Repair, Weights};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use routes::{descend, Move};
 use schedule::{Previews, Schedule};
 use std::time::{Duration, Instant};
 use uav_coalitions::plan::{PlanSimulator, PlannedCoalition};
+use uav_coalitions::solver::Progress;
 use uav_coalitions::{
     MissionReport, Objective, Plan, Scenario, SolveContext, SolveError, Solver, Status,
 };
@@ -183,6 +184,11 @@ pub fn descriptor() -> SolverDescriptor {
 #[derive(Debug, Clone, PartialEq)]
 pub struct AlnsRun {
     pub plan: Plan,
+    /// Whether a time limit (`max_seconds` or the context's) ended the search before its
+    /// iteration and formation budgets.
+    pub timed_out: bool,
+    /// Whether the context's interrupt ended the search.
+    pub interrupted: bool,
     /// The best plan's objective as the plan simulator computes it (what the engine reports).
     pub value: f64,
     /// The start plan's objective.
@@ -222,6 +228,20 @@ impl Alns {
         seed: u64,
         time_limit: Option<Duration>,
     ) -> Result<AlnsRun, SolveError> {
+        let context = SolveContext::new(objective)
+            .with_seed(seed)
+            .with_time_limit(time_limit);
+        self.search_in(scenario, &context)
+    }
+
+    /// [`Alns::search`] with the context's objective, seed and time limit, stopping when it is
+    /// interrupted and reporting each new best to its progress sink.
+    pub fn search_in(
+        &self,
+        scenario: &Scenario,
+        context: &SolveContext,
+    ) -> Result<AlnsRun, SolveError> {
+        let (objective, seed, time_limit) = (context.objective, context.seed, context.time_limit);
         scenario.validate()?;
         let started = Instant::now();
         let start = crate::full_knowledge_simulator(Alns::NAME, scenario, FORMATION_CACHE_ENTRIES)?;
@@ -234,15 +254,41 @@ impl Alns {
         .flatten()
         .min();
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let timed_out = std::cell::Cell::new(false);
+        let interrupted = std::cell::Cell::new(false);
+        // The best complete plan's objective so far, for progress reports.
+        let best_so_far: std::cell::Cell<Option<f64>> = std::cell::Cell::new(None);
+        let evaluations_so_far = std::cell::Cell::new(0u64);
+        let late = || {
+            if context.interrupted() {
+                interrupted.set(true);
+                return true;
+            }
+            let elapsed = started.elapsed();
+            // Called between insertions and moves: the sink hears that the search goes on
+            // (it decides how often to show it), in the construction of the start as well.
+            context.report(Progress {
+                elapsed,
+                evaluations: evaluations_so_far.get(),
+                best: best_so_far.get(),
+                bound: None,
+                improved: false,
+            });
+            let late = deadline.is_some_and(|d| elapsed >= d);
+            if late {
+                timed_out.set(true);
+            }
+            late
+        };
 
-        let mut current = initial_schedule(scenario, &start, objective, o.member_sets, &mut rng)?;
+        let mut current =
+            initial_schedule(scenario, &start, objective, o.member_sets, &mut rng, &late)?;
         let at_start = current.previews();
         let spent = |s: &Schedule<'_>| s.evaluations() - at_start.scored;
         let formed = |s: &Schedule<'_>| s.previews().formations - at_start.formations;
         let exhausted = |s: &Schedule<'_>| {
-            formed(s) >= o.formations
-                || o.evaluations.is_some_and(|e| spent(s) >= e)
-                || deadline.is_some_and(|d| started.elapsed() >= d)
+            // The deterministic budgets are checked first: the clock binds only before them.
+            formed(s) >= o.formations || o.evaluations.is_some_and(|e| spent(s) >= e) || late()
         };
         let start_value = objective_value(&current, objective);
         let mut route_moves = vec![0; Move::ALL.len()];
@@ -256,6 +302,19 @@ impl Alns {
         let mut current_cost = current.cost(objective);
         let mut best = current.clone();
         let mut best_cost = current_cost;
+        let note_best = |best: &Schedule<'_>, evaluations: u64, improved: bool| {
+            let value = objective_value(best, objective);
+            best_so_far.set(value.is_finite().then_some(value));
+            evaluations_so_far.set(evaluations);
+            context.report(Progress {
+                elapsed: started.elapsed(),
+                evaluations,
+                best: best_so_far.get(),
+                bound: None,
+                improved,
+            });
+        };
+        note_best(&best, spent(&current), true);
 
         let m = scenario.locations.len();
         let removal = |share: f64| ((share * m as f64).round() as usize).clamp(1, m.max(1));
@@ -292,7 +351,7 @@ impl Alns {
             let removed = destroy(Destroy::ALL[d], &current, count, &mut rng);
             let mut candidate = current.clone();
             candidate.remove(&removed);
-            repair(Repair::ALL[r], &mut candidate, &removed, objective, &mut rng);
+            repair_until(Repair::ALL[r], &mut candidate, &removed, objective, &mut rng, &late);
             let mut cost = candidate.cost(objective);
             if cost.better_than(&best_cost) {
                 improve(&mut candidate);
@@ -302,7 +361,8 @@ impl Alns {
             let delta = cost.search_value() - current_cost.search_value();
             let accepted =
                 delta < 0.0 || rng.random::<f64>() < (-delta / temperature.max(f64::MIN_POSITIVE)).exp();
-            let score = if cost.better_than(&best_cost) {
+            let improved = cost.better_than(&best_cost);
+            let score = if improved {
                 best = candidate.clone();
                 best_cost = cost;
                 operators::SCORE_NEW_BEST
@@ -317,6 +377,11 @@ impl Alns {
                 current = candidate;
                 current_cost = cost;
             }
+            if improved {
+                note_best(&best, spent(&current), true);
+            } else {
+                evaluations_so_far.set(spent(&current));
+            }
             destroy_weights.reward(d, score);
             repair_weights.reward(r, score);
             if iterations % o.segment == 0 {
@@ -325,6 +390,8 @@ impl Alns {
             }
         }
         Ok(AlnsRun {
+            timed_out: timed_out.get(),
+            interrupted: interrupted.get(),
             value: objective_value(&best, objective),
             plan: best.plan(),
             start_value,
@@ -353,6 +420,7 @@ fn initial_schedule<'s>(
     objective: Objective,
     member_sets: usize,
     rng: &mut ChaCha8Rng,
+    late: &dyn Fn() -> bool,
 ) -> Result<Schedule<'s>, SolveError> {
     let ptcfa = Ptcfa.solve(scenario, &SolveContext::new(objective))?;
     let mut records = ptcfa.coalitions;
@@ -374,12 +442,13 @@ fn initial_schedule<'s>(
         member_sets,
     );
     let mut constructed = Schedule::new(start, Vec::new(), member_sets);
-    repair(Repair::Regret2, &mut constructed, &[], objective, rng);
+    repair_until(Repair::Regret2, &mut constructed, &[], objective, rng, late);
     let mut starts = [from_ptcfa, constructed];
-    // A start that leaves locations unserved is first completed where possible.
+    // A start that leaves locations unserved is first completed where possible. (A
+    // construction cut short by the time limit is one of them; PTCFA's start is whole.)
     for s in &mut starts {
         if !s.unserved().is_empty() {
-            repair(Repair::Greedy, s, &[], objective, rng);
+            repair_until(Repair::Greedy, s, &[], objective, rng, late);
         }
     }
     let [a, b] = starts;
@@ -397,15 +466,15 @@ impl Solver for Alns {
         context: &SolveContext,
     ) -> Result<MissionReport, SolveError> {
         let started = Instant::now();
-        let run = self.search(scenario, context.objective, context.seed, context.time_limit)?;
-        plan_report(
-            Alns::NAME,
-            scenario,
-            context,
-            &run.plan,
-            Status::Heuristic,
-            started,
-        )
+        let run = self.search_in(scenario, context)?;
+        let status = if run.interrupted {
+            Status::Interrupted
+        } else if run.timed_out {
+            Status::BudgetExceeded
+        } else {
+            Status::Heuristic
+        };
+        plan_report(Alns::NAME, scenario, context, &run.plan, status, started)
     }
 }
 

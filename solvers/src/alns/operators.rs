@@ -141,6 +141,19 @@ pub fn repair(
     objective: Objective,
     rng: &mut ChaCha8Rng,
 ) {
+    repair_until(operator, schedule, removed, objective, rng, &|| false)
+}
+
+/// [`repair`], stopping before the next insertion once `stop` says so (a time limit): the
+/// schedule then leaves the locations not yet inserted unserved.
+pub fn repair_until(
+    operator: Repair,
+    schedule: &mut Schedule<'_>,
+    removed: &[usize],
+    objective: Objective,
+    rng: &mut ChaCha8Rng,
+    stop: &dyn Fn() -> bool,
+) {
     let mut pending: Vec<usize> = removed.to_vec();
     for j in schedule.unserved() {
         if !pending.contains(&j) {
@@ -150,7 +163,7 @@ pub fn repair(
     pending.sort_unstable();
     match operator {
         Repair::RandomOrder => {
-            while !pending.is_empty() {
+            while !pending.is_empty() && !stop() {
                 let j = pending.swap_remove(rng.random_range(0..pending.len()));
                 let options = schedule.insertions(j, objective, 3, Some((rng, MEMBER_NOISE)));
                 // Noisy costs (Ropke & Pisinger): each of the best few may win.
@@ -171,7 +184,7 @@ pub fn repair(
         }
         Repair::Greedy | Repair::Regret2 => {
             let keep = if operator == Repair::Greedy { 1 } else { 2 };
-            while !pending.is_empty() {
+            while !pending.is_empty() && !stop() {
                 let mut chosen: Option<(f64, Insertion)> = None;
                 let mut stuck = Vec::new();
                 for &j in &pending {

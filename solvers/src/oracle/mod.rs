@@ -33,6 +33,7 @@ use crate::{plan_report, Alns, AlnsOptions};
 use std::time::{Duration, Instant};
 use uav_coalitions::coalition::covers;
 use uav_coalitions::plan::PlanSimulator;
+use uav_coalitions::solver::Progress;
 use uav_coalitions::{
     MissionReport, Objective, Plan, Scenario, SolveContext, SolveError, Solver, Status,
 };
@@ -72,6 +73,8 @@ pub struct OracleResult {
     pub value: f64,
     /// Whether the whole plan space was searched (the plan is then optimal, or none exists).
     pub finished: bool,
+    /// Whether the context's interrupt stopped the search.
+    pub interrupted: bool,
     /// Coalitions previewed.
     pub plans: u64,
 }
@@ -97,6 +100,19 @@ impl Oracle {
         objective: Objective,
         time_limit: Option<Duration>,
     ) -> Result<OracleResult, SolveError> {
+        let context = SolveContext::new(objective).with_time_limit(time_limit);
+        self.search_in(scenario, &context)
+    }
+
+    /// [`Oracle::search`] with the context's objective and time limit, stopping when it is
+    /// interrupted and reporting each new incumbent (and, now and then, that it goes on) to its
+    /// progress sink.
+    pub fn search_in(
+        &self,
+        scenario: &Scenario,
+        context: &SolveContext,
+    ) -> Result<OracleResult, SolveError> {
+        let (objective, time_limit) = (context.objective, context.time_limit);
         scenario.validate()?;
         let start = crate::full_knowledge_simulator(Oracle::NAME, scenario, FORMATION_CACHE_ENTRIES)?;
         if scenario.uavs.len() > MAX_UAVS {
@@ -123,7 +139,10 @@ impl Oracle {
             best_value: f64::INFINITY,
             best_plan: None,
             plans: 0,
+            steps: 0,
             exhausted: false,
+            interrupted: false,
+            context,
             started: Instant::now(),
             completion: CompletionBound::new(scenario),
         };
@@ -136,7 +155,14 @@ impl Oracle {
                 parameter: format!("warm start: alns.{}", e.parameter),
                 reason: e.reason,
             })?
-            .search(scenario, objective, 0, time_limit)?;
+            // Within the oracle's own limit, on the oracle's clock (started above).
+            .search_in(
+                scenario,
+                &SolveContext {
+                    progress: None,
+                    ..context.with_time_limit(search.time_limit).with_seed(0)
+                },
+            )?;
             if incumbent.plan.coalitions.len() == scenario.locations.len() {
                 search.best_value = incumbent.value;
                 search.best_plan = Some(incumbent.plan);
@@ -157,6 +183,7 @@ impl Oracle {
             plan: search.best_plan,
             value: search.best_value,
             finished: !search.exhausted,
+            interrupted: search.interrupted,
             plans: search.plans,
         })
     }
@@ -169,7 +196,13 @@ struct Search<'o> {
     best_value: f64,
     best_plan: Option<Plan>,
     plans: u64,
+    /// Member sets looked at, kept or not: the clock is read every [`CLOCK_EVERY`] of them, so
+    /// the limit holds however many sets the filters discard.
+    steps: u64,
     exhausted: bool,
+    /// Whether the context's interrupt stopped the search (then `exhausted` is set too).
+    interrupted: bool,
+    context: &'o SolveContext,
     started: Instant,
     completion: CompletionBound<'o>,
 }
@@ -186,6 +219,9 @@ pub const WARM_START_FORMATIONS: u64 = 50_000;
 /// in many branches (the cache is exact, see [`PlanSimulator::with_formation_cache`]).
 const FORMATION_CACHE_ENTRIES: usize = 200_000;
 
+/// How many member sets pass between two readings of the clock.
+const CLOCK_EVERY: u64 = 1024;
+
 /// Values closer than this are equal for pruning (only one optimum is needed).
 const TIE: f64 = 1e-9;
 
@@ -197,18 +233,40 @@ fn objective_value(sim: &PlanSimulator<'_>, objective: Objective) -> f64 {
 }
 
 impl Search<'_> {
+    /// The plan budget, checked before each preview (a plan formed).
     fn out_of_budget(&mut self) -> bool {
-        if self.exhausted {
-            return true;
-        }
-        let over_plans = self.options.max_plans.is_some_and(|m| self.plans >= m);
-        let over_time = self
-            .time_limit
-            .is_some_and(|limit| self.plans.is_multiple_of(256) && self.started.elapsed() >= limit);
-        if over_plans || over_time {
+        if self.options.max_plans.is_some_and(|m| self.plans >= m) {
             self.exhausted = true;
         }
         self.exhausted
+    }
+
+    /// The clock and the interrupt, read every [`CLOCK_EVERY`] member sets looked at, kept or
+    /// not; the progress sink hears at the same rate that the search goes on.
+    fn out_of_time(&mut self) -> bool {
+        self.steps += 1;
+        if !self.steps.is_multiple_of(CLOCK_EVERY) || self.exhausted {
+            return self.exhausted;
+        }
+        let elapsed = self.started.elapsed();
+        if self.context.interrupted() {
+            self.interrupted = true;
+            self.exhausted = true;
+        } else if self.time_limit.is_some_and(|limit| elapsed >= limit) {
+            self.exhausted = true;
+        }
+        self.progress(elapsed, false);
+        self.exhausted
+    }
+
+    fn progress(&self, elapsed: Duration, improved: bool) {
+        self.context.report(Progress {
+            elapsed,
+            evaluations: self.plans,
+            best: self.best_plan.as_ref().map(|_| self.best_value),
+            bound: None,
+            improved,
+        });
     }
 
     /// `last`: the location and member mask of the plan's last coalition.
@@ -218,6 +276,7 @@ impl Search<'_> {
             if value < self.best_value - TIE || self.best_plan.is_none() {
                 self.best_value = value;
                 self.best_plan = Some(sim.plan());
+                self.progress(self.started.elapsed(), true);
             }
             return;
         }
@@ -231,6 +290,9 @@ impl Search<'_> {
                 continue;
             }
             for mask in 1u32..(1u32 << n) {
+                if self.out_of_time() {
+                    return;
+                }
                 if prune {
                     if let Some((last_location, last_mask)) = last {
                         if mask & last_mask == 0 && j < last_location {
@@ -316,11 +378,12 @@ impl Solver for Oracle {
         context: &SolveContext,
     ) -> Result<MissionReport, SolveError> {
         let started = Instant::now();
-        let objective = context.objective;
-        let result = self.search(scenario, objective, context.time_limit)?;
+        
+        let result = self.search_in(scenario, context)?;
         let status = match (&result.plan, result.finished) {
             (Some(_), true) => Status::Optimal,
             (None, true) => Status::Infeasible,
+            (_, false) if result.interrupted => Status::Interrupted,
             (_, false) => Status::BudgetExceeded,
         };
         let plan = result.plan.unwrap_or_default();

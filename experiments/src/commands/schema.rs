@@ -1,0 +1,6 @@
+//! `uavc schema`: the JSON Schema of the scenario file.
+
+pub fn run() -> anyhow::Result<()> {
+    out!("{}", uav_coalitions::scenario::SCENARIO_SCHEMA);
+    Ok(())
+}

@@ -1,0 +1,84 @@
+//! Every built-in solver honours a wall-clock limit within 10 % + 0.5 s, and says so with
+//! `budget-exceeded` when the limit binds.
+
+use std::time::{Duration, Instant};
+use uav_coalitions::{generate, GeneratorSettings, Objective, SolveContext, Status};
+use uav_coalitions_solvers::Registry;
+
+/// Solve with `limit` and check the time it took and the status.
+fn within(solver: &str, parameters: serde_json::Value, uavs: usize, locations: usize, limit: f64) {
+    let registry = Registry::builtin();
+    let parameters = parameters.as_object().unwrap().clone();
+    let solver_box = registry.get(solver).unwrap().build(&parameters).unwrap();
+    let scenario = generate(&GeneratorSettings::new(uavs, locations).unwrap(), 3).unwrap();
+    let context = SolveContext::new(Objective::MissionTime)
+        .with_time_limit(Some(Duration::from_secs_f64(limit)));
+    let started = Instant::now();
+    let report = solver_box.solve(&scenario, &context).unwrap();
+    let took = started.elapsed().as_secs_f64();
+    assert!(
+        took <= 1.1 * limit + 0.5,
+        "{solver} {uavs}×{locations}: {took:.2} s against a limit of {limit} s"
+    );
+    // A solve that ended before the limit owes no `budget-exceeded`.
+    assert!(
+        took < limit || matches!(report.status, Status::BudgetExceeded | Status::Incomplete),
+        "{solver} {uavs}×{locations}: status {} after {took:.2} s",
+        report.status
+    );
+}
+
+#[test]
+fn pso_stops_at_the_limit_and_says_so() {
+    within("pso", serde_json::json!({"iterations": 1_000_000}), 20, 20, 0.5);
+    // The largest accepted planner size (`MAX_PLANNER_SIZE`) with the default budget.
+    within("pso", serde_json::json!({}), 200, 200, 1.0);
+}
+
+#[test]
+fn alns_stops_at_the_limit_and_says_so() {
+    within(
+        "alns",
+        serde_json::json!({"iterations": 100_000_000, "formations": 1_000_000_000_000u64}),
+        20,
+        20,
+        0.5,
+    );
+    // At the largest accepted size the start's construction alone outlasts the limit.
+    within("alns", serde_json::json!({}), 200, 200, 1.0);
+}
+
+/// The oracle at its largest accepted UAV count: 2^24 member sets per location and node, most
+/// of them discarded by the filters before any plan is formed, so the clock must be read there.
+#[test]
+fn the_oracle_at_its_largest_size_stops_at_the_limit() {
+    let n = uav_coalitions_solvers::oracle::MAX_UAVS;
+    within("oracle", serde_json::json!({}), n, 3, 2.0);
+}
+
+#[test]
+fn the_oracle_with_its_own_limit_stops_there() {
+    let registry = Registry::builtin();
+    let parameters = serde_json::json!({"max_seconds": 1.0});
+    let oracle = registry
+        .get("oracle")
+        .unwrap()
+        .build(parameters.as_object().unwrap())
+        .unwrap();
+    let scenario = generate(&GeneratorSettings::new(24, 2).unwrap(), 5).unwrap();
+    let started = Instant::now();
+    let report = oracle
+        .solve(&scenario, &SolveContext::new(Objective::MissionTime))
+        .unwrap();
+    let took = started.elapsed().as_secs_f64();
+    assert!(took <= 1.1 + 0.5, "{took:.2} s");
+    assert_ne!(report.status, Status::Optimal, "{took:.2} s");
+}
+
+/// The online rules at the largest accepted scenario.
+#[test]
+fn the_online_rules_at_the_largest_size_stay_within_the_limit() {
+    let n = uav_coalitions::scenario::MAX_UAVS;
+    within("ocfa", serde_json::json!({}), n, n, 0.2);
+    within("ptcfa", serde_json::json!({}), n, n, 0.2);
+}
