@@ -146,8 +146,12 @@ impl UnservedCause {
     /// The cause in words, for messages.
     pub fn describe(self) -> &'static str {
         match self {
-            UnservedCause::NotDetected => "never detected: no search flight came within sensor range",
-            UnservedCause::NotCovered => "known, but the free UAVs' remaining resources cannot cover its requirement",
+            UnservedCause::NotDetected => {
+                "never detected: no search flight came within sensor range"
+            }
+            UnservedCause::NotCovered => {
+                "known, but the free UAVs' remaining resources cannot cover its requirement"
+            }
             UnservedCause::NotPlanned => "left out of the solver's plan",
             UnservedCause::Horizon => "still pending when the mission reached its horizon",
         }

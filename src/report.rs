@@ -205,7 +205,11 @@ impl MissionReport {
             .iter()
             .map(|(cause, list)| {
                 let names: Vec<String> = list.iter().map(usize::to_string).collect();
-                let noun = if list.len() == 1 { "location" } else { "locations" };
+                let noun = if list.len() == 1 {
+                    "location"
+                } else {
+                    "locations"
+                };
                 format!("{noun} {} {}", names.join(", "), cause.describe())
             })
             .collect();

@@ -309,8 +309,7 @@ impl Scenario {
         if self.is_full_knowledge() {
             0.0
         } else {
-            DETECTION_CROSSINGS
-                * (self.side + std::f64::consts::TAU * self.min_turn_radius)
+            DETECTION_CROSSINGS * (self.side + std::f64::consts::TAU * self.min_turn_radius)
                 / self.speed
         }
     }
@@ -552,8 +551,13 @@ mod tests {
         }
         assert_eq!(cases.len(), 7 + 4 + 3);
         for (value, key, path) in cases {
-            let err = Scenario::from_json(&value.to_string()).unwrap_err().to_string();
-            assert!(err.contains(&format!("missing field `{key}`")), "{key}: {err}");
+            let err = Scenario::from_json(&value.to_string())
+                .unwrap_err()
+                .to_string();
+            assert!(
+                err.contains(&format!("missing field `{key}`")),
+                "{key}: {err}"
+            );
             assert!(err.contains(&path), "{key}: {err}");
         }
     }
@@ -587,7 +591,11 @@ mod tests {
         };
         check(&schema, &full, "scenario");
         check(&schema["$defs"]["uav"], &full["uavs"][0], "uav");
-        check(&schema["$defs"]["location"], &full["locations"][0], "location");
+        check(
+            &schema["$defs"]["location"],
+            &full["locations"][0],
+            "location",
+        );
         assert_eq!(schema["properties"]["uavs"]["maxItems"], MAX_UAVS);
         assert_eq!(schema["properties"]["locations"]["maxItems"], MAX_LOCATIONS);
         assert_eq!(schema["properties"]["side"]["maximum"], MAX_LENGTH);
@@ -663,13 +671,22 @@ mod tests {
     #[test]
     fn bad_numbers_are_named() {
         for (text, field) in [
-            (MINIMAL.replacen("\"speed\": 10.0", "\"speed\": 0", 1), "speed"),
+            (
+                MINIMAL.replacen("\"speed\": 10.0", "\"speed\": 0", 1),
+                "speed",
+            ),
             (
                 MINIMAL.replacen("\"min_turn_radius\": 50.0", "\"min_turn_radius\": -5", 1),
                 "min_turn_radius",
             ),
-            (MINIMAL.replacen("\"margin\": 100.0", "\"margin\": 500", 1), "margin"),
-            (MINIMAL.replacen("\"side\": 1000.0", "\"side\": -1", 1), "side"),
+            (
+                MINIMAL.replacen("\"margin\": 100.0", "\"margin\": 500", 1),
+                "margin",
+            ),
+            (
+                MINIMAL.replacen("\"side\": 1000.0", "\"side\": -1", 1),
+                "side",
+            ),
             (
                 MINIMAL.replace("\"x\": 400.0", "\"x\": 1400.0"),
                 "locations[0].x",

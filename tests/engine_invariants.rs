@@ -347,19 +347,24 @@ fn the_event_limit_is_an_error_that_says_so() {
 #[test]
 fn slow_missions_finish_within_the_scenario_horizon() {
     for speed in [0.001, 0.01] {
-        let mut s = uav_coalitions::generate(
-            &uav_coalitions::GeneratorSettings::new(3, 4).unwrap(),
-            12,
-        )
-        .unwrap();
+        let mut s =
+            uav_coalitions::generate(&uav_coalitions::GeneratorSettings::new(3, 4).unwrap(), 12)
+                .unwrap();
         s.speed = speed;
         s.validate().unwrap();
         let mut rule = uav_coalitions_solvers::PtcfaRule;
         let outcome = run_online(&s, &mut rule, EngineOptions::default()).unwrap();
         assert!(outcome.complete, "speed {speed}: {:?}", outcome.unserved);
-        let mission = outcome.coalitions.iter().map(|c| c.arrival).fold(0.0, f64::max);
+        let mission = outcome
+            .coalitions
+            .iter()
+            .map(|c| c.arrival)
+            .fold(0.0, f64::max);
         assert!(mission > 1e5, "speed {speed}: {mission}");
-        assert!(mission <= s.mission_chain_bound(), "speed {speed}: {mission}");
+        assert!(
+            mission <= s.mission_chain_bound(),
+            "speed {speed}: {mission}"
+        );
     }
 }
 

@@ -56,7 +56,12 @@ enum Command {
 /// The clap command with the registry's solver names as the accepted values.
 fn command(registry: &Registry) -> clap::Command {
     let names = registry.names();
-    let solver_names = move |a: clap::Arg| a.value_parser(PossibleValuesParser::new(names.clone()));
+    // Names are lowercase: `--solver ALNS` is taken as `alns`, and a near miss gets clap's
+    // "did you mean".
+    let solver_names = move |a: clap::Arg| {
+        a.value_parser(PossibleValuesParser::new(names.clone()))
+            .ignore_case(true)
+    };
     let for_gap = solver_names.clone();
     Cli::command()
         .mut_subcommand("solve", |c| c.mut_arg("solver", solver_names))

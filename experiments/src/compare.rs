@@ -11,6 +11,7 @@
 //! second family.
 
 use crate::manifest::{CompareSpec, Experiment, METRICS};
+use crate::output::Cell;
 use crate::runner::{ResultRow, BOUND};
 use crate::stats::{holm, median, wilcoxon, Method};
 use std::collections::BTreeMap;
@@ -94,6 +95,8 @@ pub struct Comparison {
     pub baseline: String,
     pub solvers: Vec<String>,
     pub rows: Vec<ComparisonRow>,
+    /// The parameters that are counts (written as integers in JSON).
+    pub integer_parameters: Vec<String>,
 }
 
 /// The statement of method printed with every table.
@@ -277,7 +280,13 @@ pub fn compare(
             row.p_holm = p;
         }
     }
+    let integer_parameters = experiment
+        .cell_parameter_names()
+        .into_iter()
+        .filter(|name| experiment.column_type(name) == crate::manifest::ColumnType::Integer)
+        .collect();
     Ok(Comparison {
+        integer_parameters,
         metric: spec.metric.clone(),
         objective,
         baseline,
@@ -287,18 +296,9 @@ pub fn compare(
 }
 
 impl Comparison {
-    /// Header and rows of the table (numbers formatted for reading).
-    pub fn table(&self) -> (Vec<String>, Vec<Vec<String>>) {
-        let fmt = crate::output::fmt;
-        let p = |v: f64| {
-            if !v.is_finite() {
-                "–".to_string()
-            } else if v < 1e-4 {
-                format!("{v:.1e}")
-            } else {
-                format!("{v:.4}")
-            }
-        };
+    /// Header and rows of the table: each number rounded for reading and kept whole.
+    pub fn table(&self) -> (Vec<String>, Vec<Vec<Cell>>) {
+        use crate::output::{num, p_value};
         let mut header: Vec<String> = self
             .rows
             .first()
@@ -328,33 +328,33 @@ impl Comparison {
             .rows
             .iter()
             .map(|r| {
-                let mut cells: Vec<String> = r
+                let mut cells: Vec<Cell> = r
                     .parameters
                     .iter()
                     .map(|(_, v)| {
                         if v.is_finite() {
-                            format!("{v}")
+                            format!("{v}").into()
                         } else {
                             "all".into()
                         }
                     })
                     .collect();
                 cells.extend([
-                    r.solver.clone(),
-                    r.baseline.clone(),
-                    r.n.to_string(),
-                    r.left_out.to_string(),
-                    r.wins.to_string(),
-                    r.ties.to_string(),
-                    r.losses.to_string(),
-                    fmt(r.mean_ratio, 4),
-                    fmt(r.median_ratio, 4),
-                    fmt(r.statistic, 1),
-                    p(r.p_value),
-                    p(r.p_holm),
-                    fmt(r.effect_size, 3),
-                    r.method.as_str().to_string(),
-                    r.left_out_reasons.clone(),
+                    r.solver.clone().into(),
+                    r.baseline.clone().into(),
+                    r.n.to_string().into(),
+                    r.left_out.to_string().into(),
+                    r.wins.to_string().into(),
+                    r.ties.to_string().into(),
+                    r.losses.to_string().into(),
+                    num(r.mean_ratio, 4),
+                    num(r.median_ratio, 4),
+                    num(r.statistic, 1),
+                    p_value(r.p_value),
+                    p_value(r.p_holm),
+                    num(r.effect_size, 3),
+                    r.method.as_str().into(),
+                    r.left_out_reasons.clone().into(),
                 ]);
                 cells
             })
@@ -362,7 +362,7 @@ impl Comparison {
         (header, rows)
     }
 
-    /// One JSON object per row.
+    /// One JSON object per row (counts as integers, a missing number as `null`).
     pub fn json_rows(&self) -> Vec<serde_json::Value> {
         let finite = |v: f64| v.is_finite().then_some(v);
         self.rows
@@ -389,7 +389,12 @@ impl Comparison {
                     "method": r.method.as_str(),
                 });
                 for (k, x) in &r.parameters {
-                    v[k] = serde_json::json!(finite(*x));
+                    v[k] = match finite(*x) {
+                        Some(x) if self.integer_parameters.contains(k) => {
+                            serde_json::json!(x as i64)
+                        }
+                        x => serde_json::json!(x),
+                    };
                 }
                 v
             })

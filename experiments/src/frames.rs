@@ -1,12 +1,14 @@
 //! Tables with polars: the long-format results (Parquet and CSV) and the per-cell summary.
 
 use crate::manifest::{ColumnType, Experiment, ParameterColumn, METRICS};
-use crate::output::{markdown, write_atomic};
+use crate::output::{markdown, write_atomic, Cell};
 use crate::runner::ResultRow;
 use polars::prelude::*;
 use statrs::distribution::{ContinuousCDF, StudentsT};
 use std::path::Path;
+use uav_coalitions::Status;
 use uav_coalitions_solvers::options::ParameterType;
+use uav_coalitions_solvers::SolverKind;
 
 /// Two-sided 95 % Student-t quantile t(0.975, df) (statrs); NaN for df = 0.
 pub fn t_quantile_975(df: usize) -> f64 {
@@ -81,7 +83,10 @@ pub fn results_frame(experiment: &Experiment, rows: &[ResultRow]) -> PolarsResul
         u("unit", &|r| r.unit as u64),
         u("cell", &|r| r.cell as u64),
         u("rep", &|r| r.rep as u64),
-        Column::new("seed".into(), rows.iter().map(|r| r.seed).collect::<Vec<u64>>()),
+        Column::new(
+            "seed".into(),
+            rows.iter().map(|r| r.seed).collect::<Vec<u64>>(),
+        ),
         s("solver", &|r| r.solver.clone()),
         s("objective", &|r| r.objective.clone()),
         u("uavs", &|r| r.uavs as u64),
@@ -136,9 +141,16 @@ pub struct SummaryRow {
     pub parameters: Vec<(String, f64)>,
     pub solver: String,
     pub objective: String,
+    /// Rows averaged: complete missions; for an exact solver, proven optima only.
     pub n: usize,
+    /// Rows without a complete mission (incomplete, refused, no instance).
     pub incomplete: usize,
-    /// Per metric: (mean, std, ci95), over complete missions.
+    /// Complete missions of an exact solver without a proof (`budget-exceeded`, `interrupted`):
+    /// not averaged, since its mean is read as the optimum's.
+    pub not_proven: usize,
+    /// Every row's status with its count (`optimal 98, budget-exceeded 2`).
+    pub statuses: String,
+    /// Per metric: (mean, std, ci95), over the averaged rows.
     pub metrics: Vec<(String, (f64, f64, f64))>,
 }
 
@@ -180,7 +192,26 @@ pub fn summarise(experiment: &Experiment, rows: &[ResultRow]) -> Vec<SummaryRow>
     groups
         .into_iter()
         .map(|((cell, solver, objective), group)| {
-            let complete: Vec<&&ResultRow> = group.iter().filter(|r| r.is_complete()).collect();
+            let exact = experiment
+                .registry
+                .get(&solver)
+                .is_ok_and(|d| d.info.kind == SolverKind::Exact);
+            let proven = |r: &ResultRow| !exact || r.status == Status::Optimal.as_str();
+            let complete: Vec<&&ResultRow> = group
+                .iter()
+                .filter(|r| r.is_complete() && proven(r))
+                .collect();
+            let not_proven = group
+                .iter()
+                .filter(|r| r.is_complete() && !proven(r))
+                .count();
+            let rows: Vec<ResultRow> = group.iter().map(|r| (*r).clone()).collect();
+            let statuses = crate::runner::status_counts(&rows)
+                .into_iter()
+                .flat_map(|(_, _, counts)| counts)
+                .map(|(status, n)| format!("{status} {n}"))
+                .collect::<Vec<_>>()
+                .join(", ");
             SummaryRow {
                 cell,
                 parameters: parameters
@@ -190,7 +221,9 @@ pub fn summarise(experiment: &Experiment, rows: &[ResultRow]) -> Vec<SummaryRow>
                 solver,
                 objective,
                 n: complete.len(),
-                incomplete: group.len() - complete.len(),
+                incomplete: group.len() - complete.len() - not_proven,
+                not_proven,
+                statuses,
                 metrics: METRICS
                     .iter()
                     .map(|m| {
@@ -258,6 +291,20 @@ pub fn summary_frame(experiment: &Experiment, summary: &[SummaryRow]) -> PolarsR
             .map(|s| s.incomplete as i64)
             .collect::<Vec<i64>>(),
     ));
+    columns.push(Column::new(
+        "not_proven".into(),
+        summary
+            .iter()
+            .map(|s| s.not_proven as i64)
+            .collect::<Vec<i64>>(),
+    ));
+    columns.push(Column::new(
+        "statuses".into(),
+        summary
+            .iter()
+            .map(|s| s.statuses.clone())
+            .collect::<Vec<String>>(),
+    ));
     for (m, metric) in METRICS.iter().enumerate() {
         for (suffix, pick) in [("mean", 0usize), ("std", 1), ("ci95", 2)] {
             let values: Vec<Option<f64>> = summary
@@ -298,7 +345,11 @@ pub fn read_summary(experiment: &Experiment, path: &Path) -> anyhow::Result<Vec<
             .collect())
     };
     let damaged = |row: usize, name: &str, what: String| {
-        anyhow::anyhow!("{}: line {}, column '{name}': {what}", path.display(), row + 2)
+        anyhow::anyhow!(
+            "{}: line {}, column '{name}': {what}",
+            path.display(),
+            row + 2
+        )
     };
     // An empty field is a value the summary has none of (a std of one mission): NaN.
     let numbers = |name: &str| -> anyhow::Result<Vec<f64>> {
@@ -344,6 +395,8 @@ pub fn read_summary(experiment: &Experiment, path: &Path) -> anyhow::Result<Vec<
             .collect()
     };
     let (cell, n, incomplete) = (counts("cell")?, counts("n")?, counts("incomplete")?);
+    let not_proven = counts("not_proven")?;
+    let statuses = column("statuses")?;
     let (solver, objective) = (texts("solver")?, texts("objective")?);
     Ok((0..df.height())
         .map(|i| SummaryRow {
@@ -357,6 +410,8 @@ pub fn read_summary(experiment: &Experiment, path: &Path) -> anyhow::Result<Vec<
             objective: objective[i].clone(),
             n: n[i],
             incomplete: incomplete[i],
+            not_proven: not_proven[i],
+            statuses: statuses[i].clone().unwrap_or_default(),
             metrics: METRICS
                 .iter()
                 .zip(&metrics)
@@ -387,13 +442,14 @@ pub fn write_parquet(path: &Path, df: &mut DataFrame) -> anyhow::Result<()> {
     write_atomic(path, &buffer)
 }
 
-/// Write a table of strings as CSV (through polars), as Markdown after `preamble`, and as a
-/// booktabs LaTeX table captioned with the preamble's first paragraph.
+/// Write a table as CSV (through polars, every digit of each number), as Markdown after
+/// `preamble`, and as a booktabs LaTeX table captioned with the preamble's first paragraph (both
+/// with the numbers rounded for reading).
 pub fn write_string_table(
     dir: &Path,
     stem: &str,
     header: &[String],
-    rows: &[Vec<String>],
+    rows: &[Vec<Cell>],
     preamble: &str,
 ) -> anyhow::Result<()> {
     let columns: Vec<Column> = header
@@ -402,7 +458,9 @@ pub fn write_string_table(
         .map(|(i, h)| {
             Column::new(
                 h.as_str().into(),
-                rows.iter().map(|r| r[i].clone()).collect::<Vec<String>>(),
+                rows.iter()
+                    .map(|r| r[i].exact.clone())
+                    .collect::<Vec<String>>(),
             )
         })
         .collect();
@@ -410,11 +468,12 @@ pub fn write_string_table(
         &dir.join(format!("{stem}.csv")),
         &mut DataFrame::new_infer_height(columns)?,
     )?;
+    let shown: Vec<Vec<String>> = rows.iter().map(|r| crate::output::shown(r)).collect();
     write_atomic(
         &dir.join(format!("{stem}.md")),
-        format!("{preamble}{}", markdown(header, rows)).as_bytes(),
+        format!("{preamble}{}", markdown(header, &shown)).as_bytes(),
     )?;
-    let tex = crate::latex::booktabs(stem, &crate::latex::caption_of(preamble), header, rows);
+    let tex = crate::latex::booktabs(stem, &crate::latex::caption_of(preamble), header, &shown);
     write_atomic(&dir.join(format!("{stem}.tex")), tex.as_bytes())
 }
 

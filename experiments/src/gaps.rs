@@ -4,7 +4,7 @@
 
 use crate::frames::{mean_std_ci, write_string_table};
 use crate::manifest::{Experiment, ORACLE};
-use crate::output::{column_names, fmt, fmt_ci};
+use crate::output::{ci, column_names, num, Cell};
 use crate::profiles::Curves;
 use crate::runner::{ResultRow, BOUND};
 use crate::stats::median;
@@ -132,7 +132,7 @@ pub fn gap_statistics(objective: Objective, rows: &[ResultRow]) -> Vec<CellGaps>
 }
 
 /// The gap statistics as a table: header and rows.
-pub fn gap_table_rows(stats: &[CellGaps]) -> (Vec<String>, Vec<Vec<String>>) {
+pub fn gap_table_rows(stats: &[CellGaps]) -> (Vec<String>, Vec<Vec<Cell>>) {
     let header = column_names(&[
         "uavs",
         "locations",
@@ -158,23 +158,23 @@ pub fn gap_table_rows(stats: &[CellGaps]) -> (Vec<String>, Vec<Vec<String>>) {
         .iter()
         .map(|g| {
             vec![
-                g.uavs.to_string(),
-                g.locations.to_string(),
-                g.solver.clone(),
-                g.to_oracle.len().to_string(),
-                fmt(mean_std_ci(&g.to_oracle).0, 2),
-                fmt_ci(mean_std_ci(&g.to_oracle).2),
-                fmt(median(&g.to_oracle), 2),
-                fmt(max(&g.to_oracle), 2),
-                fmt(min(&g.to_oracle), 2),
-                g.to_best.len().to_string(),
-                fmt(mean_std_ci(&g.to_best).0, 2),
-                fmt_ci(mean_std_ci(&g.to_best).2),
-                fmt(max(&g.to_best), 2),
-                g.certified.len().to_string(),
-                fmt(mean_std_ci(&g.certified).0, 2),
-                fmt_ci(mean_std_ci(&g.certified).2),
-                fmt(max(&g.certified), 2),
+                g.uavs.to_string().into(),
+                g.locations.to_string().into(),
+                g.solver.clone().into(),
+                g.to_oracle.len().to_string().into(),
+                num(mean_std_ci(&g.to_oracle).0, 2),
+                ci(mean_std_ci(&g.to_oracle).2),
+                num(median(&g.to_oracle), 2),
+                num(max(&g.to_oracle), 2),
+                num(min(&g.to_oracle), 2),
+                g.to_best.len().to_string().into(),
+                num(mean_std_ci(&g.to_best).0, 2),
+                ci(mean_std_ci(&g.to_best).2),
+                num(max(&g.to_best), 2),
+                g.certified.len().to_string().into(),
+                num(mean_std_ci(&g.certified).0, 2),
+                ci(mean_std_ci(&g.certified).2),
+                num(max(&g.certified), 2),
             ]
         })
         .collect();

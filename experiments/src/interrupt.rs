@@ -16,7 +16,9 @@ pub fn install() -> &'static AtomicBool {
                 eprintln!("\ninterrupted again: quitting at once");
                 std::process::exit(130);
             }
-            eprintln!("\ninterrupted: stopping and keeping what is done (Ctrl-C again quits at once)");
+            eprintln!(
+                "\ninterrupted: stopping and keeping what is done (Ctrl-C again quits at once)"
+            );
         });
         if let Err(e) = installed {
             // Without a handler, Ctrl-C ends the process as it would anyway.

@@ -90,12 +90,23 @@ pub fn with_interval(mean: &str, ci: &str) -> String {
     format!("${m:.places$} \\pm {c:.places$}$")
 }
 
-/// A number cell in math mode (so a minus is a minus); anything else as text.
+/// A number cell in math mode (so a minus is a minus, and `1.9e-6` is `1.9 \times 10^{-6}`);
+/// anything else as text.
 fn number(cell: &str) -> String {
-    if cell.trim().parse::<f64>().is_ok_and(f64::is_finite) {
-        format!("${}$", cell.trim())
-    } else {
-        escape(cell)
+    let cell = cell.trim();
+    if !cell.parse::<f64>().is_ok_and(f64::is_finite) {
+        return escape(cell);
+    }
+    match cell.split_once(['e', 'E']) {
+        Some((mantissa, exponent)) => {
+            let exponent = exponent.trim_start_matches('+');
+            let exponent = match exponent.strip_prefix('-') {
+                Some(digits) => format!("-{}", digits.trim_start_matches('0')),
+                None => exponent.trim_start_matches('0').to_string(),
+            };
+            format!("${mantissa} \\times 10^{{{exponent}}}$")
+        }
+        None => format!("${cell}$"),
     }
 }
 
@@ -104,11 +115,20 @@ fn number(cell: &str) -> String {
 pub fn booktabs(label: &str, caption: &str, header: &[String], rows: &[Vec<String>]) -> String {
     // Columns: each one, or a mean with its interval folded into it.
     let mut columns: Vec<(usize, Option<usize>)> = Vec::new();
+    // A column with one value in every row says nothing per row: it goes into the caption.
+    let constant = |i: usize| rows.len() > 1 && rows.iter().all(|r| r[i] == rows[0][i]);
+    let mut constants: Vec<String> = Vec::new();
     for (i, name) in header.iter().enumerate() {
         if name.ends_with("_ci95") && header.iter().any(|h| format!("{h}_ci95") == *name) {
             continue;
         }
         let interval = header.iter().position(|h| *h == format!("{name}_ci95"));
+        if constant(i) && interval.is_none_or(constant) {
+            if !rows[0][i].trim().is_empty() {
+                constants.push(format!("{} {}", header_cell(name), number(&rows[0][i])));
+            }
+            continue;
+        }
         columns.push((i, interval));
     }
     // A column of numbers, where a cell may also say there is none or that it spans all.
@@ -130,7 +150,11 @@ pub fn booktabs(label: &str, caption: &str, header: &[String], rows: &[Vec<Strin
     if columns.len() > 7 {
         tex.push_str("\\small\n\\setlength{\\tabcolsep}{3pt}\n");
     }
-    tex.push_str(&format!("\\caption{{{}}}\n", escape(caption)));
+    let mut caption = escape(caption);
+    if !constants.is_empty() {
+        caption.push_str(&format!(" In every row: {}.", constants.join(", ")));
+    }
+    tex.push_str(&format!("\\caption{{{caption}}}\n"));
     tex.push_str(&format!("\\label{{tab:{label}}}\n"));
     tex.push_str(&format!("\\begin{{tabular}}{{{align}}}\n\\toprule\n"));
     let head: Vec<String> = columns

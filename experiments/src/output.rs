@@ -49,9 +49,96 @@ pub fn markdown(header: &[String], rows: &[Vec<String>]) -> String {
 /// A number with `decimals` decimals, or an en dash when it is not finite.
 pub fn fmt(v: f64, decimals: usize) -> String {
     if v.is_finite() {
-        format!("{v:.decimals$}")
+        without_negative_zero(format!("{v:.decimals$}"))
     } else {
         "–".into()
+    }
+}
+
+/// One cell of a report table: what Markdown and LaTeX show (rounded to what the reader needs)
+/// and what the CSV keeps (every digit, so that nothing downstream computes from rounded
+/// values).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cell {
+    pub shown: String,
+    pub exact: String,
+}
+
+impl Cell {
+    /// No value: an en dash to read, an empty field in the CSV.
+    pub fn none() -> Cell {
+        Cell {
+            shown: "–".into(),
+            exact: String::new(),
+        }
+    }
+}
+
+impl From<String> for Cell {
+    fn from(text: String) -> Self {
+        Cell {
+            exact: text.clone(),
+            shown: text,
+        }
+    }
+}
+
+impl From<&str> for Cell {
+    fn from(text: &str) -> Self {
+        Cell::from(text.to_string())
+    }
+}
+
+/// A number shown with `decimals` places and kept whole (the CSV leaves a missing one empty).
+pub fn num(v: f64, decimals: usize) -> Cell {
+    Cell {
+        shown: fmt(v, decimals),
+        exact: exact(v),
+    }
+}
+
+/// A p-value: shown with four places, or in scientific notation below 10⁻⁴.
+pub fn p_value(v: f64) -> Cell {
+    let shown = if !v.is_finite() {
+        "–".to_string()
+    } else if v < 1e-4 {
+        format!("{v:.1e}")
+    } else {
+        format!("{v:.4}")
+    };
+    Cell {
+        shown,
+        exact: exact(v),
+    }
+}
+
+/// A confidence half-width shown with three significant digits ([`fmt_ci`]) and kept whole.
+pub fn ci(v: f64) -> Cell {
+    Cell {
+        shown: fmt_ci(v),
+        exact: exact(v),
+    }
+}
+
+/// Every digit of a number (Rust's shortest round-trip form), empty when there is none.
+pub fn exact(v: f64) -> String {
+    if v.is_finite() {
+        without_negative_zero(format!("{v}"))
+    } else {
+        String::new()
+    }
+}
+
+/// What a row shows.
+pub fn shown(row: &[Cell]) -> Vec<String> {
+    row.iter().map(|c| c.shown.clone()).collect()
+}
+
+/// A number as text without a minus on a zero (`-0.0`, or `-0.00` from rounding −0.001).
+pub fn without_negative_zero(text: String) -> String {
+    match text.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| matches!(c, '0' | '.')) => rest.to_string(),
+        _ => text,
     }
 }
 
@@ -140,5 +227,23 @@ impl Table {
             out.push('\n');
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn zeros_have_no_minus_and_exact_cells_keep_every_digit() {
+        assert_eq!(fmt(-0.0, 1), "0.0");
+        assert_eq!(fmt(-0.001, 2), "0.00");
+        assert_eq!(fmt(-0.01, 2), "-0.01");
+        assert_eq!(exact(-0.0), "0");
+        let c = num(1.0 / 3.0, 2);
+        assert_eq!(c.shown, "0.33");
+        assert_eq!(c.exact.parse::<f64>().unwrap(), 1.0 / 3.0);
+        assert_eq!(num(f64::NAN, 2).exact, "");
+        assert_eq!(p_value(2e-6).shown, "2.0e-6");
     }
 }

@@ -6,7 +6,7 @@ use crate::error::BadInput;
 use crate::figure::{write_figure, Canvas, Format};
 use crate::frames::{write_string_table, SummaryRow};
 use crate::manifest::{parse, Experiment, Kind};
-use crate::output::{column_names, fmt, fmt_ci, markdown, write_atomic};
+use crate::output::{ci as ci_cell, column_names, fmt, markdown, num, write_atomic, Cell};
 use crate::record::RunRecord;
 use serde::Deserialize;
 use std::path::Path;
@@ -121,7 +121,7 @@ pub fn table1(summary: &[SummaryRow], dir: &Path) -> anyhow::Result<()> {
     let mut rows = Vec::new();
     for p in &paper.rows {
         let (targets, uavs) = (p[0], p[1]);
-        let mut row = vec![format!("{targets}"), format!("{uavs}")];
+        let mut row: Vec<Cell> = vec![format!("{targets}").into(), format!("{uavs}").into()];
         for (solver, basis) in combos {
             let objective = if basis == "coalition" {
                 "coalition-time"
@@ -129,10 +129,10 @@ pub fn table1(summary: &[SummaryRow], dir: &Path) -> anyhow::Result<()> {
                 "mission-time"
             };
             let (mean, ci) = ours(targets, uavs, solver, objective);
-            row.push(fmt(mean, 3));
-            row.push(fmt_ci(ci));
+            row.push(num(mean, 3));
+            row.push(ci_cell(ci));
             let column = index(&format!("{solver}_{basis}")).expect("paper column");
-            row.push(fmt(p[column], 2));
+            row.push(num(p[column], 2));
         }
         rows.push(row);
     }
@@ -223,35 +223,35 @@ pub fn energy(experiment: &Experiment, dir: &Path) -> anyhow::Result<()> {
         "share",
         "exact_share",
     ]);
-    let mut rows: Vec<Vec<String>> = stat
+    let mut rows: Vec<Vec<Cell>> = stat
         .cells
         .iter()
         .map(|c| {
             vec![
-                c.locations.to_string(),
-                c.uavs.to_string(),
-                c.draws.to_string(),
-                c.infeasible.to_string(),
-                fmt(c.share, 4),
-                fmt(c.exact_share, 4),
+                c.locations.to_string().into(),
+                c.uavs.to_string().into(),
+                c.draws.to_string().into(),
+                c.infeasible.to_string().into(),
+                num(c.share, 4),
+                num(c.exact_share, 4),
             ]
         })
         .collect();
     rows.push(vec![
         "all".into(),
         "all".into(),
-        stat.draws.to_string(),
-        stat.infeasible.to_string(),
-        fmt(stat.share, 4),
-        fmt(stat.exact_share, 4),
+        stat.draws.to_string().into(),
+        stat.infeasible.to_string().into(),
+        num(stat.share, 4),
+        num(stat.exact_share, 4),
     ]);
     rows.push(vec![
         "paper".into(),
         "paper".into(),
-        paper.draws.to_string(),
-        paper.infeasible.to_string(),
-        fmt(paper.share, 4),
-        "–".into(),
+        paper.draws.to_string().into(),
+        paper.infeasible.to_string().into(),
+        num(paper.share, 4),
+        Cell::none(),
     ]);
     let preamble = format!(
         "Share of unfiltered draws whose total capacity cannot store every location's data (paper §5.4.3).\n\n{summary}\n\n"
@@ -304,16 +304,16 @@ pub fn trace(experiment: &Experiment, dir: &Path) -> anyhow::Result<()> {
         let report = solver.solve(&scenario, &context)?;
         for c in &report.coalitions {
             rows.push(vec![
-                name.clone(),
+                name.clone().into(),
                 "ours".into(),
-                c.location.to_string(),
-                format!("{:?}", c.members),
-                fmt(c.detected_at, 1),
-                fmt(c.formed_at, 1),
-                fmt(c.path_length, 2),
-                fmt(c.coalition_time, 1),
-                c.leader.to_string(),
-                fmt(c.arrival, 1),
+                c.location.to_string().into(),
+                format!("{:?}", c.members).into(),
+                num(c.detected_at, 1),
+                num(c.formed_at, 1),
+                num(c.path_length, 2),
+                num(c.coalition_time, 1),
+                c.leader.to_string().into(),
+                num(c.arrival, 1),
             ]);
         }
         totals.push(vec![
@@ -336,16 +336,16 @@ pub fn trace(experiment: &Experiment, dir: &Path) -> anyhow::Result<()> {
         if let Some(p) = p {
             for (location, agents, detected, length, time, leader) in &p.coalitions {
                 rows.push(vec![
-                    name.clone(),
+                    name.clone().into(),
                     "paper".into(),
-                    location.to_string(),
-                    format!("{agents:?}"),
-                    fmt(*detected, 1),
-                    "–".into(),
-                    fmt(*length, 2),
-                    fmt(*time, 1),
-                    leader.to_string(),
-                    "–".into(),
+                    location.to_string().into(),
+                    format!("{agents:?}").into(),
+                    num(*detected, 1),
+                    Cell::none(),
+                    num(*length, 2),
+                    num(*time, 1),
+                    leader.to_string().into(),
+                    Cell::none(),
                 ]);
             }
             totals.push(vec![

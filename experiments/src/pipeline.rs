@@ -19,17 +19,18 @@ pub fn execute(
     dir: &Path,
     options: &RunOptions,
     shared: Option<&SharedRuns>,
-) -> anyhow::Result<()> {
+) -> anyhow::Result<Vec<ResultRow>> {
     match experiment.kind {
-        Kind::Energy => energy(experiment, dir),
-        Kind::Trace => trace(experiment, dir),
+        Kind::Energy => energy(experiment, dir).map(|()| Vec::new()),
+        Kind::Trace => trace(experiment, dir).map(|()| Vec::new()),
         Kind::Sweep | Kind::Gap => {
             let rows = run_units(experiment, dir, options, shared)?;
             if options.shard.is_some() {
-                write_results(experiment, &rows, dir)
+                write_results(experiment, &rows, dir)?;
             } else {
-                finish(experiment, &rows, dir)
+                finish(experiment, &rows, dir)?;
             }
+            Ok(rows)
         }
     }
 }

@@ -228,6 +228,60 @@ fn marks(chart: &StepChart<'_>, sorted: &[f64], end: f64, index: usize) -> Vec<(
         .collect()
 }
 
+/// The corner where the legend covers the fewest points of the curves (sampled along the
+/// axis), the lower right on ties: a legend must not hide the data it explains.
+fn legend_position(chart: &StepChart<'_>) -> LegendPosition {
+    const SAMPLES: usize = 60;
+    let finite_max = chart
+        .curves
+        .solvers
+        .iter()
+        .flat_map(|(_, v)| v.iter().copied().filter(|x| x.is_finite()))
+        .fold(chart.start, f64::max);
+    let end = if chart.log_x {
+        (finite_max * 1.1).max(chart.start * 2.0)
+    } else {
+        (finite_max * 1.05).max(chart.start + 1.0)
+    };
+    let total = chart.curves.instances.max(1) as f64;
+    // The legend's share of the axes: its width, and a line per curve (the y axis ends at 1.05).
+    let width = 0.45;
+    let height = (0.085 * chart.curves.solvers.len() as f64 + 0.05).min(0.9);
+    let mut points: Vec<(f64, f64)> = Vec::new();
+    for (_, sorted) in &chart.curves.solvers {
+        for k in 0..=SAMPLES {
+            let share = k as f64 / SAMPLES as f64;
+            let x = if chart.log_x {
+                chart.start * (end / chart.start).powf(share)
+            } else {
+                chart.start + (end - chart.start) * share
+            };
+            let y = sorted.iter().filter(|&&v| v <= x).count() as f64 / total / 1.05;
+            points.push((share, y));
+        }
+    }
+    let covered = |(x0, x1): (f64, f64), (y0, y1): (f64, f64)| {
+        points
+            .iter()
+            .filter(|&&(x, y)| (x0..=x1).contains(&x) && (y0..=y1).contains(&y))
+            .count()
+    };
+    let (left, right) = ((0.0, width), (1.0 - width, 1.0));
+    let (low, high) = ((0.0, height), (1.0 - height, 1.0));
+    let middle = (0.5 - height / 2.0, 0.5 + height / 2.0);
+    [
+        (LegendPosition::LowerRight, right, low),
+        (LegendPosition::UpperLeft, left, high),
+        (LegendPosition::MiddleRight, right, middle),
+        (LegendPosition::LowerLeft, left, low),
+        (LegendPosition::UpperRight, right, high),
+        (LegendPosition::MiddleLeft, left, middle),
+    ]
+    .into_iter()
+    .min_by_key(|&(_, x, y)| covered(x, y))
+    .map_or(LegendPosition::LowerRight, |(p, _, _)| p)
+}
+
 /// The legend labels: a curve equal to an earlier one says so (it is drawn beneath it).
 fn curve_labels(curves: &Curves) -> Vec<String> {
     curves
@@ -258,7 +312,7 @@ pub fn draw_step_chart(
         None,
         None,
         None,
-        LegendPosition::LowerRight,
+        legend_position(chart),
         (1, 1),
         false,
     );

@@ -216,6 +216,39 @@ pub const ROW_STATUSES: [&str; 10] = [
     "needs-full-knowledge",
 ];
 
+/// How the rows of one (solver, objective) ended: each status with its count.
+pub type StatusCounts = (String, String, Vec<(String, usize)>);
+
+/// How the rows ended, per (solver, objective): each status with its count, statuses in
+/// [`ROW_STATUSES`] order.
+pub fn status_counts(rows: &[ResultRow]) -> Vec<StatusCounts> {
+    let mut counts: BTreeMap<(String, String), BTreeMap<usize, usize>> = BTreeMap::new();
+    for r in rows {
+        let rank = ROW_STATUSES
+            .iter()
+            .position(|s| *s == r.status)
+            .unwrap_or(ROW_STATUSES.len());
+        *counts
+            .entry((r.solver.clone(), r.objective.clone()))
+            .or_default()
+            .entry(rank)
+            .or_default() += 1;
+    }
+    counts
+        .into_iter()
+        .map(|((solver, objective), by_status)| {
+            let statuses = by_status
+                .into_iter()
+                .map(|(rank, n)| {
+                    let name = ROW_STATUSES.get(rank).copied().unwrap_or("other");
+                    (name.to_string(), n)
+                })
+                .collect();
+            (solver, objective, statuses)
+        })
+        .collect()
+}
+
 /// The pseudo-solver name of the LP bound in gap experiments.
 pub const BOUND: &str = "bound";
 
@@ -465,8 +498,8 @@ pub fn execute_units(
                 if interrupted(options) {
                     return Err(RunInterrupted { saved: 0, total: 0 }.into());
                 }
-                let row = run_unit(experiment, &cells[unit.cell], unit, shared, options)
-                    .map_err(|e| {
+                let row = run_unit(experiment, &cells[unit.cell], unit, shared, options).map_err(
+                    |e| {
                         // An interruption is not the unit's failure: it is not named.
                         if e.is::<RunInterrupted>() {
                             return e;
@@ -479,7 +512,8 @@ pub fn execute_units(
                             unit.solver,
                             unit.objective
                         ))
-                    })?;
+                    },
+                )?;
                 on_row(&row)?;
                 progress.inc(1);
                 log_line();

@@ -333,10 +333,8 @@ fn solve_accepts_the_planners_and_gap_reports_every_solver() {
         "--json",
     ]);
     assert!(out.status.success(), "{}", stderr(&out));
-    let lines: Vec<serde_json::Value> = String::from_utf8_lossy(&out.stdout)
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect();
+    // One JSON document: an array, an object per instance.
+    let lines: Vec<serde_json::Value> = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(lines.len(), 4);
     for v in &lines {
         for key in [

@@ -578,10 +578,14 @@ fn compare_pairs_the_solvers_of_a_results_folder() {
     }
     let o = uavc(&["compare", out.to_str().unwrap(), "--json"]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let rows: Vec<serde_json::Value> = String::from_utf8_lossy(&o.stdout)
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect();
+    // One JSON document: an array of the table's rows, counts as integers.
+    let rows: Vec<serde_json::Value> = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(
+        rows.iter()
+            .all(|r| r["uavs"].is_u64() || r["uavs"].is_null()),
+        "{rows:?}"
+    );
+    assert!(rows.iter().any(|r| r["uavs"].is_u64()), "{rows:?}");
     // Two cells × (ocfa, pso) against ptcfa, then the two all-cells rows.
     assert_eq!(rows.len(), 2 * 2 + 2);
     for r in &rows {

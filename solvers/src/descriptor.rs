@@ -53,8 +53,13 @@ pub struct SolverInfo {
 /// Why the registry refused a request.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum RegistryError {
-    #[error("unknown solver '{name}' (known: {known})")]
-    UnknownSolver { name: String, known: String },
+    #[error("unknown solver '{name}'{suggestion} (known: {known})")]
+    UnknownSolver {
+        name: String,
+        known: String,
+        /// `, did you mean 'alns'?` when a known name is close, else empty.
+        suggestion: String,
+    },
     #[error("a solver named '{0}' is already registered")]
     Duplicate(String),
     #[error("solver name '{0}' must be non-empty lowercase ASCII letters, digits, '-' or '_'")]

@@ -64,13 +64,16 @@ pub struct Parameter {
 }
 
 impl Parameter {
-    /// The first line of the doc comment.
-    pub fn summary(&self) -> &'static str {
+    /// The doc comment's first paragraph as one line (a sentence broken over several comment
+    /// lines is joined, not cut).
+    pub fn summary(&self) -> String {
         self.doc
             .lines()
             .map(str::trim)
-            .find(|l| !l.is_empty())
-            .unwrap_or("")
+            .skip_while(|l| l.is_empty())
+            .take_while(|l| !l.is_empty())
+            .collect::<Vec<_>>()
+            .join(" ")
     }
 }
 

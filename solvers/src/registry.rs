@@ -70,7 +70,22 @@ impl Registry {
             .ok_or_else(|| RegistryError::UnknownSolver {
                 name: name.to_string(),
                 known: self.names().join(", "),
+                suggestion: self
+                    .closest(name)
+                    .map_or(String::new(), |c| format!(", did you mean '{c}'?")),
             })
+    }
+
+    /// The registered name closest to `name`: the same letters in another case, or at most two
+    /// edits away (names are lowercase, so a case-insensitive match is unambiguous).
+    pub fn closest(&self, name: &str) -> Option<&'static str> {
+        let lower = name.to_lowercase();
+        self.names()
+            .into_iter()
+            .map(|known| (strsim::levenshtein(&lower, known), known))
+            .filter(|&(distance, _)| distance <= 2)
+            .min()
+            .map(|(_, known)| known)
     }
 
     /// The registered names, in registration order.

@@ -30,7 +30,13 @@ fn within(solver: &str, parameters: serde_json::Value, uavs: usize, locations: u
 
 #[test]
 fn pso_stops_at_the_limit_and_says_so() {
-    within("pso", serde_json::json!({"iterations": 1_000_000}), 20, 20, 0.5);
+    within(
+        "pso",
+        serde_json::json!({"iterations": 1_000_000}),
+        20,
+        20,
+        0.5,
+    );
     // The largest accepted planner size (`MAX_PLANNER_SIZE`) with the default budget.
     within("pso", serde_json::json!({}), 200, 200, 1.0);
 }

@@ -101,10 +101,16 @@ fn format_value(v: f64) -> String {
     }
 }
 
+/// (x, mean, ci95) of one point of a series.
+type Point = (f64, f64, f64);
+
 struct Series {
     label: String,
     /// (x, mean, ci95); x is log10 of the value on a log axis.
     points: Vec<(f64, f64, f64)>,
+    /// Per point: the rows averaged and the rows of its cell; a point drawn from fewer than all
+    /// is marked with its n.
+    counts: Vec<(usize, usize)>,
 }
 
 struct Panel {
@@ -163,7 +169,7 @@ fn panels(spec: &ChartSpec, summary: &[SummaryRow], objective: &str) -> Vec<Pane
             let series = keys
                 .iter()
                 .map(|k| {
-                    let mut points: Vec<(f64, f64, f64)> = in_panel
+                    let mut points: Vec<(Point, (usize, usize))> = in_panel
                         .iter()
                         .filter(|r| series_key(r) == *k)
                         .filter_map(|r| {
@@ -179,17 +185,18 @@ fn panels(spec: &ChartSpec, summary: &[SummaryRow], objective: &str) -> Vec<Pane
                                 x
                             };
                             let (mean, _, ci) = r.metric(&spec.y)?;
+                            let counts = (r.n, r.n + r.incomplete + r.not_proven);
                             mean.is_finite().then_some((
-                                x,
-                                mean,
-                                if ci.is_finite() { ci } else { 0.0 },
+                                (x, mean, if ci.is_finite() { ci } else { 0.0 }),
+                                counts,
                             ))
                         })
                         .collect();
-                    points.sort_by(|a, b| a.0.total_cmp(&b.0));
+                    points.sort_by(|a, b| a.0 .0.total_cmp(&b.0 .0));
                     Series {
                         label: series_label(&spec.series, k),
-                        points,
+                        counts: points.iter().map(|p| p.1).collect(),
+                        points: points.into_iter().map(|p| p.0).collect(),
                     }
                 })
                 .collect();

@@ -291,7 +291,14 @@ impl Figure for LineChart {
                     },
                     |[low, high]| (low, high),
                 );
-                self.draw_panel(area, panel, x_range, (low, high), (low..high).log_scale())?;
+                let ticks = log_ticks(low, high);
+                self.draw_panel(
+                    area,
+                    panel,
+                    x_range,
+                    (low, high),
+                    Ticked::new((low..high).log_scale(), ticks),
+                )?;
             } else {
                 let (low, high) = self.spec.y_range.map_or_else(
                     || {
@@ -313,6 +320,38 @@ impl Figure for LineChart {
 }
 
 impl LineChart {
+    /// Where the horizontal axis has its ticks: at the data's values when they are a few
+    /// swept settings (Figure 13's 5, 10, 15, 20), at decades on a log axis, else at plotters'
+    /// round numbers.
+    fn x_ticks(&self, panel: &Panel) -> Vec<f64> {
+        let (low, high) = self.x_range();
+        if self.spec.log_x {
+            // The axis is in log10 units: decades are the integers.
+            let ticks: Vec<f64> = (low.ceil() as i64..=high.floor() as i64)
+                .map(|d| d as f64)
+                .collect();
+            if ticks.len() >= 2 {
+                return ticks;
+            }
+            return log_ticks(10f64.powf(low), 10f64.powf(high))
+                .into_iter()
+                .map(f64::log10)
+                .collect();
+        }
+        let mut values: Vec<f64> = panel
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.0))
+            .collect();
+        values.sort_by(f64::total_cmp);
+        values.dedup();
+        if (2..=MAX_DATA_TICKS).contains(&values.len()) {
+            values
+        } else {
+            plotters::coord::types::RangedCoordf64::from(low..high).key_points(10)
+        }
+    }
+
     fn draw_panel<DB, Y>(
         &self,
         area: &DrawingArea<DB, Shift>,
@@ -341,7 +380,7 @@ impl LineChart {
             .margin(canvas.px_u32(look.font_pt * 0.5))
             .x_label_area_size(canvas.px_u32(look.font_pt * 3.0))
             .y_label_area_size(canvas.px_u32(look.font_pt * 4.8))
-            .build_cartesian_2d(x_low..x_high, y_axis)
+            .build_cartesian_2d(Ticked::new(x_low..x_high, self.x_ticks(panel)), y_axis)
             .map_err(|e| anyhow::anyhow!("chart layout: {e}"))?;
         chart
             .configure_mesh()
@@ -413,10 +452,98 @@ impl LineChart {
                         }),
                 )
                 .map_err(|e| anyhow::anyhow!("chart points: {e}"))?;
+            // A point averaged over fewer rows than its cell has says how many.
+            let gap = (radius * 1.2) as i32;
+            chart
+                .draw_series(
+                    points
+                        .iter()
+                        .zip(&s.counts)
+                        .filter(|(p, &(n, total))| inside(p.0, p.1) && n < total)
+                        .map(|(&(x, y, _), &(n, total))| {
+                            EmptyElement::at((x, y))
+                                + Text::new(
+                                    format!("n={n}/{total}"),
+                                    (gap, -gap - canvas.px(look.font_pt * 0.7) as i32),
+                                    ("sans-serif", look.font(0.7))
+                                        .into_font()
+                                        .color(&style.color),
+                                )
+                        }),
+                )
+                .map_err(|e| anyhow::anyhow!("chart counts: {e}"))?;
         }
         look.draw_legend(&mut chart)?;
         Ok(())
     }
+}
+
+/// An axis with ticks where we choose them (plotters' own `WithKeyPoints` loses the axis'
+/// number formatting), drawing no minor grid lines between them.
+struct Ticked<R> {
+    inner: R,
+    ticks: Vec<f64>,
+}
+
+impl<R: Ranged<ValueType = f64>> Ticked<R> {
+    fn new<A>(axis: A, ticks: Vec<f64>) -> Self
+    where
+        A: AsRangedCoord<CoordDescType = R, Value = f64> + Into<R>,
+    {
+        Ticked {
+            inner: axis.into(),
+            ticks,
+        }
+    }
+}
+
+impl<R: Ranged<ValueType = f64>> Ranged for Ticked<R> {
+    type FormatOption = plotters::coord::ranged1d::NoDefaultFormatting;
+    type ValueType = f64;
+    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
+        self.inner.map(value, limit)
+    }
+    fn key_points<Hint: plotters::coord::ranged1d::KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
+        if hint.weight().allow_light_points() {
+            Vec::new()
+        } else {
+            self.ticks.clone()
+        }
+    }
+    fn range(&self) -> std::ops::Range<f64> {
+        self.inner.range()
+    }
+    fn axis_pixel_range(&self, limit: (i32, i32)) -> std::ops::Range<i32> {
+        self.inner.axis_pixel_range(limit)
+    }
+}
+
+impl<R: Ranged<ValueType = f64> + ValueFormatter<f64>> ValueFormatter<f64> for Ticked<R> {
+    fn format_ext(&self, value: &f64) -> String {
+        self.inner.format_ext(value)
+    }
+}
+
+/// Most distinct horizontal values that each get a tick of their own.
+const MAX_DATA_TICKS: usize = 12;
+
+/// Ticks of a log axis over `[low, high]`: the decades in it, or, where fewer than two fall in,
+/// the 1–2–5 steps (and, failing those, the ends).
+pub(super) fn log_ticks(low: f64, high: f64) -> Vec<f64> {
+    let decades = |steps: &[f64]| -> Vec<f64> {
+        let (first, last) = (low.log10().floor() as i32, high.log10().ceil() as i32);
+        (first..=last)
+            .flat_map(|d| steps.iter().map(move |s| s * 10f64.powi(d)))
+            .filter(|v| (low..=high).contains(v))
+            .collect()
+    };
+    for steps in [&[1.0][..], &[1.0, 2.0, 5.0][..]] {
+        let ticks = decades(steps);
+        if ticks.len() >= 2 {
+            return ticks;
+        }
+    }
+    vec![low, high]
 }
 
 /// The visible runs of a polyline inside the axes' box: each segment is clipped (Liang–Barsky)

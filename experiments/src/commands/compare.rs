@@ -29,7 +29,7 @@ pub struct CompareArgs {
     /// The objective whose rows are compared (default: the manifest's first).
     #[arg(long, value_parser = parse_objective)]
     objective: Option<Objective>,
-    /// Print one JSON object per (cell, solver) row.
+    /// Print the table as one JSON array, an object per (cell, solver) row.
     #[arg(long)]
     json: bool,
     /// Also write compare.csv, compare.md and the profile charts into this folder.
@@ -96,10 +96,10 @@ impl ResultsTable {
         for (i, v) in self.texts(name)?.into_iter().enumerate() {
             match v.as_deref().map(|t| (t, parse(t))) {
                 Some((_, Some(x))) => out.push(x),
-                Some((t, None)) => return self.damaged(i, name, format!("'{t}' is not {expected}")),
-                None => {
-                    return self.damaged(i, name, "no value (a row cut short?)".to_string())
+                Some((t, None)) => {
+                    return self.damaged(i, name, format!("'{t}' is not {expected}"))
                 }
+                None => return self.damaged(i, name, "no value (a row cut short?)".to_string()),
             }
         }
         Ok(out)
@@ -136,7 +136,11 @@ impl ResultsTable {
         let known = crate::runner::ROW_STATUSES.join(", ");
         let status = self.required(
             "status",
-            |t| crate::runner::ROW_STATUSES.contains(&t).then(|| t.to_string()),
+            |t| {
+                crate::runner::ROW_STATUSES
+                    .contains(&t)
+                    .then(|| t.to_string())
+            },
             &format!("a status ({known})"),
         )?;
         let mission_time = self.optional_numbers("mission_time")?;
@@ -193,9 +197,8 @@ pub fn run(args: CompareArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
         draw_comparison_charts(&experiment, &spec, &observe, out, &ChartOutput::default())?;
     }
     if args.json {
-        for row in comparison.json_rows() {
-            outln!("{}", serde_json::to_string(&row)?);
-        }
+        // One JSON document, as every `--json` prints: an array of the table's rows.
+        outln!("{}", serde_json::to_string_pretty(&comparison.json_rows())?);
         return Ok(());
     }
     outln!(
@@ -210,7 +213,7 @@ pub fn run(args: CompareArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
     let header: Vec<&str> = header.iter().map(String::as_str).collect();
     let mut text = Table::new(&header).left_aligned(&[header.len() - 1]);
     for r in rows {
-        text.row(r);
+        text.row(crate::output::shown(&r));
     }
     out!("{}", text.render());
     outln!("{METHOD_NOTE}");

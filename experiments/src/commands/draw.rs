@@ -26,9 +26,10 @@ pub struct DrawArgs {
     /// Seed of the solver's random draws (seeded solvers only).
     #[arg(long, default_value_t = 0)]
     seed: u64,
-    /// The picture: a .png, .svg or .pdf file.
-    #[arg(long, default_value = "mission.png")]
-    out: PathBuf,
+    /// The picture: a .png, .svg or .pdf file (default: mission.png, unless only --animate is
+    /// asked for, which then writes the GIF alone).
+    #[arg(long)]
+    out: Option<PathBuf>,
     /// Draw the mission as it stands at this time, seconds (default: its end).
     #[arg(long, allow_hyphen_values = true)]
     until: Option<f64>,
@@ -65,7 +66,15 @@ fn gif_path(path: &Path) -> anyhow::Result<()> {
 
 pub fn run(args: DrawArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
     // Every flag first: nothing is solved or written for bad input.
-    let format = Format::of_path(&args.out).or_else(|e| bad_input(format!("--out: {e}")))?;
+    let out = match (&args.out, &args.animate) {
+        (Some(out), _) => Some(out.clone()),
+        (None, Some(_)) => None,
+        (None, None) => Some(PathBuf::from("mission.png")),
+    };
+    let format = out
+        .as_ref()
+        .map(|out| Format::of_path(out).or_else(|e| bad_input(format!("--out: {e}"))))
+        .transpose()?;
     if let Some(t) = args.until {
         if !(t.is_finite() && t >= 0.0) {
             return bad_input(DrawError::BadTime(t).to_string());
@@ -94,19 +103,19 @@ pub fn run(args: DrawArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
     )?;
     let mut picture = MissionPicture::new(&scenario, &report, args.until)?;
     picture.sensor_circles = args.sensors;
-    let dir = args
-        .out
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let stem = args
-        .out
-        .file_stem()
-        .and_then(|s| s.to_str())
-        .unwrap_or("mission");
-    std::fs::create_dir_all(dir)?;
-    write_figure(&picture, &MISSION_CANVAS, dir, stem, &[format])?;
-    outln!("{}", args.out.display());
+    if let (Some(out), Some(format)) = (&out, format) {
+        let dir = out
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        let stem = out
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("mission");
+        std::fs::create_dir_all(dir)?;
+        write_figure(&picture, &MISSION_CANVAS, dir, stem, &[format])?;
+        outln!("{}", out.display());
+    }
     if let Some(path) = &args.animate {
         let frames = write_gif(&scenario, &report, path, &animation)?;
         let bytes = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);

@@ -49,7 +49,7 @@ pub struct GapArgs {
     /// Worker threads (default: all cores). Results do not depend on it.
     #[arg(long)]
     jobs: Option<NonZeroUsize>,
-    /// Print one JSON object per instance instead of the tables.
+    /// Print one JSON array, an object per instance, instead of the tables.
     #[arg(long)]
     json: bool,
     #[command(flatten)]
@@ -158,6 +158,7 @@ pub fn run(args: GapArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
         ));
     }
     if args.json {
+        let mut instances = Vec::new();
         for instance in rows_by_instance(&rows).values() {
             let first = instance[0];
             let oracle = instance.iter().find(|r| r.solver == ORACLE);
@@ -190,15 +191,16 @@ pub fn run(args: GapArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
                 v[format!("{}_status", r.solver)] = json!(r.status);
                 v[format!("{}_compute_ms", r.solver)] = json!(r.compute_ms);
             }
-            outln!("{}", serde_json::to_string(&v)?);
+            instances.push(v);
         }
+        outln!("{}", serde_json::to_string_pretty(&instances)?);
         return Ok(());
     }
     let (header, table_rows) = gap_table_rows(&gap_statistics(objective, &rows));
     let header: Vec<&str> = header.iter().map(String::as_str).collect();
     let mut table = Table::new(&header);
     for r in table_rows {
-        table.row(r);
+        table.row(crate::output::shown(&r));
     }
     outln!(
         "Gap (%) of each solver's {objective} to the oracle's proven optimum (instances with at most \

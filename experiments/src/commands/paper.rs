@@ -1,8 +1,8 @@
 //! `uavc paper`: every artefact of the paper from the embedded manifests, one folder each.
 
+use crate::error::Interrupted;
 use crate::paper::paper_experiments;
 use crate::pipeline::execute;
-use crate::error::Interrupted;
 use crate::runner::{RunInterrupted, RunOptions, SharedRuns};
 use clap::Args;
 use std::num::NonZeroUsize;

@@ -141,7 +141,10 @@ pub fn run(args: PlotArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
     }
     let extensions: Vec<&str> = output.formats.iter().map(|f| f.extension()).collect();
     for (name, _) in drawn.iter().filter(|(n, _)| !skipped.contains(n)) {
-        outln!("{}.{{{}}}", out.join(name).display(), extensions.join(","));
+        // One path per file written, so the list can be read by a script.
+        for extension in &extensions {
+            outln!("{}.{extension}", out.join(name).display());
+        }
     }
     for name in &skipped {
         eprintln!(

@@ -1,9 +1,9 @@
 //! `uavc run`: one sweep manifest, with resume and shards.
 
 use super::{load_manifest, parse_shard};
-use crate::pipeline::execute;
 use crate::error::Interrupted;
-use crate::runner::{RunInterrupted, RunOptions};
+use crate::pipeline::execute;
+use crate::runner::{status_counts, RunInterrupted, RunOptions};
 use clap::Args;
 use std::num::NonZeroUsize;
 use std::path::PathBuf;
@@ -46,7 +46,7 @@ pub fn run(args: RunArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
         interrupt: Some(crate::interrupt::install()),
     };
     let started = std::time::Instant::now();
-    execute(&experiment, &out, &options, None).map_err(|e| {
+    let rows = execute(&experiment, &out, &options, None).map_err(|e| {
         match e.downcast::<RunInterrupted>() {
             Ok(stopped) => {
                 // The exact command that finishes the run, with the options of this one.
@@ -77,5 +77,9 @@ pub fn run(args: RunArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
         started.elapsed().as_secs_f64(),
         out.display()
     );
+    for (solver, objective, statuses) in status_counts(&rows) {
+        let counts: Vec<String> = statuses.iter().map(|(s, n)| format!("{s} {n}")).collect();
+        eprintln!("  {solver} ({objective}): {}", counts.join(", "));
+    }
     Ok(())
 }

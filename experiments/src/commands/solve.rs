@@ -2,15 +2,15 @@
 
 use super::{load_scenario, solve_with, SolverArgs};
 use crate::error::bad_input;
+use crate::error::Interrupted;
+use crate::output::write_atomic;
 use crate::output::Table;
+use crate::progress::{SolveProgress, TracePoint};
 use clap::Args;
+use std::path::Path;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Duration;
-use crate::error::Interrupted;
-use crate::output::write_atomic;
-use crate::progress::{SolveProgress, TracePoint};
-use std::path::Path;
 use uav_coalitions::{MissionReport, Objective, SolveContext, Status};
 use uav_coalitions_solvers::Registry;
 

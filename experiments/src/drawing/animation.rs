@@ -58,7 +58,11 @@ impl AnimationOptions {
     }
 }
 
-/// Write the animation of `report` to `path` (whole or not at all); returns the frame count.
+/// Every how many pixels of each frame one goes into the sample the palette is learnt from.
+const PALETTE_SAMPLE_STEP: usize = 7;
+
+/// Write the animation of `report` to `path` (whole or not at all), with one global palette;
+/// returns the frame count.
 pub fn write_gif(
     scenario: &Scenario,
     report: &MissionReport,
@@ -77,20 +81,62 @@ pub fn write_gif(
         .suffix(".gif")
         .tempfile_in(dir)
         .with_context(|| format!("writing {}", path.display()))?;
-    {
-        let delay_ms = (1000 / options.fps).max(1);
-        let root = BitMapBackend::gif(tmp.path(), options.canvas.pixels(), delay_ms)
-            .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?
-            .into_drawing_area();
-        for k in 0..frames {
-            let t = end * k as f64 / (frames - 1) as f64;
-            let mut picture = MissionPicture::new(scenario, report, Some(t))?;
-            picture.sensor_circles = options.sensor_circles;
-            picture.show_poses = true;
-            picture.font_pt = 9.0;
+    let (width, height) = options.canvas.pixels();
+    let render = |k: usize| -> anyhow::Result<Vec<u8>> {
+        let t = end * k as f64 / (frames - 1) as f64;
+        let mut picture = MissionPicture::new(scenario, report, Some(t))?;
+        picture.sensor_circles = options.sensor_circles;
+        picture.show_poses = true;
+        picture.font_pt = 9.0;
+        let mut rgb = vec![0u8; width as usize * height as usize * 3];
+        {
+            let root = BitMapBackend::with_buffer(&mut rgb, (width, height)).into_drawing_area();
             root.fill(&WHITE).map_err(|e| anyhow::anyhow!("{e}"))?;
             picture.draw_into(&root, &options.canvas)?;
-            root.present()
+            root.present().map_err(|e| anyhow::anyhow!("{e}"))?;
+        }
+        Ok(rgb)
+    };
+    // One palette for the whole animation, learnt from a sample of every frame, so that a
+    // colour (a location's, a coalition's) is the same index, and looks the same, in every
+    // frame. (plotters' GIF backend quantises each frame on its own.)
+    let mut sample: Vec<u8> = Vec::new();
+    for k in 0..frames {
+        for pixel in render(k)?.chunks_exact(3).step_by(PALETTE_SAMPLE_STEP) {
+            sample.extend_from_slice(&[pixel[0], pixel[1], pixel[2], 255]);
+        }
+    }
+    let quantizer = color_quant::NeuQuant::new(10, 256, &sample);
+    let palette = quantizer.color_map_rgb();
+    {
+        let file = std::fs::File::create(tmp.path())
+            .with_context(|| format!("writing {}", path.display()))?;
+        let mut encoder = gif::Encoder::new(
+            std::io::BufWriter::new(file),
+            width as u16,
+            height as u16,
+            &palette,
+        )
+        .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+        encoder
+            .set_repeat(gif::Repeat::Infinite)
+            .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+        // GIF delays are in hundredths of a second.
+        let delay = ((100 / options.fps).max(1)) as u16;
+        for k in 0..frames {
+            let indices: Vec<u8> = render(k)?
+                .chunks_exact(3)
+                .map(|p| quantizer.index_of(&[p[0], p[1], p[2], 255]) as u8)
+                .collect();
+            let frame = gif::Frame {
+                width: width as u16,
+                height: height as u16,
+                buffer: std::borrow::Cow::Owned(indices),
+                delay,
+                ..gif::Frame::default()
+            };
+            encoder
+                .write_frame(&frame)
                 .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
         }
     }

@@ -179,6 +179,13 @@ impl<'a> MissionPicture<'a> {
         // Locations: a square with its index and requirement; filled once served, with the
         // arrival time beside it.
         let radius = canvas.px(3.0);
+        // Every marker is an obstacle for the labels; each label placed joins them.
+        let mut taken = super::labels::LabelBoxes::default();
+        for location in &s.locations {
+            let (x, y) = chart.backend_coord(&(location.position.x, location.position.y));
+            let r = radius.ceil() as i32;
+            taken.push((x - r, y - r, x + r, y + r));
+        }
         for (j, location) in s.locations.iter().enumerate() {
             let p = (location.position.x, location.position.y);
             let served = self
@@ -217,17 +224,21 @@ impl<'a> MissionPicture<'a> {
             if let Some(c) = served {
                 label.push_str(&format!(" {:.1} s", self.report.coalitions[c].arrival));
             }
+            let size = canvas.px(self.font_pt * 0.8);
+            let at = chart.backend_coord(&p);
+            let offset = taken.place(at, &label, size, radius);
             chart
-                .draw_series([Text::new(
-                    label,
-                    p,
-                    TextStyle::from(font(0.8).into_font()).pos(
-                        plotters::style::text_anchor::Pos::new(
-                            plotters::style::text_anchor::HPos::Left,
-                            plotters::style::text_anchor::VPos::Bottom,
+                .draw_series([EmptyElement::at(p)
+                    + Text::new(
+                        label,
+                        offset,
+                        TextStyle::from(font(0.8).into_font()).pos(
+                            plotters::style::text_anchor::Pos::new(
+                                plotters::style::text_anchor::HPos::Left,
+                                plotters::style::text_anchor::VPos::Top,
+                            ),
                         ),
-                    ),
-                )])
+                    )])
                 .map_err(e)?;
         }
         self.draw_legend(&legend_area, canvas)

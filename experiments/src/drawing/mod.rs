@@ -7,6 +7,7 @@
 //! have the same scale, in metres.
 
 pub mod animation;
+mod labels;
 mod mission;
 pub mod path;
 mod scene;
