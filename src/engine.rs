@@ -124,8 +124,8 @@ pub enum EngineError {
 pub enum UnservedCause {
     /// No search flight came within sensor range of it before the mission stopped.
     NotDetected,
-    /// Known, but the UAVs free at the end could not cover its requirement with what they had
-    /// left.
+    /// Known, but no coalition was formed for it: the UAVs free at the end could not cover its
+    /// requirement with what they had left (or an online rule declined every time).
     NotCovered,
     /// Known, but the solver's plan has no coalition for it.
     NotPlanned,
@@ -150,7 +150,7 @@ impl UnservedCause {
                 "never detected: no search flight came within sensor range"
             }
             UnservedCause::NotCovered => {
-                "known, but the free UAVs' remaining resources cannot cover its requirement"
+                "known, but no coalition was formed for it: the free UAVs' remaining resources do not cover it (or the rule declined)"
             }
             UnservedCause::NotPlanned => "left out of the solver's plan",
             UnservedCause::Horizon => "still pending when the mission reached its horizon",

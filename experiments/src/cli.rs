@@ -4,7 +4,7 @@
 
 use crate::commands;
 use crate::error::{is_broken_pipe, BadInput, Interrupted};
-use clap::builder::PossibleValuesParser;
+use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -59,8 +59,10 @@ fn command(registry: &Registry) -> clap::Command {
     // Names are lowercase: `--solver ALNS` is taken as `alns`, and a near miss gets clap's
     // "did you mean".
     let solver_names = move |a: clap::Arg| {
-        a.value_parser(PossibleValuesParser::new(names.clone()))
-            .ignore_case(true)
+        a.value_parser(
+            PossibleValuesParser::new(names.clone()).map(|name| name.to_ascii_lowercase()),
+        )
+        .ignore_case(true)
     };
     let for_gap = solver_names.clone();
     Cli::command()
@@ -159,5 +161,11 @@ mod tests {
             "{line}"
         );
         assert!(!line.contains('\n'));
+        // Any case is taken, as the registry's (lowercase) name.
+        let m = command(&registry)
+            .try_get_matches_from(["uavc", "solve", "s.json", "--solver", "ALNS"])
+            .unwrap();
+        let solve = m.subcommand_matches("solve").unwrap();
+        assert_eq!(solve.get_one::<String>("solver").unwrap(), "alns");
     }
 }

@@ -406,16 +406,32 @@ fn read_journal(path: &Path) -> anyhow::Result<Journal> {
     let file = std::fs::File::open(path).with_context(|| format!("reading {}", path.display()))?;
     let mut good_bytes = 0u64;
     let mut lines = std::io::BufReader::new(file).split(b'\n').peekable();
+    let mut number = 0;
     while let Some(line) = lines.next() {
         let line = line?;
+        number += 1;
         let is_last = lines.peek().is_none();
         match serde_json::from_slice::<ResultRow>(&line) {
+            Ok(row) if !ROW_STATUSES.contains(&row.status.as_str()) => {
+                return crate::error::bad_input(format!(
+                    "{}: line {number}, field 'status': '{}' is not a status ({})",
+                    path.display(),
+                    row.status,
+                    ROW_STATUSES.join(", ")
+                ));
+            }
             Ok(row) => {
                 good_bytes += line.len() as u64 + 1;
                 journal.rows.push(row);
             }
+            // A run killed mid-write leaves a torn last line: resume drops it.
             Err(_) if is_last => journal.torn_after = Some(good_bytes),
-            Err(e) => anyhow::bail!("{}: a corrupt row in the middle: {e}", path.display()),
+            Err(e) => {
+                return crate::error::bad_input(format!(
+                    "{}: line {number}: a damaged row before the last: {e}",
+                    path.display()
+                ))
+            }
         }
     }
     Ok(journal)

@@ -245,3 +245,40 @@ fn ctrl_c_during_a_run_keeps_the_finished_units_and_says_how_to_resume() {
     };
     assert_eq!(measured(&out), measured(&clean));
 }
+
+/// A journal damaged before its last line (a torn last line is what a killed run leaves, and
+/// resume repairs it) is refused by line, and so is a row with an unknown status.
+#[test]
+fn a_damaged_journal_is_refused_by_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = results(dir.path());
+    let journal = out.join("rows.jsonl");
+    let good = std::fs::read_to_string(&journal).unwrap();
+    let lines: Vec<&str> = good.lines().collect();
+    let manifest = dir.path().join("m.toml");
+    let status = lines[2].replace("\"status\":\"heuristic\"", "\"status\":\"finished\"");
+    assert_ne!(status, lines[2]);
+    for (line, expected) in [
+        (
+            lines[2][..lines[2].len() / 2].to_string(),
+            "rows.jsonl: line 3: a damaged row",
+        ),
+        (
+            status,
+            "rows.jsonl: line 3, field 'status': 'finished' is not a status",
+        ),
+    ] {
+        let mut damaged = lines.clone();
+        damaged[2] = &line;
+        std::fs::write(&journal, damaged.join("\n") + "\n").unwrap();
+        let o = uavc(&[
+            "run",
+            manifest.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--resume",
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{expected}: {}", stderr(&o));
+        assert!(stderr(&o).contains(expected), "{expected}: {}", stderr(&o));
+    }
+}

@@ -88,7 +88,10 @@ fn a_run_writes_pdf_charts_with_their_font_and_tex_tables() {
     assert_eq!(rows.len(), csv.lines().count() - 1, "{tex}");
     assert!(rows.iter().any(|r| r.starts_with("$3$ & $3$")), "{tex}");
     // A column with one value in every row is said once, in the caption.
-    assert!(tex.contains("In every row: solver ocfa, baseline ptcfa"), "{tex}");
+    assert!(
+        tex.contains("In every row: solver ocfa, baseline ptcfa"),
+        "{tex}"
+    );
     assert!(!tex.contains("ocfa & ptcfa"), "{tex}");
 }
 

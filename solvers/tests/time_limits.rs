@@ -50,8 +50,9 @@ fn alns_stops_at_the_limit_and_says_so() {
         20,
         0.5,
     );
-    // At the largest accepted size the start's construction alone outlasts the limit.
+    // At the largest accepted sizes the start's construction alone outlasts the limit.
     within("alns", serde_json::json!({}), 200, 200, 1.0);
+    within("alns", serde_json::json!({}), 40, 1000, 1.0);
 }
 
 /// The oracle at its largest accepted UAV count: 2^24 member sets per location and node, most
@@ -60,6 +61,9 @@ fn alns_stops_at_the_limit_and_says_so() {
 fn the_oracle_at_its_largest_size_stops_at_the_limit() {
     let n = uav_coalitions_solvers::oracle::MAX_UAVS;
     within("oracle", serde_json::json!({}), n, 3, 2.0);
+    // As many locations as a scenario may have: the warm start and one completion bound are
+    // each long here.
+    within("oracle", serde_json::json!({}), n, 1000, 2.0);
 }
 
 #[test]

@@ -264,6 +264,9 @@ impl Alns {
                 interrupted.set(true);
                 return true;
             }
+            if deadline.is_none() && context.progress.is_none() {
+                return false; // no clock to read
+            }
             let elapsed = started.elapsed();
             // Called between insertions and moves: the sink hears that the search goes on
             // (it decides how often to show it), in the construction of the start as well.

@@ -188,6 +188,11 @@ pub fn repair_until(
                 let mut chosen: Option<(f64, Insertion)> = None;
                 let mut stuck = Vec::new();
                 for &j in &pending {
+                    // A round scans every pending location: on large instances one round
+                    // outlasts a time limit, so the limit is read between locations too.
+                    if stop() {
+                        return;
+                    }
                     let options = schedule.insertions(j, objective, keep, None);
                     let Some(best) = options.first() else {
                         stuck.push(j);

@@ -171,6 +171,8 @@ impl Oracle {
         let proven_at_root = self.options.prune
             && objective == Objective::MissionTime
             && search.best_plan.is_some()
+            // Past the limit (the warm start used it up) the search stops at once: no bound.
+            && !search.out_of_budget()
             // The transportation bound: milliseconds, where the MILP would cost more than the
             // search it might save on small instances.
             && lower_bound(scenario, BoundMethod::DlpTransport)?
@@ -233,9 +235,18 @@ fn objective_value(sim: &PlanSimulator<'_>, objective: Objective) -> f64 {
 }
 
 impl Search<'_> {
-    /// The plan budget, checked before each preview (a plan formed).
+    /// The plan budget and the clock, checked before each preview (a plan formed, with its
+    /// completion bound: on large instances one costs more than a thousand member sets).
     fn out_of_budget(&mut self) -> bool {
-        if self.options.max_plans.is_some_and(|m| self.plans >= m) {
+        if self.options.max_plans.is_some_and(|m| self.plans >= m)
+            || self
+                .time_limit
+                .is_some_and(|limit| self.started.elapsed() >= limit)
+        {
+            self.exhausted = true;
+        }
+        if self.context.interrupted() {
+            self.interrupted = true;
             self.exhausted = true;
         }
         self.exhausted
