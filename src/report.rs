@@ -104,6 +104,30 @@ impl fmt::Display for Status {
     }
 }
 
+/// The JSON form of a report, in this field order (`docs/output.md`).
+#[derive(Serialize)]
+struct ReportJson<'a> {
+    solver: &'a str,
+    objective: Objective,
+    status: Status,
+    complete: bool,
+    /// `null` for an incomplete mission, which has no mission time.
+    mission_time: Option<f64>,
+    /// The last arrival that happened (of the served part, for an incomplete mission).
+    last_arrival: f64,
+    total_coalition_time: f64,
+    total_coalition_path_length: f64,
+    total_distance: f64,
+    total_member_path_length: f64,
+    coalition_count: usize,
+    mean_coalition_size: f64,
+    compute_ms: f64,
+    coalitions: &'a [CoalitionRecord],
+    unserved: &'a [usize],
+    unserved_causes: &'a [UnservedCause],
+    incomplete_reason: Option<String>,
+}
+
 /// The result of one mission, whatever solver produced it (`uavc solve --json` prints it).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MissionReport {
@@ -224,14 +248,114 @@ impl MissionReport {
     /// `mission_time` is `null`, `last_arrival` holds the served part's last arrival, and
     /// `incomplete_reason` says why (see `docs/output.md`).
     pub fn to_json(&self) -> String {
-        let mut value = serde_json::to_value(self).expect("reports always serialise");
-        let object = value.as_object_mut().expect("a report is an object");
-        object.insert("complete".into(), self.is_complete().into());
-        object.insert("last_arrival".into(), self.mission_time.into());
-        if !self.is_complete() {
-            object.insert("mission_time".into(), serde_json::Value::Null);
-            object.insert("incomplete_reason".into(), self.incomplete_reason().into());
+        let view = ReportJson {
+            solver: &self.solver,
+            objective: self.objective,
+            status: self.status,
+            complete: self.is_complete(),
+            mission_time: self.is_complete().then_some(self.mission_time),
+            last_arrival: self.mission_time,
+            total_coalition_time: self.total_coalition_time,
+            total_coalition_path_length: self.total_coalition_path_length,
+            total_distance: self.total_distance,
+            total_member_path_length: self.total_member_path_length,
+            coalition_count: self.coalition_count,
+            mean_coalition_size: self.mean_coalition_size,
+            compute_ms: self.compute_ms,
+            coalitions: &self.coalitions,
+            unserved: &self.unserved,
+            unserved_causes: &self.unserved_causes,
+            incomplete_reason: self.incomplete_reason(),
+        };
+        serde_json::to_string_pretty(&view).expect("reports always serialise")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::engine::{run_online, Candidate, CoalitionRule, EngineOptions, RuleError};
+
+    /// Takes the first candidate that covers the location alone, if any.
+    struct Alone;
+    impl CoalitionRule for Alone {
+        fn choose(
+            &mut self,
+            _: usize,
+            requirement: &[u32],
+            candidates: &[Candidate],
+        ) -> Result<Option<Vec<usize>>, RuleError> {
+            Ok(candidates
+                .iter()
+                .find(|c| c.remaining.iter().zip(requirement).all(|(h, r)| h >= r))
+                .map(|c| vec![c.uav]))
         }
-        serde_json::to_string_pretty(&value).expect("reports always serialise")
+    }
+
+    fn report(capacity: u32) -> MissionReport {
+        let text = format!(
+            r#"{{ "side": 1000.0, "margin": 100.0, "speed": 10.0, "min_turn_radius": 50.0,
+            "sensor_range": 1500.0,
+            "uavs": [ {{ "x": 500.0, "y": 500.0, "heading_deg": 0.0, "capacity": [{capacity}] }} ],
+            "locations": [ {{ "x": 300.0, "y": 300.0, "requirement": [1] }},
+                           {{ "x": 700.0, "y": 700.0, "requirement": [1] }} ] }}"#
+        );
+        let s = Scenario::from_json(&text).unwrap();
+        let outcome = run_online(&s, &mut Alone, EngineOptions::default()).unwrap();
+        let status = if outcome.complete {
+            Status::Heuristic
+        } else {
+            Status::Incomplete
+        };
+        MissionReport::from_outcome("alone", Objective::MissionTime, status, &s, &outcome, 0.0)
+    }
+
+    #[test]
+    fn an_incomplete_mission_has_no_mission_time_in_json_and_says_why() {
+        let incomplete = report(1);
+        assert_eq!(incomplete.unserved_causes, vec![UnservedCause::NotCovered]);
+        let json: serde_json::Value = serde_json::from_str(&incomplete.to_json()).unwrap();
+        assert_eq!(json["complete"], false);
+        assert!(json["mission_time"].is_null());
+        assert!(json["last_arrival"].as_f64().unwrap() > 0.0);
+        let reason = json["incomplete_reason"].as_str().unwrap();
+        assert!(
+            reason.starts_with("1 of 2 locations unserved: location"),
+            "{reason}"
+        );
+        assert_eq!(json["unserved_causes"][0], "not-covered");
+
+        let complete = report(2);
+        let json: serde_json::Value = serde_json::from_str(&complete.to_json()).unwrap();
+        assert_eq!(json["complete"], true);
+        assert_eq!(json["mission_time"], json["last_arrival"]);
+        assert!(json["incomplete_reason"].is_null());
+        // The field order is the documented one.
+        let text = complete.to_json();
+        let at = |key: &str| text.find(&format!("\"{key}\"")).unwrap();
+        assert!(at("solver") < at("status") && at("status") < at("mission_time"));
+        assert!(at("mission_time") < at("coalitions") && at("coalitions") < at("unserved"));
+    }
+
+    #[test]
+    fn empty_sums_are_positive_zeros() {
+        let text = r#"{ "side": 1000.0, "margin": 100.0, "speed": 10.0, "min_turn_radius": 50.0,
+            "sensor_range": 1500.0,
+            "uavs": [ { "x": 500.0, "y": 500.0, "heading_deg": 0.0, "capacity": [0] } ],
+            "locations": [ { "x": 300.0, "y": 300.0, "requirement": [1] } ] }"#;
+        let s = Scenario::from_json(text).unwrap();
+        let outcome = run_online(&s, &mut Alone, EngineOptions::default()).unwrap();
+        let r = MissionReport::from_outcome(
+            "alone",
+            Objective::MissionTime,
+            Status::Incomplete,
+            &s,
+            &outcome,
+            0.0,
+        );
+        assert_eq!(r.coalition_count, 0);
+        assert!(r.total_coalition_time.is_sign_positive());
+        assert!(r.total_coalition_path_length.is_sign_positive());
+        assert!(r.total_member_path_length.is_sign_positive());
     }
 }

@@ -131,6 +131,23 @@ pub struct StepChart<'a> {
     pub log_x: bool,
 }
 
+impl StepChart<'_> {
+    /// Where the x axis ends: a little past the largest finite value.
+    fn end(&self) -> f64 {
+        let finite_max = self
+            .curves
+            .solvers
+            .iter()
+            .flat_map(|(_, v)| v.iter().copied().filter(|x| x.is_finite()))
+            .fold(self.start, f64::max);
+        if self.log_x {
+            (finite_max * 1.1).max(self.start * 2.0)
+        } else {
+            (finite_max * 1.05).max(self.start + 1.0)
+        }
+    }
+}
+
 /// A step chart with the look it is drawn with.
 struct StepFigure<'c, 'a> {
     chart: &'c StepChart<'a>,
@@ -144,17 +161,7 @@ impl Figure for StepFigure<'_, '_> {
         DB::ErrorType: 'static,
     {
         let (chart, look) = (self.chart, &self.look);
-        let finite_max = chart
-            .curves
-            .solvers
-            .iter()
-            .flat_map(|(_, v)| v.iter().copied().filter(|x| x.is_finite()))
-            .fold(chart.start, f64::max);
-        let end = if chart.log_x {
-            (finite_max * 1.1).max(chart.start * 2.0)
-        } else {
-            (finite_max * 1.05).max(chart.start + 1.0)
-        };
+        let end = chart.end();
         root.fill(&WHITE).map_err(|e| anyhow::anyhow!("{e}"))?;
         let caption = chart.title;
         let y_desc = format!("Share of {} instances", chart.curves.instances);
@@ -232,17 +239,7 @@ fn marks(chart: &StepChart<'_>, sorted: &[f64], end: f64, index: usize) -> Vec<(
 /// axis), the lower right on ties: a legend must not hide the data it explains.
 fn legend_position(chart: &StepChart<'_>) -> LegendPosition {
     const SAMPLES: usize = 60;
-    let finite_max = chart
-        .curves
-        .solvers
-        .iter()
-        .flat_map(|(_, v)| v.iter().copied().filter(|x| x.is_finite()))
-        .fold(chart.start, f64::max);
-    let end = if chart.log_x {
-        (finite_max * 1.1).max(chart.start * 2.0)
-    } else {
-        (finite_max * 1.05).max(chart.start + 1.0)
-    };
+    let end = chart.end();
     let total = chart.curves.instances.max(1) as f64;
     // The legend's share of the axes: its width, and a line per curve (the y axis ends at 1.05).
     let width = 0.45;
