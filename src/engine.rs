@@ -27,7 +27,7 @@ pub const MAX_EVENTS: usize = 10_000_000;
 pub const MAX_PIECES_PER_INSTANT: usize = 1000;
 
 /// Engine settings.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy)]
 pub struct EngineOptions {
     /// When to stop a mission that is still unfinished; `None` (the default) takes the
     /// scenario's own, [`Scenario::mission_horizon`], which no mission whose locations are all
@@ -37,7 +37,15 @@ pub struct EngineOptions {
     pub record_trajectories: bool,
     /// Most event instants before the mission stops with [`EngineError::EventLimit`].
     pub max_events: usize,
+    /// A wall-clock limit: past it the mission stops, its pending locations unserved with
+    /// cause [`UnservedCause::Stopped`] (read every [`CLOCK_EVERY`] event instants).
+    pub deadline: Option<std::time::Instant>,
+    /// Set to stop the mission the same way.
+    pub interrupt: Option<&'static std::sync::atomic::AtomicBool>,
 }
+
+/// How many event instants pass between two readings of the clock and the interrupt.
+pub const CLOCK_EVERY: usize = 1024;
 
 impl Default for EngineOptions {
     fn default() -> Self {
@@ -45,6 +53,8 @@ impl Default for EngineOptions {
             horizon: None,
             record_trajectories: false,
             max_events: MAX_EVENTS,
+            deadline: None,
+            interrupt: None,
         }
     }
 }
@@ -131,6 +141,8 @@ pub enum UnservedCause {
     NotPlanned,
     /// Known, but its coalition had not formed or arrived when the mission reached its horizon.
     Horizon,
+    /// The solve's time limit or an interruption stopped the mission first.
+    Stopped,
 }
 
 impl UnservedCause {
@@ -140,6 +152,7 @@ impl UnservedCause {
             UnservedCause::NotCovered => "not-covered",
             UnservedCause::NotPlanned => "not-planned",
             UnservedCause::Horizon => "horizon",
+            UnservedCause::Stopped => "stopped",
         }
     }
 
@@ -154,6 +167,9 @@ impl UnservedCause {
             }
             UnservedCause::NotPlanned => "left out of the solver's plan",
             UnservedCause::Horizon => "still pending when the mission reached its horizon",
+            UnservedCause::Stopped => {
+                "still pending when the time limit or an interruption stopped the mission"
+            }
         }
     }
 }
@@ -162,6 +178,8 @@ impl UnservedCause {
 #[derive(Debug, Clone, PartialEq)]
 pub struct MissionOutcome {
     pub complete: bool,
+    /// Whether the options' deadline or interrupt stopped the mission.
+    pub stopped: bool,
     /// Coalitions that arrived, in formation order.
     pub coalitions: Vec<CoalitionRecord>,
     /// The formations behind `coalitions` (same order): paths, radii, hand-overs.
@@ -296,6 +314,7 @@ fn run(
         .horizon
         .unwrap_or_else(|| scenario.mission_horizon());
     let mut at_horizon = false;
+    let mut stopped = false;
     let mut t: f64 = 0.0;
     let mut events = 1usize;
     let mut complete = mission.served.iter().all(|&s| s);
@@ -325,6 +344,17 @@ fn run(
         }
         if events >= options.max_events {
             return Err(EngineError::EventLimit { events, time: t });
+        }
+        if events.is_multiple_of(CLOCK_EVERY)
+            && (options
+                .deadline
+                .is_some_and(|d| std::time::Instant::now() >= d)
+                || options
+                    .interrupt
+                    .is_some_and(|i| i.load(std::sync::atomic::Ordering::Relaxed)))
+        {
+            stopped = true;
+            break;
         }
         t = next;
         events += 1;
@@ -359,18 +389,48 @@ fn run(
         .map(|j| {
             if mission.served[j] {
                 None
+            } else if stopped {
+                // Cut short before its time: whatever else, the stop left it.
+                Some(UnservedCause::Stopped)
             } else if mission.detections[j].is_none() {
                 Some(UnservedCause::NotDetected)
             } else if in_plan.as_ref().is_some_and(|p| !p[j]) {
                 Some(UnservedCause::NotPlanned)
-            } else if at_horizon {
+            } else if at_horizon
+                && covers(
+                    &scenario.locations[j].requirement,
+                    mission.uavs.iter().map(|u| u.remaining.as_slice()),
+                )
+            {
                 Some(UnservedCause::Horizon)
             } else {
                 Some(UnservedCause::NotCovered)
             }
         })
         .collect();
-    Ok(mission.finish(complete, end_time, events, causes, horizon))
+    let mut outcome = mission.finish(complete, end_time, events, causes, horizon);
+    outcome.stopped = stopped;
+    Ok(outcome)
+}
+
+/// A mission that reaches its horizon with every location detected by `horizon − chain` (with
+/// full knowledge: at t = 0) contradicts the bound behind [`Scenario::mission_horizon`]: after
+/// its last detection no mission goes on longer than `chain`. That is an error, not an
+/// incomplete mission.
+fn horizon_contradiction(
+    detections: &[Option<(f64, usize)>],
+    chain: f64,
+    horizon: f64,
+) -> Option<EngineError> {
+    let mut last_detection: f64 = 0.0;
+    for d in detections {
+        last_detection = last_detection.max(d.as_ref()?.0);
+    }
+    (last_detection + chain <= horizon).then_some(EngineError::HorizonContradiction {
+        horizon,
+        last_detection,
+        chain,
+    })
 }
 
 impl Mission<'_> {
@@ -659,25 +719,16 @@ impl Mission<'_> {
         Ok(())
     }
 
-    /// At the scenario's horizon with every location detected: by the bound behind
-    /// [`Scenario::mission_horizon`] the mission should have ended, so this is an error.
+    /// At the scenario's horizon: see [`horizon_contradiction`].
     fn check_horizon(&self, horizon: f64) -> Result<(), EngineError> {
-        let mut last_detection: f64 = 0.0;
-        for d in &self.detections {
-            match d {
-                Some((t, _)) => last_detection = last_detection.max(*t),
-                None => return Ok(()),
-            }
+        match horizon_contradiction(
+            &self.detections,
+            self.scenario.mission_chain_bound(),
+            horizon,
+        ) {
+            Some(e) => Err(e),
+            None => Ok(()),
         }
-        let chain = self.scenario.mission_chain_bound();
-        if last_detection + chain < horizon {
-            return Err(EngineError::HorizonContradiction {
-                horizon,
-                last_detection,
-                chain,
-            });
-        }
-        Ok(())
     }
 
     fn finish(
@@ -715,6 +766,7 @@ impl Mission<'_> {
         }
         MissionOutcome {
             complete,
+            stopped: false,
             coalitions,
             formations,
             unserved,
@@ -726,5 +778,64 @@ impl Mission<'_> {
             trajectories,
             events,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_horizon_reached_after_every_early_detection_is_a_contradiction() {
+        let chain = 500.0;
+        // Full knowledge: every location known at t = 0, horizon = the chain bound.
+        let known = vec![Some((0.0, 0)), Some((0.0, 1))];
+        assert!(matches!(
+            horizon_contradiction(&known, chain, chain),
+            Some(EngineError::HorizonContradiction { .. })
+        ));
+        // A detection late in the window: the mission may legitimately still run.
+        // A detection after the window (horizon 1000 + chain): the mission may legitimately
+        // still run at the horizon. One within it, and the mission should have ended.
+        let late = vec![Some((0.0, 0)), Some((1200.0, 1))];
+        assert!(horizon_contradiction(&late, chain, 1000.0 + chain).is_none());
+        let early = vec![Some((0.0, 0)), Some((900.0, 1))];
+        assert!(horizon_contradiction(&early, chain, 1000.0 + chain).is_some());
+        // A location never detected: an incomplete mission, not an error.
+        let unknown = vec![Some((0.0, 0)), None];
+        assert!(horizon_contradiction(&unknown, chain, chain).is_none());
+    }
+
+    #[test]
+    fn a_deadline_stops_the_mission_and_says_so() {
+        // A location no search flight ever detects: without a deadline the mission runs to its
+        // horizon; with one already past it stops at the first clock reading.
+        let text = r#"{ "side": 1000.0, "speed": 10.0, "min_turn_radius": 50.0, "sensor_range": 1.0,
+            "margin": 300.0,
+            "uavs": [ { "x": 500.0, "y": 500.0, "heading_deg": 0.0, "capacity": [1] } ],
+            "locations": [ { "x": 1.0, "y": 1.0, "requirement": [1] } ] }"#;
+        let s = Scenario::from_json(text).unwrap();
+        struct Nobody;
+        impl CoalitionRule for Nobody {
+            fn choose(
+                &mut self,
+                _: usize,
+                _: &[u32],
+                _: &[Candidate],
+            ) -> Result<Option<Vec<usize>>, RuleError> {
+                Ok(None)
+            }
+        }
+        let options = EngineOptions {
+            deadline: Some(std::time::Instant::now()),
+            ..EngineOptions::default()
+        };
+        let outcome = run_online(&s, &mut Nobody, options).unwrap();
+        assert!(outcome.stopped && !outcome.complete);
+        assert_eq!(outcome.events, CLOCK_EVERY);
+        assert_eq!(outcome.unserved_causes, vec![UnservedCause::Stopped]);
+        let whole = run_online(&s, &mut Nobody, EngineOptions::default()).unwrap();
+        assert!(!whole.stopped && whole.events > CLOCK_EVERY);
+        assert_eq!(whole.unserved_causes, vec![UnservedCause::NotDetected]);
     }
 }

@@ -26,6 +26,14 @@ pub const SCENARIO_SCHEMA: &str = include_str!("../docs/scenario.schema.json");
 /// detect every location ([`Scenario::detection_window`]).
 pub const DETECTION_CROSSINGS: f64 = 1000.0;
 
+/// The shortest detection window, seconds: the fixed horizon of earlier versions.
+pub const MIN_DETECTION_WINDOW: f64 = 100_000.0;
+
+/// The longest chain bound a scenario may have, seconds (about 3 · 10⁷ years): past it a time
+/// in f64 resolves no finer than an eighth of a second, far too coarse for the engine's events.
+/// A scenario that slow for its area is refused, naming `speed`.
+pub const MAX_HORIZON: f64 = 1e15;
+
 /// Most UAVs a scenario may have. Every solver's work grows at least quadratically in the
 /// counts; past these limits a run would exhaust memory or time rather than answer.
 pub const MAX_UAVS: usize = 1000;
@@ -199,6 +207,16 @@ impl Scenario {
         }
         count_at_most("uavs", self.uavs.len(), MAX_UAVS)?;
         count_at_most("locations", self.locations.len(), MAX_LOCATIONS)?;
+        let chain = self.mission_chain_bound();
+        if chain.is_nan() || chain > MAX_HORIZON {
+            return Err(invalid(
+                "speed",
+                format!(
+                    "{} m/s is too slow for this scenario: its missions could last {chain:e} s, past the limit of {MAX_HORIZON:e} s",
+                    self.speed
+                ),
+            ));
+        }
         let types = self.resource_types();
         if types > MAX_RESOURCE_TYPES {
             // The type count is the length of the first UAV's capacity list.
@@ -303,20 +321,26 @@ impl Scenario {
 
     /// How long the search may take to detect every location before a mission is stopped,
     /// seconds: zero with full knowledge (all are known at t = 0), otherwise the time to fly
-    /// [`DETECTION_CROSSINGS`] times the area's side and one turn. A location no search flight
-    /// reached by then is reported never detected.
+    /// [`DETECTION_CROSSINGS`] times the area's side and one turn, and at least
+    /// [`MIN_DETECTION_WINDOW`]. A location no search flight reached by then is reported never
+    /// detected.
     pub fn detection_window(&self) -> f64 {
         if self.is_full_knowledge() {
             0.0
         } else {
-            DETECTION_CROSSINGS * (self.side + std::f64::consts::TAU * self.min_turn_radius)
-                / self.speed
+            let crossings = DETECTION_CROSSINGS
+                * (self.side + std::f64::consts::TAU * self.min_turn_radius)
+                / self.speed;
+            // Never shorter than the fixed horizon of earlier versions, so that no mission they
+            // served is cut off now.
+            crossings.max(MIN_DETECTION_WINDOW)
         }
     }
 
     /// The engine's horizon for this scenario, seconds: the detection window plus the chain
     /// bound. A mission whose locations are all detected within the window ends before it (with
-    /// full knowledge: every mission), so the horizon never cuts a mission that can finish.
+    /// full knowledge: every mission), so the horizon cuts only missions with a location found
+    /// late or never.
     pub fn mission_horizon(&self) -> f64 {
         self.detection_window() + self.mission_chain_bound()
     }

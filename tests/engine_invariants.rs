@@ -339,7 +339,8 @@ fn the_event_limit_is_an_error_that_says_so() {
     assert!(!outcome.complete && outcome.unserved == vec![0]);
     assert_eq!(outcome.unserved_causes, vec![UnservedCause::NotDetected]);
     assert_eq!(outcome.horizon, s.mission_horizon());
-    assert!(s.mission_horizon() > s.detection_window());
+    // The search is given at least as long as the fixed horizon of earlier versions.
+    assert!(s.detection_window() >= uav_coalitions::scenario::MIN_DETECTION_WINDOW);
 }
 
 /// A valid scenario far slower than the paper's: its missions are long but finish. (A fixed

@@ -395,8 +395,16 @@ pub fn read_summary(experiment: &Experiment, path: &Path) -> anyhow::Result<Vec<
             .collect()
     };
     let (cell, n, incomplete) = (counts("cell")?, counts("n")?, counts("incomplete")?);
-    let not_proven = counts("not_proven")?;
-    let statuses = column("statuses")?;
+    // Folders written before these columns existed have neither: nothing was left unproven
+    // that the summary would say, and the statuses are unknown.
+    let not_proven = match df.column("not_proven") {
+        Ok(_) => counts("not_proven")?,
+        Err(_) => vec![0; df.height()],
+    };
+    let statuses = match df.column("statuses") {
+        Ok(_) => column("statuses")?,
+        Err(_) => vec![None; df.height()],
+    };
     let (solver, objective) = (texts("solver")?, texts("objective")?);
     Ok((0..df.height())
         .map(|i| SummaryRow {

@@ -100,9 +100,13 @@ fn number(cell: &str) -> String {
     match cell.split_once(['e', 'E']) {
         Some((mantissa, exponent)) => {
             let exponent = exponent.trim_start_matches('+');
+            let digits = |d: &str| match d.trim_start_matches('0') {
+                "" => "0".to_string(),
+                d => d.to_string(),
+            };
             let exponent = match exponent.strip_prefix('-') {
-                Some(digits) => format!("-{}", digits.trim_start_matches('0')),
-                None => exponent.trim_start_matches('0').to_string(),
+                Some(d) => format!("-{}", digits(d)),
+                None => digits(exponent),
             };
             format!("${mantissa} \\times 10^{{{exponent}}}$")
         }
@@ -116,7 +120,10 @@ pub fn booktabs(label: &str, caption: &str, header: &[String], rows: &[Vec<Strin
     // Columns: each one, or a mean with its interval folded into it.
     let mut columns: Vec<(usize, Option<usize>)> = Vec::new();
     // A column with one value in every row says nothing per row: it goes into the caption.
-    let constant = |i: usize| rows.len() > 1 && rows.iter().all(|r| r[i] == rows[0][i]);
+    let same = |i: usize| rows.len() > 1 && rows.iter().all(|r| r[i] == rows[0][i]);
+    // Not every column: a table whose every column is constant keeps them all.
+    let all_same = (0..header.len()).all(same);
+    let constant = |i: usize| !all_same && same(i);
     let mut constants: Vec<String> = Vec::new();
     for (i, name) in header.iter().enumerate() {
         if name.ends_with("_ci95") && header.iter().any(|h| format!("{h}_ci95") == *name) {
@@ -251,5 +258,33 @@ mod tests {
             tex.contains("\\toprule") && tex.contains("\\midrule") && tex.contains("\\bottomrule")
         );
         assert!(tex.contains("\\label{tab:demo}"));
+    }
+
+    #[test]
+    fn numbers_in_scientific_notation_are_powers_of_ten() {
+        assert_eq!(number("1.9e-6"), r"$1.9 \times 10^{-6}$");
+        assert_eq!(number("5.2e-13"), r"$5.2 \times 10^{-13}$");
+        assert_eq!(number("5e0"), r"$5 \times 10^{0}$");
+        assert_eq!(number("3e+07"), r"$3 \times 10^{7}$");
+        assert_eq!(number("-0.5"), "$-0.5$");
+    }
+
+    #[test]
+    fn constant_columns_go_into_the_caption() {
+        let header: Vec<String> = ["uavs", "solver", "n"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        let rows = vec![
+            vec!["3".into(), "pso".into(), "10".into()],
+            vec!["4".into(), "pso".into(), "12".into()],
+        ];
+        let tex = booktabs("demo", "Counts.", &header, &rows);
+        assert!(tex.contains("\\begin{tabular}{rr}"), "{tex}");
+        assert!(tex.contains("Counts. In every row: solver pso."), "{tex}");
+        // A table whose every column is constant keeps them all.
+        let same = vec![rows[0].clone(), rows[0].clone()];
+        let tex = booktabs("demo", "Counts.", &header, &same);
+        assert!(tex.contains("\\begin{tabular}{rlr}"), "{tex}");
     }
 }

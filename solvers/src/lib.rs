@@ -60,7 +60,7 @@ pub use ptcfa::{Ptcfa, PtcfaRule};
 pub use registry::Registry;
 
 use std::time::Instant;
-use uav_coalitions::engine::{run_online, run_plan, CoalitionRule};
+use uav_coalitions::engine::{run_online, run_plan, CoalitionRule, EngineOptions};
 use uav_coalitions::plan::PlanSimulator;
 use uav_coalitions::{MissionReport, Plan, Scenario, SolveContext, SolveError, Status};
 
@@ -113,10 +113,12 @@ pub(crate) fn plan_report(
     let objective = context.objective;
     let outcome = run_plan(scenario, plan, context.engine_options())?;
     let compute_ms = started.elapsed().as_secs_f64() * 1e3;
-    let status = if outcome.complete {
-        status_if_complete
-    } else {
-        Status::Incomplete
+    // A search cut short by its limit or by Ctrl-C says so even when its best plan leaves
+    // locations unserved (the unserved list and the missing mission time say the rest).
+    let status = match status_if_complete {
+        _ if outcome.complete => status_if_complete,
+        Status::BudgetExceeded | Status::Interrupted => status_if_complete,
+        _ => Status::Incomplete,
     };
     Ok(MissionReport::from_outcome(
         name, objective, status, scenario, &outcome, compute_ms,
@@ -134,9 +136,21 @@ pub fn run_online_solver(
     scenario.validate()?;
     let objective = context.objective;
     let start = Instant::now();
-    let outcome = run_online(scenario, rule, context.engine_options())?;
+    // The whole simulated mission is the solve: the time limit and the interrupt reach the
+    // engine, which stops the mission (a search flight that never detects a location would
+    // otherwise fly to the horizon).
+    let options = EngineOptions {
+        deadline: context.time_limit.and_then(|t| start.checked_add(t)),
+        interrupt: context.interrupt,
+        ..context.engine_options()
+    };
+    let outcome = run_online(scenario, rule, options)?;
     let compute_ms = start.elapsed().as_secs_f64() * 1e3;
-    let status = if outcome.complete {
+    let status = if outcome.stopped && context.interrupted() {
+        Status::Interrupted
+    } else if outcome.stopped {
+        Status::BudgetExceeded
+    } else if outcome.complete {
         Status::Heuristic
     } else {
         Status::Incomplete

@@ -272,6 +272,54 @@ struct Stop {
     interrupted: std::sync::atomic::AtomicBool,
 }
 
+impl Stop {
+    fn any(&self) -> bool {
+        use std::sync::atomic::Ordering::Relaxed;
+        self.timed_out.load(Relaxed) || self.interrupted.load(Relaxed)
+    }
+}
+
+/// The swarm, ended after the iteration in which a particle saw the deadline or the interrupt
+/// (argmin has no interrupt without its `ctrlc` feature, which would install a handler of its
+/// own).
+struct Stoppable<'a, S> {
+    swarm: S,
+    stop: &'a Stop,
+}
+
+impl<O, I: argmin::core::State, S: argmin::core::Solver<O, I>> argmin::core::Solver<O, I>
+    for Stoppable<'_, S>
+{
+    fn name(&self) -> &str {
+        self.swarm.name()
+    }
+
+    fn init(
+        &mut self,
+        problem: &mut argmin::core::Problem<O>,
+        state: I,
+    ) -> Result<(I, Option<argmin::core::KV>), argmin::core::Error> {
+        self.swarm.init(problem, state)
+    }
+
+    fn next_iter(
+        &mut self,
+        problem: &mut argmin::core::Problem<O>,
+        state: I,
+    ) -> Result<(I, Option<argmin::core::KV>), argmin::core::Error> {
+        self.swarm.next_iter(problem, state)
+    }
+
+    fn terminate_internal(&mut self, state: &I) -> argmin::core::TerminationStatus {
+        if self.stop.any() {
+            return argmin::core::TerminationStatus::Terminated(
+                argmin::core::TerminationReason::SolverExit("stopped".into()),
+            );
+        }
+        self.swarm.terminate_internal(state)
+    }
+}
+
 impl CostFunction for PlanCost<'_, '_> {
     type Param = Vec<f64>;
     type Output = f64;
@@ -367,6 +415,7 @@ impl Pso {
             stop: &stop,
             seen: std::sync::Mutex::new((0, f64::INFINITY)),
         };
+        let swarm = Stoppable { swarm, stop: &stop };
         let mut executor =
             Executor::new(problem, swarm).configure(|state| state.max_iters(o.iterations));
         if let Some(limit) = time_limit {

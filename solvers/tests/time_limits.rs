@@ -2,30 +2,41 @@
 //! `budget-exceeded` when the limit binds.
 
 use std::time::{Duration, Instant};
-use uav_coalitions::{generate, GeneratorSettings, Objective, SolveContext, Status};
+use uav_coalitions::{generate, GeneratorSettings, Objective, Scenario, SolveContext, Status};
 use uav_coalitions_solvers::Registry;
 
 /// Solve with `limit` and check the time it took and the status.
 fn within(solver: &str, parameters: serde_json::Value, uavs: usize, locations: usize, limit: f64) {
+    let scenario = generate(&GeneratorSettings::new(uavs, locations).unwrap(), 3).unwrap();
+    within_on(solver, parameters, &scenario, limit);
+}
+
+fn within_on(
+    solver: &str,
+    parameters: serde_json::Value,
+    scenario: &Scenario,
+    limit: f64,
+) -> Status {
+    let (uavs, locations) = (scenario.uavs.len(), scenario.locations.len());
     let registry = Registry::builtin();
     let parameters = parameters.as_object().unwrap().clone();
     let solver_box = registry.get(solver).unwrap().build(&parameters).unwrap();
-    let scenario = generate(&GeneratorSettings::new(uavs, locations).unwrap(), 3).unwrap();
     let context = SolveContext::new(Objective::MissionTime)
         .with_time_limit(Some(Duration::from_secs_f64(limit)));
     let started = Instant::now();
-    let report = solver_box.solve(&scenario, &context).unwrap();
+    let report = solver_box.solve(scenario, &context).unwrap();
     let took = started.elapsed().as_secs_f64();
     assert!(
         took <= 1.1 * limit + 0.5,
         "{solver} {uavs}×{locations}: {took:.2} s against a limit of {limit} s"
     );
-    // A solve that ended before the limit owes no `budget-exceeded`.
+    // A solve that ended before the limit may still be `heuristic`; one that reached it says so.
     assert!(
-        took < limit || matches!(report.status, Status::BudgetExceeded | Status::Incomplete),
+        took < limit || report.status == Status::BudgetExceeded,
         "{solver} {uavs}×{locations}: status {} after {took:.2} s",
         report.status
     );
+    report.status
 }
 
 #[test]
@@ -91,4 +102,59 @@ fn the_online_rules_at_the_largest_size_stay_within_the_limit() {
     let n = uav_coalitions::scenario::MAX_UAVS;
     within("ocfa", serde_json::json!({}), n, n, 0.2);
     within("ptcfa", serde_json::json!({}), n, n, 0.2);
+    // Sensors of 1 m and a location in a corner of a wide margin, which no search flight comes
+    // near: the search would fly on to the scenario's horizon, millions of events; the engine
+    // reads the clock too.
+    let blind = GeneratorSettings {
+        sensor_range: 1.0,
+        ..GeneratorSettings::new(n, 100).unwrap()
+    };
+    let mut scenario = generate(&blind, 3).unwrap();
+    scenario.margin = 300.0;
+    let types = scenario.resource_types();
+    scenario.locations.push(uav_coalitions::Location {
+        position: nalgebra::Point2::new(1.0, 1.0),
+        requirement: vec![0; types],
+    });
+    scenario.validate().unwrap();
+    for solver in ["ptcfa", "ocfa"] {
+        let status = within_on(solver, serde_json::json!({}), &scenario, 0.5);
+        assert_eq!(status, Status::BudgetExceeded, "{solver}");
+    }
+}
+
+/// An interrupt already set when the solve starts (as Ctrl-C sets it): every search stops at
+/// its first reading of the flag and returns its best mission with status `interrupted`.
+#[test]
+fn an_interrupt_stops_every_search_at_once() {
+    static STOP: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(true);
+    let registry = Registry::builtin();
+    for (solver, parameters, uavs, locations) in [
+        ("pso", serde_json::json!({"iterations": 1_000_000}), 20, 20),
+        (
+            "alns",
+            serde_json::json!({"iterations": 100_000_000}),
+            20,
+            20,
+        ),
+        ("oracle", serde_json::json!({}), 8, 8),
+        ("ocfa", serde_json::json!({}), 50, 50),
+    ] {
+        let built = registry
+            .get(solver)
+            .unwrap()
+            .build(parameters.as_object().unwrap())
+            .unwrap();
+        let scenario = generate(&GeneratorSettings::new(uavs, locations).unwrap(), 3).unwrap();
+        let context = SolveContext::new(Objective::MissionTime).with_interrupt(&STOP);
+        let started = Instant::now();
+        let report = built.solve(&scenario, &context).unwrap();
+        let took = started.elapsed().as_secs_f64();
+        assert_eq!(
+            report.status,
+            Status::Interrupted,
+            "{solver} after {took:.2} s"
+        );
+        assert!(took < 1.0, "{solver}: {took:.2} s");
+    }
 }

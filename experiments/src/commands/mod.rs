@@ -67,6 +67,18 @@ pub(crate) fn generator_error(e: GeneratorError) -> anyhow::Error {
     }
 }
 
+/// A path as a shell word: as it is when it holds only safe characters, else single-quoted
+/// (for the commands `uavc` prints for the user to run, such as the resume command).
+pub(crate) fn shell_word(path: &Path) -> String {
+    let text = path.display().to_string();
+    let safe = |c: char| c.is_ascii_alphanumeric() || "/._-+=:,@%".contains(c);
+    if !text.is_empty() && text.chars().all(safe) {
+        text
+    } else {
+        format!("'{}'", text.replace('\'', "'\\''"))
+    }
+}
+
 /// Read and validate a scenario file.
 pub fn load_scenario(path: &Path) -> anyhow::Result<Scenario> {
     let text = read_input(path)?;
@@ -284,6 +296,13 @@ impl SolverArgs {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn printed_paths_are_shell_words() {
+        assert_eq!(shell_word(Path::new("results/fig13")), "results/fig13");
+        assert_eq!(shell_word(Path::new("my runs/a")), "'my runs/a'");
+        assert_eq!(shell_word(Path::new("it's")), r"'it'\''s'");
+    }
 
     #[test]
     fn set_values_are_json_scalars_or_strings() {

@@ -53,7 +53,10 @@ pub fn run(args: PaperArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
         execute(experiment, &dir, &options, Some(&shared)).map_err(|e| {
             match e.downcast::<RunInterrupted>() {
                 Ok(stopped) => {
-                    let mut command = format!("uavc paper --out {} --resume", args.out.display());
+                    let mut command = format!(
+                        "uavc paper --out {} --resume",
+                        super::shell_word(&args.out)
+                    );
                     if let Some(reps) = args.reps {
                         command.push_str(&format!(" --reps {reps}"));
                     }

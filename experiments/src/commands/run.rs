@@ -1,6 +1,6 @@
 //! `uavc run`: one sweep manifest, with resume and shards.
 
-use super::{load_manifest, parse_shard};
+use super::{load_manifest, parse_shard, shell_word};
 use crate::error::Interrupted;
 use crate::pipeline::execute;
 use crate::runner::{status_counts, RunInterrupted, RunOptions};
@@ -52,8 +52,8 @@ pub fn run(args: RunArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
                 // The exact command that finishes the run, with the options of this one.
                 let mut command = format!(
                     "uavc run {} --out {} --resume",
-                    args.manifest.display(),
-                    out.display()
+                    shell_word(&args.manifest),
+                    shell_word(&out)
                 );
                 if let Some(reps) = args.reps {
                     command.push_str(&format!(" --reps {reps}"));

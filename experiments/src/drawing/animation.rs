@@ -58,8 +58,8 @@ impl AnimationOptions {
     }
 }
 
-/// Every how many pixels of each frame one goes into the sample the palette is learnt from.
-const PALETTE_SAMPLE_STEP: usize = 7;
+/// About how many pixels, over all frames, the palette is learnt from (4 MB of samples).
+const PALETTE_SAMPLE: usize = 1_000_000;
 
 /// Write the animation of `report` to `path` (whole or not at all), with one global palette;
 /// returns the frame count.
@@ -100,9 +100,11 @@ pub fn write_gif(
     // One palette for the whole animation, learnt from a sample of every frame, so that a
     // colour (a location's, a coalition's) is the same index, and looks the same, in every
     // frame. (plotters' GIF backend quantises each frame on its own.)
+    // At most about `PALETTE_SAMPLE` pixels in all, however many frames.
+    let step = (frames * width as usize * height as usize / PALETTE_SAMPLE).max(1);
     let mut sample: Vec<u8> = Vec::new();
     for k in 0..frames {
-        for pixel in render(k)?.chunks_exact(3).step_by(PALETTE_SAMPLE_STEP) {
+        for pixel in render(k)?.chunks_exact(3).step_by(step) {
             sample.extend_from_slice(&[pixel[0], pixel[1], pixel[2], 255]);
         }
     }
