@@ -551,14 +551,19 @@ pub fn run_units(
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let manifest_path = dir.join("manifest.toml");
     let rows_path = dir.join("rows.jsonl");
-    let record = RunRecord::of(experiment);
+    let mut record = RunRecord::of(experiment);
     if manifest_path.exists() {
         let previous = std::fs::read_to_string(&manifest_path)?;
         if previous != experiment.source {
-            return crate::error::bad_input(format!(
-                "{} holds results of a different manifest; choose another --out or remove it",
-                dir.display()
-            ));
+            let stored = same_rows(experiment, &manifest_path, &previous).map_err(|field| {
+                crate::error::BadInput(format!(
+                    "{} holds results of a different manifest: {field}; choose another --out or remove it",
+                    dir.display()
+                ))
+            })?;
+            // The same rows from another text (a comment, an order): the folder keeps its own
+            // manifest, and the record it was written with.
+            record = RunRecord::of(&stored);
         }
         if !options.resume && rows_path.exists() {
             return crate::error::bad_input(format!(
@@ -641,6 +646,18 @@ pub fn run_units(
         .collect())
 }
 
+/// The experiment of a folder's stored manifest `text` when it makes the same rows as
+/// `experiment`; otherwise the first field that differs (or why the text does not parse).
+fn same_rows(experiment: &Experiment, path: &Path, text: &str) -> Result<Experiment, String> {
+    let stored =
+        crate::manifest::parse_stored(&path.display().to_string(), text, &experiment.registry)
+            .map_err(|e| format!("its stored manifest no longer parses ({e})"))?;
+    match experiment.first_difference(&stored) {
+        Some(field) => Err(field),
+        None => Ok(stored),
+    }
+}
+
 /// The rows of several shard folders, checked to be of one manifest and one run record and to
 /// cover every unit; returns them with that record. Reads only: a shard still running is left
 /// as it is (its torn last line, if any, is not counted).
@@ -657,12 +674,17 @@ pub fn merge_rows(
                 dir.display()
             ))
         })?;
-        if text != experiment.source {
-            return crate::error::bad_input(format!(
-                "{} holds results of a different manifest",
-                dir.display()
-            ));
-        }
+        let path = dir.join("manifest.toml");
+        let stored = if text == experiment.source {
+            None
+        } else {
+            Some(same_rows(experiment, &path, &text).map_err(|field| {
+                crate::error::BadInput(format!(
+                    "{} holds results of a different manifest: {field}",
+                    dir.display()
+                ))
+            })?)
+        };
         let found = RunRecord::read(dir)?;
         match &first_record {
             None => {
@@ -672,7 +694,7 @@ pub fn merge_rows(
                 // The shards' own record (their build), checked against the manifest read.
                 let expected = RunRecord {
                     tool_version: found.tool_version.clone(),
-                    ..RunRecord::of(experiment)
+                    ..RunRecord::of(stored.as_ref().unwrap_or(experiment))
                 };
                 expected.check_against(Some(&found), dir)?;
                 first_record = Some(found);

@@ -658,3 +658,31 @@ fn compare_pairs_the_solvers_of_a_results_folder() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("compare"));
 }
+
+/// `--resume` compares the parsed manifest, not its text: a comment added since the run does
+/// not block it, and a changed setting is refused naming the field.
+#[test]
+fn resume_compares_the_parsed_manifest_and_names_what_differs() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = MANIFEST.replace("repetitions = 6", "repetitions = 2");
+    let m = write_manifest(dir.path(), &text);
+    let out = dir.path().join("out");
+    let out_arg = out.to_str().unwrap();
+    let o = uavc(&["run", &m, "--out", out_arg]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let before = table_without_compute(&out);
+    // A comment and a note: the same rows, so the run resumes (and finds nothing to do).
+    write_manifest(dir.path(), &format!("# rerun for the figure\n{text}"));
+    let o = uavc(&["run", &m, "--out", out_arg, "--resume"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(table_without_compute(&out), before);
+    // Another seed: other instances, refused with the field named.
+    write_manifest(dir.path(), &text.replace("seed = 21", "seed = 22"));
+    let o = uavc(&["run", &m, "--out", out_arg, "--resume"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("seed is 22 here, 21 in the stored manifest"),
+        "{}",
+        stderr(&o)
+    );
+}

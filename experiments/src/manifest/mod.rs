@@ -31,6 +31,7 @@
 mod checks;
 mod overrides;
 mod raw;
+mod same;
 mod sweep;
 
 pub use overrides::override_charts;
