@@ -686,3 +686,79 @@ fn resume_compares_the_parsed_manifest_and_names_what_differs() {
         stderr(&o)
     );
 }
+
+/// `uavc run --set` overrides a solver parameter of the manifest: the rows and the stored
+/// manifest say so, a resume needs the same `--set`, and a swept parameter cannot be set.
+#[test]
+fn run_set_overrides_a_parameter_and_the_folder_records_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = MANIFEST.replace("repetitions = 6", "repetitions = 2");
+    let m = write_manifest(dir.path(), &text);
+    let out = dir.path().join("out");
+    let out_arg = out.to_str().unwrap();
+    let o = uavc(&["run", &m, "--out", out_arg, "--set", "pso.iterations=7"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let stored = std::fs::read_to_string(out.join("manifest.toml")).unwrap();
+    assert!(
+        stored.starts_with("# ") && stored.contains("--set pso.iterations=7"),
+        "{stored}"
+    );
+    let results = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let header: Vec<&str> = results.lines().next().unwrap().split(',').collect();
+    let at = header.iter().position(|h| *h == "pso_iterations").unwrap();
+    assert!(results
+        .lines()
+        .skip(1)
+        .all(|l| l.split(',').nth(at) == Some("7")));
+    // The same command resumes; without the --set the run would make other rows.
+    let o = uavc(&[
+        "run",
+        &m,
+        "--out",
+        out_arg,
+        "--resume",
+        "--set",
+        "pso.iterations=7",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = uavc(&["run", &m, "--out", out_arg, "--resume"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("the solver parameters of cell 0"),
+        "{}",
+        stderr(&o)
+    );
+    // A parameter the manifest sweeps, and a solver it does not run, are refused.
+    let swept = write_manifest(
+        dir.path(),
+        &text.replace("[sweep]", "[sweep]\npso.iterations = [5, 10]"),
+    );
+    let o = uavc(&[
+        "run",
+        &swept,
+        "--out",
+        dir.path().join("o2").to_str().unwrap(),
+        "--set",
+        "pso.iterations=7",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("sweeps pso.iterations"),
+        "{}",
+        stderr(&o)
+    );
+    let o = uavc(&[
+        "run",
+        &m,
+        "--out",
+        dir.path().join("o3").to_str().unwrap(),
+        "--set",
+        "alns.iterations=7",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("alns is not run here"),
+        "{}",
+        stderr(&o)
+    );
+}

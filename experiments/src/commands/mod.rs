@@ -130,7 +130,22 @@ pub fn load_manifest(
     reps: Option<NonZeroUsize>,
     registry: &Arc<Registry>,
 ) -> anyhow::Result<Experiment> {
-    let text = read_input(path)?;
+    load_manifest_with(path, reps, &SolverArgs::default(), registry)
+}
+
+/// [`load_manifest`] with `--set` overrides written into the manifest's solver tables, so the
+/// folder's stored manifest says what ran (and `--resume` without the same `--set` is refused,
+/// naming the parameters that differ). A parameter the manifest sweeps cannot be set.
+pub fn load_manifest_with(
+    path: &Path,
+    reps: Option<NonZeroUsize>,
+    parameters: &SolverArgs,
+    registry: &Arc<Registry>,
+) -> anyhow::Result<Experiment> {
+    let mut text = read_input(path)?;
+    if !parameters.set.is_empty() {
+        text = with_overrides(path, &text, parameters, registry)?;
+    }
     let mut experiment = parse(&path.display().to_string(), &text, registry)
         .or_else(|e| bad_input(e.to_string()))?;
     if let Some(r) = reps {
@@ -139,6 +154,73 @@ pub fn load_manifest(
             .or_else(|e| bad_input(format!("--reps: {e}")))?;
     }
     Ok(experiment)
+}
+
+/// The manifest `text` with the `--set` overrides in its `[solver.NAME]` tables, after a comment
+/// that records them.
+fn with_overrides(
+    path: &Path,
+    text: &str,
+    parameters: &SolverArgs,
+    registry: &Arc<Registry>,
+) -> anyhow::Result<String> {
+    // The manifest must parse as it is first, so that its own errors name its own lines.
+    let experiment =
+        parse(&path.display().to_string(), text, registry).or_else(|e| bad_input(e.to_string()))?;
+    let solvers: Vec<&str> = experiment.solvers.iter().map(String::as_str).collect();
+    let overrides = parameters.overrides(registry, &solvers)?;
+    let mut table: toml::Table = text
+        .parse()
+        .or_else(|e| bad_input(format!("{}: {e}", path.display())))?;
+    for (solver, values) in &overrides {
+        for (parameter, value) in values {
+            let key = format!("{solver}.{parameter}");
+            if experiment
+                .sweep
+                .iter()
+                .any(|(k, _)| *k == format!("{solver}_{parameter}"))
+            {
+                return bad_input(format!(
+                    "--set {key}: the manifest sweeps {key}; change its [sweep] instead"
+                ));
+            }
+            let value: toml::Value = match value {
+                serde_json::Value::Bool(b) => (*b).into(),
+                serde_json::Value::Number(n) if n.is_i64() => n.as_i64().unwrap_or(0).into(),
+                serde_json::Value::Number(n) => n.as_f64().unwrap_or(f64::NAN).into(),
+                serde_json::Value::String(t) => t.clone().into(),
+                other => return bad_input(format!("--set {key}: {other} is not a TOML value")),
+            };
+            let solver_tables = table
+                .entry("solver")
+                .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+            let Some(solver_tables) = solver_tables.as_table_mut() else {
+                return bad_input(format!("{}: 'solver' is not a table", path.display()));
+            };
+            let own = solver_tables
+                .entry(solver.clone())
+                .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+            let Some(own) = own.as_table_mut() else {
+                return bad_input(format!(
+                    "{}: 'solver.{solver}' is not a table",
+                    path.display()
+                ));
+            };
+            own.insert(parameter.clone(), value);
+        }
+    }
+    let mut flags: Vec<String> = parameters
+        .set
+        .iter()
+        .map(|s| format!("--set {s}"))
+        .collect();
+    flags.sort();
+    Ok(format!(
+        "# {} with {}\n{}",
+        path.display(),
+        flags.join(" "),
+        toml::to_string(&table)?
+    ))
 }
 
 /// `--shard I/N`, or the SLURM array variables when the flag is absent.

@@ -1,6 +1,6 @@
 //! `uavc run`: one sweep manifest, with resume and shards.
 
-use super::{load_manifest, parse_shard, shell_word};
+use super::{load_manifest_with, parse_shard, shell_word, SolverArgs};
 use crate::error::Interrupted;
 use crate::pipeline::execute;
 use crate::runner::{status_counts, RunInterrupted, RunOptions};
@@ -30,11 +30,15 @@ pub struct RunArgs {
     /// and SLURM_ARRAY_TASK_COUNT when set.
     #[arg(long)]
     shard: Option<String>,
+    /// `--set SOLVER.PARAM=VALUE` overrides a solver parameter of the manifest (repeatable);
+    /// the folder's stored manifest records it, and `--resume` needs the same.
+    #[command(flatten)]
+    parameters: SolverArgs,
 }
 
 pub fn run(args: RunArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
     let shard = parse_shard(args.shard.as_deref())?;
-    let experiment = load_manifest(&args.manifest, args.reps, registry)?;
+    let experiment = load_manifest_with(&args.manifest, args.reps, &args.parameters, registry)?;
     let out = args
         .out
         .unwrap_or_else(|| PathBuf::from("results").join(&experiment.name));
@@ -60,6 +64,9 @@ pub fn run(args: RunArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
                 }
                 if let Some(shard) = &args.shard {
                     command.push_str(&format!(" --shard {shard}"));
+                }
+                for set in &args.parameters.set {
+                    command.push_str(&format!(" --set {set}"));
                 }
                 Interrupted(format!(
                     "{}: {stopped} in {}; resume with: {command}",
