@@ -482,7 +482,18 @@ fn bound_prints_each_method_and_refuses_bad_input() {
         let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
         assert_eq!(v["method"], method);
         assert!(v["compute_ms"].as_f64().unwrap() >= 0.0);
-        values.push(v["lower_bound"].as_f64().unwrap());
+        // Each part's value, and the part that bound the instance: the largest.
+        let parts = v["parts"].as_object().unwrap();
+        let bound = v["lower_bound"].as_f64().unwrap();
+        let binding = v["binding_part"].as_str().unwrap();
+        assert_eq!(parts[binding].as_f64().unwrap(), bound, "{v}");
+        assert!(parts.values().all(|p| p.as_f64().unwrap() <= bound), "{v}");
+        assert_eq!(
+            parts.contains_key("sequencing"),
+            method == "dlp-sequencing",
+            "{v}"
+        );
+        values.push(bound);
     }
     assert!(values.windows(2).all(|w| w[0] <= w[1]), "{values:?}");
     let out = uavc(&["solve", path, "--solver", "oracle", "--json"]);

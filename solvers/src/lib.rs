@@ -51,7 +51,7 @@ macro_rules! builtin_solvers {
 builtin_solvers!(ptcfa, ocfa, pso, oracle, alns);
 
 pub use alns::{Alns, AlnsOptions};
-pub use bound::{lower_bound, mission_time_lower_bound, BoundMethod, LowerBound};
+pub use bound::{lower_bound, mission_time_lower_bound, BoundMethod, BoundPart, LowerBound};
 pub use descriptor::{RegistryError, SolverDescriptor, SolverInfo, SolverKind};
 pub use ocfa::{Ocfa, OcfaRule};
 pub use oracle::{Oracle, OracleOptions};

@@ -47,6 +47,12 @@ pub fn run(args: BoundArgs) -> anyhow::Result<()> {
             "milp_binaries": bound.milp_binaries,
             "milp_nodes": bound.milp_nodes,
             "milp_optimal": bound.milp_optimal,
+            "binding_part": bound.binding_part().map(|p| p.as_str()),
+            "parts": bound
+                .parts
+                .iter()
+                .map(|(p, v)| (p.as_str().to_string(), json!(v)))
+                .collect::<serde_json::Map<String, serde_json::Value>>(),
             "uavs": scenario.uavs.len(),
             "locations": scenario.locations.len(),
         });
@@ -62,6 +68,14 @@ pub fn run(args: BoundArgs) -> anyhow::Result<()> {
         method.as_str(),
         method.about()
     );
+    for (part, value) in &bound.parts {
+        let binding = if bound.binding_part() == Some(*part) {
+            " (binding)"
+        } else {
+            ""
+        };
+        outln!("  {:<17} {value:.6} s{binding}", part.as_str());
+    }
     outln!("  time              {:.3} ms", bound.compute_ms);
     outln!(
         "  bisection         {} LPs over {} candidate times",

@@ -119,6 +119,36 @@ pub struct LowerBound {
     pub milp_nodes: u64,
     pub milp_optimal: bool,
     pub compute_ms: f64,
+    /// Each part's own proven bound, in the order they are combined: the transportation
+    /// bound over reach times, then the sequencing MILP's where it ran. `mission_time` is the
+    /// largest of them.
+    pub parts: Vec<(BoundPart, f64)>,
+}
+
+/// A part of a lower bound (`uavc bound --json` names the one that bound the instance).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BoundPart {
+    /// The transportation LP bisected over the reach times.
+    Transport,
+    /// The sequencing MILP (shared arrival times, each UAV's coalitions in sequence).
+    Sequencing,
+}
+
+impl BoundPart {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            BoundPart::Transport => "transport",
+            BoundPart::Sequencing => "sequencing",
+        }
+    }
+}
+
+impl LowerBound {
+    /// The part whose value is the bound (the first of equals).
+    pub fn binding_part(&self) -> Option<BoundPart> {
+        let best = self.mission_time?;
+        self.parts.iter().find(|(_, v)| *v >= best).map(|(p, _)| *p)
+    }
 }
 
 pub(crate) fn backend(reason: impl ToString) -> SolveError {
@@ -266,6 +296,7 @@ pub fn lower_bound(scenario: &Scenario, method: BoundMethod) -> Result<LowerBoun
         milp_nodes: 0,
         milp_optimal: false,
         compute_ms: started.elapsed().as_secs_f64() * 1e3,
+        parts: Vec::new(),
     };
     if !feasible_at(candidates[last])? {
         return Ok(found(None, None));
@@ -291,10 +322,16 @@ pub fn lower_bound(scenario: &Scenario, method: BoundMethod) -> Result<LowerBoun
             );
             bound.milp_nodes = milp.nodes;
             bound.milp_optimal = milp.optimal;
+            bound.parts = vec![
+                (BoundPart::Transport, transport),
+                (BoundPart::Sequencing, value),
+            ];
             return Ok(bound);
         }
     }
-    Ok(found(Some(transport), None))
+    let mut bound = found(Some(transport), None);
+    bound.parts = vec![(BoundPart::Transport, transport)];
+    Ok(bound)
 }
 
 #[cfg(test)]
