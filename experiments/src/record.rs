@@ -5,7 +5,7 @@
 
 use crate::error::BadInput;
 use crate::manifest::Experiment;
-use crate::seeds::{fnv1a64, SEED_CONTRACT};
+use crate::seeds::fnv1a64;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -32,7 +32,7 @@ impl RunRecord {
         RunRecord {
             manifest_hash: format!("{:016x}", fnv1a64(experiment.manifest_text().as_bytes())),
             repetitions_override: experiment.repetitions_override,
-            seed_contract: SEED_CONTRACT,
+            seed_contract: experiment.seed_contract(),
             tool_version: uav_coalitions::VERSION.to_string(),
         }
     }

@@ -1,7 +1,7 @@
 //! The reproducibility contract: how a run's instance seeds are derived, under a version number
 //! that each results folder records ([`crate::record::RunRecord`]).
 //!
-//! **Version 1** (the only one): the instance seed of repetition `rep` of a cell is
+//! **Version 1**: the instance seed of repetition `rep` of a cell is
 //! `derive_seed(master, [fnv1a64(key), rep])`, where `key` is the compact JSON of the cell's
 //! generator settings written with exactly these fields, in this order:
 //! `uavs, locations, resource_types, side, margin, speed, min_turn_radius, sensor_range,
@@ -10,6 +10,14 @@
 //! count). The key is its own struct, [`SeedKeyV1`], not [`GeneratorSettings`]: a field added to
 //! the settings later does not enter version 1's key, so every existing seed stays as it is.
 //! A new contract that needs such a field gets a new version and a new key.
+//!
+//! **Version 2** (a manifest with `pair_over = [...]`): the same derivation, but the key is
+//! written with each paired setting at the manifest's own value (its `[generator]` table, or
+//! the default) instead of the cell's. Cells that differ only in paired settings therefore
+//! share their instances: the same layout, headings, requirements and capacities, since the
+//! generator draws none of them from the sensor range, the speed or the turning radius
+//! ([`PAIRABLE`]). The cell whose paired settings are the manifest's own keeps its version-1
+//! seeds. A manifest without `pair_over` is version 1, and its seeds are exactly as before.
 //!
 //! ```
 //! use uav_coalitions::GeneratorSettings;
@@ -23,8 +31,34 @@
 use serde::Serialize;
 use uav_coalitions::GeneratorSettings;
 
-/// The version of the seed derivation this build implements.
+/// The version of the seed derivation of a manifest without `pair_over`.
 pub const SEED_CONTRACT: u32 = 1;
+
+/// The version of the seed derivation of a manifest with `pair_over`.
+pub const SEED_CONTRACT_PAIRED: u32 = 2;
+
+/// The generator settings a manifest may hold its instances fixed along (`pair_over`): none of
+/// them enters the generator's draws.
+pub const PAIRABLE: [&str; 3] = ["sensor_range", "speed", "min_turn_radius"];
+
+/// The settings that enter a cell's seed key under version 2: the cell's, with each setting of
+/// `pair_over` (names from [`PAIRABLE`]) at `base`'s value.
+pub fn paired_settings(
+    cell: &GeneratorSettings,
+    base: &GeneratorSettings,
+    pair_over: &[String],
+) -> GeneratorSettings {
+    let mut key = cell.clone();
+    for setting in pair_over {
+        match setting.as_str() {
+            "sensor_range" => key.sensor_range = base.sensor_range,
+            "speed" => key.speed = base.speed,
+            "min_turn_radius" => key.min_turn_radius = base.min_turn_radius,
+            _ => {} // refused when the manifest is parsed
+        }
+    }
+    key
+}
 
 /// Version 1's key: the generator settings as they stood when the contract was frozen.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -91,6 +125,72 @@ pub fn instance_seed(master: u64, settings: &GeneratorSettings, rep: usize) -> u
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_manifest_pairs_its_cells_along_the_settings_it_names() {
+        use crate::manifest::parse;
+        let registry = std::sync::Arc::new(uav_coalitions_solvers::Registry::builtin());
+        let text = "name = \"p\"\nrepetitions = 2\nsolvers = [\"ptcfa\"]\n[sweep]\n\
+                    sensor_range = [300.0, 1500.0]\nuavs = [3, 4]\n";
+        let unpaired = parse("p.toml", text, &registry).unwrap();
+        let paired = parse(
+            "p.toml",
+            &text.replace("[sweep]", "pair_over = [\"sensor_range\"]\n[sweep]"),
+            &registry,
+        )
+        .unwrap();
+        assert_eq!((unpaired.seed_contract(), paired.seed_contract()), (1, 2));
+        let seeds = |e: &crate::manifest::Experiment| -> Vec<u64> {
+            e.cells()
+                .iter()
+                .map(|c| c.instance_seed(e.seed, 1))
+                .collect()
+        };
+        // Cells in order: (300, 3), (300, 4), (1500, 3), (1500, 4).
+        let (u, p) = (seeds(&unpaired), seeds(&paired));
+        assert_ne!(u[0], u[2]);
+        assert_eq!((p[0], p[1]), (p[2], p[3]), "paired along the sensor range");
+        assert_ne!(p[0], p[1], "not along the UAV count");
+        // The cell at the manifest's own sensor range (the default, 1500 m) keeps its seeds.
+        assert_eq!((p[2], p[3]), (u[2], u[3]));
+        let e = parse(
+            "p.toml",
+            &text.replace("[sweep]", "pair_over = [\"uavs\"]\n[sweep]"),
+            &registry,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("pair_over") && e.contains("'uavs'"), "{e}");
+    }
+
+    #[test]
+    fn paired_settings_share_their_seed_and_their_layout() {
+        let base = GeneratorSettings::new(4, 5).unwrap();
+        let pair = vec!["sensor_range".to_string(), "speed".to_string()];
+        let short = GeneratorSettings {
+            sensor_range: 300.0,
+            speed: 20.0,
+            ..base.clone()
+        };
+        let seed = |s: &GeneratorSettings| instance_seed(9, &paired_settings(s, &base, &pair), 2);
+        // The base cell keeps its version-1 seed; the other shares it.
+        assert_eq!(seed(&base), instance_seed(9, &base, 2));
+        assert_eq!(seed(&short), seed(&base));
+        // Unpaired, the cells draw different instances.
+        assert_ne!(instance_seed(9, &short, 2), instance_seed(9, &base, 2));
+        // Paired: the same layout, requirements and capacities; only the paired settings differ.
+        let a = uav_coalitions::generate(&base, seed(&base)).unwrap();
+        let b = uav_coalitions::generate(&short, seed(&short)).unwrap();
+        assert_eq!(a.uavs, b.uavs);
+        assert_eq!(a.locations, b.locations);
+        assert_eq!((b.sensor_range, b.speed), (300.0, 20.0));
+        // A setting not paired still moves the seed.
+        let more = GeneratorSettings {
+            uavs: 6,
+            ..short.clone()
+        };
+        assert_ne!(seed(&more), seed(&short));
+    }
 
     #[test]
     fn the_version_1_key_is_frozen() {

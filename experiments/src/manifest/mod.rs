@@ -196,6 +196,9 @@ pub struct Experiment {
     pub source: String,
     /// Repetitions set on the command line instead of the manifest's.
     pub repetitions_override: Option<usize>,
+    /// Generator settings along which the instances are held fixed (`pair_over`; seed
+    /// contract version 2, see [`crate::seeds`]).
+    pub pair_over: Vec<String>,
     /// Every cell of the sweep, checked at parse time.
     cells: Vec<Cell>,
 }
@@ -208,6 +211,49 @@ pub struct Cell {
     pub values: Vec<(String, Value)>,
     pub generator: GeneratorSettings,
     pub parameters: SolverParameters,
+    /// The settings its instance seeds are derived from: `generator`, with the experiment's
+    /// paired settings at the manifest's own values.
+    pub seed_settings: GeneratorSettings,
+}
+
+/// The `pair_over` list, each name one of [`crate::seeds::PAIRABLE`], none twice.
+fn paired(
+    cx: &Context<'_>,
+    raw: &Option<toml::Spanned<Vec<toml::Spanned<String>>>>,
+) -> Result<Vec<String>, ManifestError> {
+    let Some(list) = raw else {
+        return Ok(Vec::new());
+    };
+    let mut names: Vec<String> = Vec::new();
+    for name in list.get_ref() {
+        let n = name.get_ref();
+        if !crate::seeds::PAIRABLE.contains(&n.as_str()) {
+            return Err(cx.error(
+                name.span(),
+                "pair_over",
+                format!(
+                    "'{n}' changes the instances' layout; only {} can be paired",
+                    crate::seeds::PAIRABLE.join(", ")
+                ),
+            ));
+        }
+        if names.contains(n) {
+            return Err(cx.error(name.span(), "pair_over", format!("'{n}' is listed twice")));
+        }
+        names.push(n.clone());
+    }
+    Ok(names)
+}
+
+impl Experiment {
+    /// The version of the seed contract its instance seeds follow ([`crate::seeds`]).
+    pub fn seed_contract(&self) -> u32 {
+        if self.pair_over.is_empty() {
+            crate::seeds::SEED_CONTRACT
+        } else {
+            crate::seeds::SEED_CONTRACT_PAIRED
+        }
+    }
 }
 
 /// Parse and check a manifest; `file` is how errors name it.
@@ -354,6 +400,7 @@ pub fn parse(
         compare: None,
         source: text.to_string(),
         repetitions_override: None,
+        pair_over: paired(&cx, &raw.pair_over)?,
         cells: Vec::new(),
     };
     units_within_limit(
@@ -629,11 +676,14 @@ impl Experiment {
                     None => return Err((k.clone(), "unknown sweep parameter".into())),
                 }
             }
+            let seed_settings =
+                crate::seeds::paired_settings(&generator, &self.generator, &self.pair_over);
             let mut cell = Cell {
                 index,
                 values,
                 generator,
                 parameters: SolverParameters::new(),
+                seed_settings,
             };
             cell.generator.validate().map_err(|e| {
                 (
@@ -698,7 +748,7 @@ impl Cell {
     /// instances, and equal settings in different manifests give equal instances.
     /// Derived under the versioned contract of [`crate::seeds`].
     pub fn instance_seed(&self, master: u64, rep: usize) -> u64 {
-        crate::seeds::instance_seed(master, &self.generator, rep)
+        crate::seeds::instance_seed(master, &self.seed_settings, rep)
     }
 }
 

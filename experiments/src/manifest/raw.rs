@@ -38,6 +38,8 @@ pub(super) struct RawManifest {
     pub(super) paper_table: Option<Spanned<String>>,
     #[serde(default)]
     pub(super) compare: Option<Spanned<RawCompare>>,
+    #[serde(default)]
+    pub(super) pair_over: Option<Spanned<Vec<Spanned<String>>>>,
 }
 
 /// The `[compare]` table: a paired comparison written beside the results.

@@ -35,6 +35,13 @@ impl Experiment {
             })
             .or_else(|| {
                 differs(
+                    "pair_over",
+                    debug(&self.pair_over),
+                    debug(&stored.pair_over),
+                )
+            })
+            .or_else(|| {
+                differs(
                     "oracle_max_uavs",
                     self.oracle_max_uavs.to_string(),
                     stored.oracle_max_uavs.to_string(),
