@@ -397,11 +397,13 @@ fn run(
             } else if in_plan.as_ref().is_some_and(|p| !p[j]) {
                 Some(UnservedCause::NotPlanned)
             } else if at_horizon
-                && covers(
-                    &scenario.locations[j].requirement,
-                    mission.uavs.iter().map(|u| u.remaining.as_slice()),
-                )
+                && (mission.assigned[j]
+                    || covers(
+                        &scenario.locations[j].requirement,
+                        mission.uavs.iter().map(|u| u.remaining.as_slice()),
+                    ))
             {
+                // In flight, or coverable by what the UAVs hold: only time was missing.
                 Some(UnservedCause::Horizon)
             } else {
                 Some(UnservedCause::NotCovered)
@@ -804,6 +806,43 @@ mod tests {
         // A location never detected: an incomplete mission, not an error.
         let unknown = vec![Some((0.0, 0)), None];
         assert!(horizon_contradiction(&unknown, chain, chain).is_none());
+    }
+
+    #[test]
+    fn a_mission_cut_by_its_horizon_says_so() {
+        // A horizon set far below the flights: the coalitions are still in the air at it, and
+        // a location no UAV could cover any more says so instead.
+        let text = r#"{ "side": 1000.0, "margin": 100.0, "speed": 10.0, "min_turn_radius": 50.0,
+            "sensor_range": 1500.0,
+            "uavs": [ { "x": 500.0, "y": 500.0, "heading_deg": 0.0, "capacity": [1] } ],
+            "locations": [ { "x": 300.0, "y": 300.0, "requirement": [1] },
+                           { "x": 700.0, "y": 700.0, "requirement": [1] } ] }"#;
+        let s = Scenario::from_json(text).unwrap();
+        struct First;
+        impl CoalitionRule for First {
+            fn choose(
+                &mut self,
+                _: usize,
+                _: &[u32],
+                candidates: &[Candidate],
+            ) -> Result<Option<Vec<usize>>, RuleError> {
+                Ok(candidates.first().map(|c| vec![c.uav]))
+            }
+        }
+        let options = EngineOptions {
+            horizon: Some(1.0),
+            ..EngineOptions::default()
+        };
+        let outcome = run_online(&s, &mut First, options).unwrap();
+        assert!(!outcome.complete && !outcome.stopped);
+        assert_eq!(outcome.horizon, 1.0);
+        // Location 0's coalition is in flight; location 1 waits for the only UAV, whose one
+        // unit is already promised: no UAV holds what it needs.
+        assert_eq!(outcome.unserved, vec![0, 1]);
+        assert_eq!(
+            outcome.unserved_causes,
+            vec![UnservedCause::Horizon, UnservedCause::NotCovered]
+        );
     }
 
     #[test]
