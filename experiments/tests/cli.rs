@@ -702,3 +702,52 @@ fn a_closed_pipe_ends_uavc_quietly() {
         assert!(!stderr(&out).contains("panicked"), "{}", stderr(&out));
     }
 }
+
+/// `solve --trace` writes each improvement of the best mission: times and evaluations that
+/// never decrease, values that never rise, the last one the mission reported.
+#[test]
+fn solve_trace_writes_the_improvements() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = generate_file(dir.path(), "5", "6", "2");
+    let trace = dir.path().join("trace.csv");
+    let out = uavc(&[
+        "solve",
+        path.to_str().unwrap(),
+        "--solver",
+        "alns",
+        "--json",
+        "--trace",
+        trace.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let text = std::fs::read_to_string(&trace).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("seconds,evaluations,best,bound"));
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').take(3).map(|f| f.parse().unwrap()).collect())
+        .collect();
+    assert!(!rows.is_empty());
+    for pair in rows.windows(2) {
+        assert!(
+            pair[1][0] >= pair[0][0] && pair[1][1] >= pair[0][1],
+            "{text}"
+        );
+        assert!(pair[1][2] <= pair[0][2], "{text}");
+    }
+    let last = rows.last().unwrap()[2];
+    assert!(
+        (last - report["mission_time"].as_f64().unwrap()).abs() < 1e-9,
+        "{text}"
+    );
+    // A folder that does not exist is refused before anything is solved.
+    let out = uavc(&[
+        "solve",
+        path.to_str().unwrap(),
+        "--solver",
+        "alns",
+        "--trace",
+        dir.path().join("no/such/t.csv").to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+}

@@ -1,14 +1,11 @@
 //! `uavc solve`: one mission with one solver; the paper's Table 2 columns, or the report as JSON.
 
 use super::{load_scenario, solve_with, SolverArgs};
-use crate::error::bad_input;
-use crate::error::Interrupted;
-use crate::output::write_atomic;
-use crate::output::Table;
+use crate::error::{bad_input, Interrupted};
+use crate::output::{write_atomic, Table};
 use crate::progress::{SolveProgress, TracePoint};
 use clap::Args;
-use std::path::Path;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Duration;
 use uav_coalitions::{MissionReport, Objective, SolveContext, Status};
