@@ -205,8 +205,7 @@ pub fn summarise(experiment: &Experiment, rows: &[ResultRow]) -> Vec<SummaryRow>
                 .iter()
                 .filter(|r| r.is_complete() && !proven(r))
                 .count();
-            let rows: Vec<ResultRow> = group.iter().map(|r| (*r).clone()).collect();
-            let statuses = crate::runner::status_counts(&rows)
+            let statuses = crate::runner::status_counts(group.iter().copied())
                 .into_iter()
                 .flat_map(|(_, _, counts)| counts)
                 .map(|(status, n)| format!("{status} {n}"))
@@ -324,53 +323,17 @@ pub fn summary_frame(experiment: &Experiment, summary: &[SummaryRow]) -> PolarsR
 /// Read back a `summary.csv` that [`summary_frame`] wrote for `experiment` (for redrawing its
 /// charts); a missing column or an unreadable file is named in the error.
 pub fn read_summary(experiment: &Experiment, path: &Path) -> anyhow::Result<Vec<SummaryRow>> {
-    // Every column as text, so that a damaged value is refused, naming its line and column,
-    // rather than read as missing.
-    let df = CsvReadOptions::default()
-        .with_has_header(true)
-        .with_infer_schema_length(Some(0))
-        .try_into_reader_with_file_path(Some(path.into()))
-        .and_then(|r| r.finish())
-        .map_err(|e| {
-            let first = e.to_string().lines().next().unwrap_or("").to_string();
-            anyhow::anyhow!("{}: {first}", path.display())
-        })?;
-    let column = |name: &str| -> anyhow::Result<Vec<Option<String>>> {
-        let column = df
-            .column(name)
-            .map_err(|_| anyhow::anyhow!("{}: no column '{name}'", path.display()))?;
-        let values = column.str()?;
-        Ok((0..values.len())
-            .map(|i| values.get(i).filter(|v| !v.is_empty()).map(str::to_string))
+    let table = crate::text_table::TextTable::read(path)?;
+    // An empty field (or NaN) is a value the summary has none of (a std of one mission).
+    let numbers = |name: &str| -> anyhow::Result<Vec<f64>> {
+        Ok(table
+            .numbers(name, true)?
+            .into_iter()
+            .map(|v| v.unwrap_or(f64::NAN))
             .collect())
     };
-    let damaged = |row: usize, name: &str, what: String| {
-        anyhow::anyhow!(
-            "{}: line {}, column '{name}': {what}",
-            path.display(),
-            row + 2
-        )
-    };
-    // An empty field is a value the summary has none of (a std of one mission): NaN.
-    let numbers = |name: &str| -> anyhow::Result<Vec<f64>> {
-        column(name)?
-            .into_iter()
-            .enumerate()
-            .map(|(i, v)| match v {
-                None => Ok(f64::NAN),
-                Some(t) => t
-                    .parse::<f64>()
-                    .map_err(|_| damaged(i, name, format!("'{t}' is not a number"))),
-            })
-            .collect()
-    };
-    let texts = |name: &str| -> anyhow::Result<Vec<String>> {
-        column(name)?
-            .into_iter()
-            .enumerate()
-            .map(|(i, v)| v.ok_or_else(|| damaged(i, name, "no value (a row cut short?)".into())))
-            .collect()
-    };
+    let texts = |name: &str| table.required(name, |t| Some(t.to_string()), "a name");
+    let counts = |name: &str| table.required(name, |t| t.parse::<usize>().ok(), "a count");
     let names = experiment.cell_parameter_names();
     let parameters: Vec<Vec<f64>> = names
         .iter()
@@ -384,29 +347,21 @@ pub fn read_summary(experiment: &Experiment, path: &Path) -> anyhow::Result<Vec<
             numbers(&format!("{m}_ci95"))?,
         ]);
     }
-    let counts = |name: &str| -> anyhow::Result<Vec<usize>> {
-        texts(name)?
-            .into_iter()
-            .enumerate()
-            .map(|(i, t)| {
-                t.parse::<usize>()
-                    .map_err(|_| damaged(i, name, format!("'{t}' is not a count")))
-            })
-            .collect()
-    };
     let (cell, n, incomplete) = (counts("cell")?, counts("n")?, counts("incomplete")?);
     // Folders written before these columns existed have neither: nothing was left unproven
     // that the summary would say, and the statuses are unknown.
-    let not_proven = match df.column("not_proven") {
-        Ok(_) => counts("not_proven")?,
-        Err(_) => vec![0; df.height()],
+    let not_proven = if table.has("not_proven") {
+        counts("not_proven")?
+    } else {
+        vec![0; table.height()]
     };
-    let statuses = match df.column("statuses") {
-        Ok(_) => column("statuses")?,
-        Err(_) => vec![None; df.height()],
+    let statuses = if table.has("statuses") {
+        table.texts("statuses")?
+    } else {
+        vec![None; table.height()]
     };
     let (solver, objective) = (texts("solver")?, texts("objective")?);
-    Ok((0..df.height())
+    Ok((0..table.height())
         .map(|i| SummaryRow {
             cell: cell[i],
             parameters: names

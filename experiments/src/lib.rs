@@ -59,6 +59,7 @@ pub mod record;
 pub mod runner;
 pub mod seeds;
 pub mod stats;
+pub mod text_table;
 
 pub use error::{bad_input, read_input, BadInput};
 pub use manifest::{Cell, Experiment};

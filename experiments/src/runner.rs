@@ -221,7 +221,7 @@ pub type StatusCounts = (String, String, Vec<(String, usize)>);
 
 /// How the rows ended, per (solver, objective): each status with its count, statuses in
 /// [`ROW_STATUSES`] order.
-pub fn status_counts(rows: &[ResultRow]) -> Vec<StatusCounts> {
+pub fn status_counts<'a>(rows: impl IntoIterator<Item = &'a ResultRow>) -> Vec<StatusCounts> {
     let mut counts: BTreeMap<(String, String), BTreeMap<usize, usize>> = BTreeMap::new();
     for r in rows {
         let rank = ROW_STATUSES

@@ -1,18 +1,10 @@
 //! End-to-end tests that drive the real `uavc` binary.
 
+mod support;
+use support::{stderr, uavc};
+
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn uavc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_uavc"))
-        .args(args)
-        .output()
-        .expect("uavc runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use std::process::Command;
 
 /// `uavc generate … --output DIR/s.json`; the path of the scenario.
 fn generate_file(dir: &Path, uavs: &str, locations: &str, seed: &str) -> std::path::PathBuf {

@@ -3,20 +3,11 @@
 //! and a damaged summary (for `plot`). Ctrl-C during a run keeps what is done and says how to
 //! resume.
 
+mod support;
+use support::{stderr, uavc};
+
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn uavc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_uavc"))
-        .args(args)
-        .env_remove("SLURM_ARRAY_TASK_ID")
-        .output()
-        .expect("uavc runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use std::process::Command;
 
 const MANIFEST: &str = r#"
 name = "small"

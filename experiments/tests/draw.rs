@@ -1,20 +1,11 @@
 //! End-to-end tests of the pictures: `uavc draw` (a mission, at an instant, as a GIF) and
 //! `uavc dubins --plot`.
 
+mod support;
+use support::{stderr, uavc};
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 use uav_coalitions_lab::figure::pdf::inspect;
-
-fn uavc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_uavc"))
-        .args(args)
-        .output()
-        .expect("uavc runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 fn scenario(dir: &Path, uavs: usize, locations: usize, extra: &[&str]) -> PathBuf {
     let path = dir.join(format!("s{uavs}x{locations}.json"));

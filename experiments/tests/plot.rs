@@ -1,21 +1,11 @@
 //! End-to-end tests of the publication output: charts as PNG, SVG and PDF, LaTeX tables, and
 //! `uavc plot` redrawing a results folder without solving.
 
+mod support;
+use support::{stderr, uavc};
+
 use std::path::Path;
-use std::process::{Command, Output};
 use uav_coalitions_lab::figure::pdf::inspect;
-
-fn uavc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_uavc"))
-        .args(args)
-        .env_remove("SLURM_ARRAY_TASK_ID")
-        .output()
-        .expect("uavc runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 const MANIFEST: &str = r#"
 name = "small"

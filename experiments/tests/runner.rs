@@ -1,19 +1,10 @@
 //! End-to-end tests of `uavc run`, `merge` and `paper` on small manifests.
 
+mod support;
+use support::{stderr, uavc};
+
 use std::path::Path;
-use std::process::{Command, Output, Stdio};
-
-fn uavc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_uavc"))
-        .args(args)
-        .env_remove("SLURM_ARRAY_TASK_ID")
-        .output()
-        .expect("uavc runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use std::process::{Command, Stdio};
 
 const MANIFEST: &str = r#"
 name = "small"

@@ -9,8 +9,8 @@ use crate::error::bad_input;
 use crate::manifest::CompareSpec;
 use crate::output::Table;
 use crate::pipeline::{draw_comparison_charts, write_comparison, ChartOutput};
+use crate::text_table::TextTable;
 use clap::Args;
-use polars::prelude::*;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use uav_coalitions::Objective;
@@ -38,103 +38,29 @@ pub struct CompareArgs {
 }
 
 /// The observations of `metric` in a results table (read once, every value checked).
-pub(crate) struct ResultsTable {
-    path: PathBuf,
-    /// Every column as text, so that a damaged value is refused rather than read as missing.
-    frame: DataFrame,
-}
+pub(crate) struct ResultsTable(TextTable);
 
 impl ResultsTable {
     pub(crate) fn read(path: &Path) -> anyhow::Result<Self> {
-        let frame = CsvReadOptions::default()
-            .with_has_header(true)
-            .with_infer_schema_length(Some(0))
-            .try_into_reader_with_file_path(Some(path.into()))
-            .and_then(|r| r.finish())
-            .or_else(|e| {
-                let first = e.to_string().lines().next().unwrap_or("").to_string();
-                bad_input(format!("{}: {first}", path.display()))
-            })?;
-        Ok(ResultsTable {
-            path: path.to_path_buf(),
-            frame,
-        })
-    }
-
-    /// A column's values as text, `None` where the field is empty; a missing column is bad
-    /// input naming it.
-    fn texts(&self, name: &str) -> anyhow::Result<Vec<Option<String>>> {
-        let Ok(column) = self.frame.column(name) else {
-            return bad_input(format!(
-                "{}: the results table has no column '{name}'",
-                self.path.display()
-            ));
-        };
-        let values = column.str()?;
-        Ok((0..values.len())
-            .map(|i| values.get(i).filter(|v| !v.is_empty()).map(str::to_string))
-            .collect())
-    }
-
-    /// A damaged field: the file, its line (the header is line 1) and the column.
-    fn damaged<T>(&self, row: usize, name: &str, what: String) -> anyhow::Result<T> {
-        bad_input(format!(
-            "{}: line {}, column '{name}': {what}",
-            self.path.display(),
-            row + 2
-        ))
-    }
-
-    /// A column every row must fill, parsed with `parse`.
-    fn required<T>(
-        &self,
-        name: &str,
-        parse: impl Fn(&str) -> Option<T>,
-        expected: &str,
-    ) -> anyhow::Result<Vec<T>> {
-        let mut out = Vec::new();
-        for (i, v) in self.texts(name)?.into_iter().enumerate() {
-            match v.as_deref().map(|t| (t, parse(t))) {
-                Some((_, Some(x))) => out.push(x),
-                Some((t, None)) => {
-                    return self.damaged(i, name, format!("'{t}' is not {expected}"))
-                }
-                None => return self.damaged(i, name, "no value (a row cut short?)".to_string()),
-            }
-        }
-        Ok(out)
-    }
-
-    /// A column whose empty fields mean "no value" (a metric of a unit that did not run).
-    fn optional_numbers(&self, name: &str) -> anyhow::Result<Vec<Option<f64>>> {
-        let mut out = Vec::new();
-        for (i, v) in self.texts(name)?.into_iter().enumerate() {
-            match v {
-                None => out.push(None),
-                Some(t) => match t.parse::<f64>() {
-                    Ok(x) if !x.is_nan() => out.push(Some(x)),
-                    _ => return self.damaged(i, name, format!("'{t}' is not a number")),
-                },
-            }
-        }
-        Ok(out)
+        TextTable::read(path).map(ResultsTable)
     }
 
     pub(crate) fn observations(&self, metric: &str) -> anyhow::Result<Vec<Observation>> {
         let count = |t: &str| t.parse::<u64>().ok();
         let text = |t: &str| Some(t.to_string());
-        let cell = self.required("cell", count, "a count")?;
-        let rep = self.required("rep", count, "a count")?;
-        let seed = self.required("seed", count, "a seed (an unsigned 64-bit integer)")?;
-        let unserved = self.required("unserved", count, "a count")?;
-        let solver = self.required("solver", text, "a solver name")?;
-        let objective = self.required(
+        let table = &self.0;
+        let cell = table.required("cell", count, "a count")?;
+        let rep = table.required("rep", count, "a count")?;
+        let seed = table.required("seed", count, "a seed (an unsigned 64-bit integer)")?;
+        let unserved = table.required("unserved", count, "a count")?;
+        let solver = table.required("solver", text, "a solver name")?;
+        let objective = table.required(
             "objective",
             |t| t.parse::<Objective>().ok().map(|_| t.to_string()),
             "an objective (mission-time, coalition-time)",
         )?;
         let known = crate::runner::ROW_STATUSES.join(", ");
-        let status = self.required(
+        let status = table.required(
             "status",
             |t| {
                 crate::runner::ROW_STATUSES
@@ -143,9 +69,9 @@ impl ResultsTable {
             },
             &format!("a status ({known})"),
         )?;
-        let mission_time = self.optional_numbers("mission_time")?;
-        let value = self.optional_numbers(metric)?;
-        Ok((0..self.frame.height())
+        let mission_time = table.numbers("mission_time", false)?;
+        let value = table.numbers(metric, false)?;
+        Ok((0..table.height())
             .map(|i| {
                 let complete = unserved[i] == 0 && mission_time[i].is_some();
                 Observation {
