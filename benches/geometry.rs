@@ -1,7 +1,13 @@
 //! Geometry throughput.
 //!
-//! Targets (one core): DLP evaluations ≥ 10 million per second (≤ 100 ns each);
-//! radius stretching ≥ 200 000 per second (≤ 5 µs each).
+//! Targets (one core), with the figures measured on the project's 2-core machine (criterion's
+//! interval of the mean, the closed-form construction paired against the paper's construction
+//! with Brent's stretching in one session, `--save-baseline` then `--baseline`):
+//! - `dlp_1024`: ≤ 60 ns per DLP (≤ 61 µs per batch). Measured 78–82 µs per batch after,
+//!   92–93 µs before: the target is not met; an arctangent and a sine–cosine pair are about
+//!   half of it (the profile), and each path needs one of each;
+//! - `stretch_1024`: ≤ 0.4 µs per stretch (≤ 410 µs per batch). Measured 381–390 µs per batch
+//!   after (safeguarded Newton on the closed form), 1.55–1.56 ms before (Brent).
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use nalgebra::Point2;
@@ -31,7 +37,7 @@ fn bench(c: &mut Criterion) {
     let cases = cases();
     let mut group = c.benchmark_group("geometry");
     group.throughput(Throughput::Elements(cases.len() as u64));
-    // Target: ≥ 10 M DLP/s, i.e. ≤ 102 µs per batch of 1024.
+    // Target: ≤ 60 ns per DLP, i.e. ≤ 61 µs per batch of 1024.
     group.bench_function("dlp_1024", |b| {
         b.iter(|| {
             let mut total = 0.0;
@@ -47,7 +53,7 @@ fn bench(c: &mut Criterion) {
         .iter()
         .map(|(p, t)| dubins_longest_path(p, t, 50.0).unwrap().length + 150.0)
         .collect();
-    // Target: ≥ 200 000 stretches/s, i.e. ≤ 5.1 ms per batch of 1024.
+    // Target: ≤ 0.4 µs per stretch, i.e. ≤ 410 µs per batch of 1024.
     group.bench_function("stretch_1024", |b| {
         b.iter(|| {
             let mut total = 0.0;

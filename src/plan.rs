@@ -66,16 +66,20 @@ impl Plan {
     }
 }
 
-/// A UAV's state between coalitions.
-#[derive(Debug, Clone, PartialEq)]
+/// A UAV's state between coalitions (its resources left are
+/// [`PlanSimulator::remaining`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlannedUav {
     /// When it finished its last coalition (0 before any).
     pub free_at: f64,
     /// Its pose then.
     pub pose: Pose,
-    /// Its resources left, shared between copies of a state until one of them changes them
-    /// (copying a state then allocates nothing per UAV).
-    pub remaining: Arc<Vec<u32>>,
+}
+
+thread_local! {
+    /// The buffer a cache key is built in: a lookup allocates nothing, and only an entry that is
+    /// stored gets its own copy.
+    static KEY: std::cell::RefCell<Vec<u64>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
 /// A formation (or why it cannot form) as the cache shares it.
@@ -120,6 +124,10 @@ pub struct PlanSimulator<'s> {
     search: SearchRule,
     cache: Option<Arc<FormationCache>>,
     uavs: Vec<PlannedUav>,
+    /// Every UAV's resources left, `types` per UAV in UAV order: one buffer, so a copy of the
+    /// state is three allocations whatever its size, and a reset into a copy none.
+    remaining: Vec<u32>,
+    types: usize,
     leaders: Arc<[usize]>,
     served: Vec<bool>,
     records: Vec<CoalitionRecord>,
@@ -149,9 +157,14 @@ impl<'s> PlanSimulator<'s> {
                 .map(|u| PlannedUav {
                     free_at: 0.0,
                     pose: u.pose,
-                    remaining: Arc::new(u.capacity.clone()),
                 })
                 .collect(),
+            remaining: scenario
+                .uavs
+                .iter()
+                .flat_map(|u| u.capacity.iter().copied())
+                .collect(),
+            types: scenario.resource_types(),
             leaders,
             served: vec![false; scenario.locations.len()],
             records: Vec::new(),
@@ -182,6 +195,11 @@ impl<'s> PlanSimulator<'s> {
         &self.uavs
     }
 
+    /// UAV `k`'s resources left, one amount per resource type.
+    pub fn remaining(&self, k: usize) -> &[u32] {
+        &self.remaining[k * self.types..(k + 1) * self.types]
+    }
+
     pub fn is_served(&self, location: usize) -> bool {
         self.served[location]
     }
@@ -196,6 +214,8 @@ impl<'s> PlanSimulator<'s> {
             search: self.search,
             cache: self.cache.clone(),
             uavs: self.uavs.clone(),
+            remaining: self.remaining.clone(),
+            types: self.types,
             leaders: self.leaders.clone(),
             served: self.served.clone(),
             records: Vec::new(),
@@ -203,6 +223,38 @@ impl<'s> PlanSimulator<'s> {
             mission_time: self.mission_time,
             total_coalition_time: self.total_coalition_time,
         }
+    }
+
+    /// Make this simulator `other`'s state again, reusing this one's memory: after the first
+    /// reset, a reset and the coalitions pushed after it allocate nothing for the UAVs'
+    /// resources or the served locations. The records follow `other`'s when this simulator
+    /// records, and are cleared when it does not (a [`scoring copy`](Self::scoring_copy)
+    /// stays one). Both must simulate the same scenario.
+    pub fn reset_to(&mut self, other: &PlanSimulator<'s>) {
+        debug_assert!(std::ptr::eq(self.scenario, other.scenario));
+        self.search = other.search;
+        if !self
+            .cache
+            .as_ref()
+            .zip(other.cache.as_ref())
+            .is_some_and(|(a, b)| Arc::ptr_eq(a, b))
+        {
+            self.cache = other.cache.clone();
+        }
+        if !Arc::ptr_eq(&self.leaders, &other.leaders) {
+            self.leaders = other.leaders.clone();
+        }
+        self.uavs.clone_from(&other.uavs);
+        self.remaining.clone_from(&other.remaining);
+        self.types = other.types;
+        self.served.clone_from(&other.served);
+        if self.recording {
+            self.records.clone_from(&other.records);
+        } else {
+            self.records.clear();
+        }
+        self.mission_time = other.mission_time;
+        self.total_coalition_time = other.total_coalition_time;
     }
 
     /// The coalitions pushed so far, in order (none in a [`scoring copy`](Self::scoring_copy)).
@@ -265,27 +317,39 @@ impl<'s> PlanSimulator<'s> {
         let Some(cache) = &self.cache else {
             return Arc::new(self.form(location, members));
         };
-        let types = self.scenario.resource_types();
-        let mut key = Vec::with_capacity(1 + members.len() * (5 + types));
-        key.push(location as u64);
-        for &k in members {
-            let u = &self.uavs[k];
-            key.extend([
-                k as u64,
-                u.free_at.to_bits(),
-                u.pose.position.x.to_bits(),
-                u.pose.position.y.to_bits(),
-                u.pose.heading.to_bits(),
-            ]);
-            key.extend(u.remaining.iter().map(|&r| r as u64));
-        }
-        if let Some(hit) = cache.map.lock().ok().and_then(|m| m.get(&key).cloned()) {
+        KEY.with_borrow_mut(|key| {
+            key.clear();
+            key.push(location as u64);
+            for &k in members {
+                let u = &self.uavs[k];
+                key.extend_from_slice(&[
+                    k as u64,
+                    u.free_at.to_bits(),
+                    u.pose.position.x.to_bits(),
+                    u.pose.position.y.to_bits(),
+                    u.pose.heading.to_bits(),
+                ]);
+                key.extend(self.remaining(k).iter().map(|&r| r as u64));
+            }
+            self.look_up(cache, location, members, key)
+        })
+    }
+
+    /// The cached formation for `key`, or the one computed and stored.
+    fn look_up(
+        &self,
+        cache: &FormationCache,
+        location: usize,
+        members: &[usize],
+        key: &[u64],
+    ) -> SharedFormation {
+        if let Some(hit) = cache.map.lock().ok().and_then(|m| m.get(key).cloned()) {
             return hit;
         }
         let formation = Arc::new(self.form(location, members));
         if let Ok(mut map) = cache.map.lock() {
             if map.len() < cache.capacity {
-                map.insert(key, Arc::clone(&formation));
+                map.insert(key.to_vec(), Arc::clone(&formation));
             }
         }
         formation
@@ -304,7 +368,7 @@ impl<'s> PlanSimulator<'s> {
             .map(|(&k, pose)| Joining {
                 uav: k,
                 pose,
-                remaining: &self.uavs[k].remaining,
+                remaining: self.remaining(k),
             })
             .collect();
         form_coalition(self.scenario, location, &joining, t)
@@ -327,11 +391,12 @@ impl<'s> PlanSimulator<'s> {
         let location = formation.location;
         let target = self.scenario.locations[location].position;
         for release in formation.releases(target) {
-            let u = &mut self.uavs[release.uav];
+            let k = release.uav;
             hand_over(
-                Arc::make_mut(&mut u.remaining).as_mut_slice(),
+                &mut self.remaining[k * self.types..(k + 1) * self.types],
                 release.given,
             );
+            let u = &mut self.uavs[k];
             u.free_at = formation.arrival;
             u.pose = release.pose;
         }
@@ -362,8 +427,7 @@ mod tests {
                 let req = &s.locations[j].requirement;
                 let members: Vec<usize> = (0..s.uavs.len())
                     .filter(|&k| {
-                        sim.uavs()[k]
-                            .remaining
+                        sim.remaining(k)
                             .iter()
                             .zip(req)
                             .any(|(&h, &r)| h > 0 && r > 0)
@@ -427,6 +491,40 @@ mod tests {
         }
         assert!(copy.records().is_empty() && copy.plan().coalitions.is_empty());
         assert!(full.records().len() > 1);
+    }
+
+    /// A simulator reset to another state is that state: the same UAVs, resources, served
+    /// locations, objectives and records (or none in a scoring copy), and it then grows exactly
+    /// as a fresh clone of it would, whatever it held before.
+    #[test]
+    fn a_reset_simulator_is_the_state_it_was_reset_to() {
+        let s = generate(&GeneratorSettings::new(5, 6).unwrap(), 4).unwrap();
+        let start = PlanSimulator::new(&s).unwrap();
+        let mut other = start.clone();
+        let _ = other.push(2, &[0, 1, 2, 3, 4]);
+        let _ = other.push(0, &[1, 3]);
+        let mut recording = start.clone();
+        let mut scoring = start.scoring_copy();
+        for used in [&mut recording, &mut scoring] {
+            let _ = used.push(5, &[0, 2, 4]);
+            used.reset_to(&other);
+        }
+        for reset in [&recording, &scoring] {
+            assert_eq!(reset.uavs(), other.uavs());
+            assert!((0..s.uavs.len()).all(|k| reset.remaining(k) == other.remaining(k)));
+            assert!((0..s.locations.len()).all(|j| reset.is_served(j) == other.is_served(j)));
+            assert_eq!(reset.mission_time(), other.mission_time());
+            assert_eq!(reset.total_coalition_time(), other.total_coalition_time());
+        }
+        assert_eq!(recording.records(), other.records());
+        assert!(scoring.records().is_empty());
+        let mut fresh = other.clone();
+        for j in [1, 3, 4, 5] {
+            let members: Vec<usize> = (0..s.uavs.len()).filter(|k| (k + j) % 2 == 1).collect();
+            assert_eq!(fresh.push(j, &members).ok(), recording.push(j, &members).ok());
+            assert_eq!(fresh.uavs(), recording.uavs());
+        }
+        assert_eq!(fresh.records(), recording.records());
     }
 
     #[test]

@@ -8,7 +8,7 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use uav_coalitions::geometry::{
     dubins_longest_path, dubins_pose_to_pose_length, dubins_shortest_path, normalize_angle,
     shortest_distance_to_point, shortest_path_to_point, stretch_to_length, GeometryError, Pose,
-    TwoSegmentPath,
+    Turn, TwoSegmentPath,
 };
 
 /// Fly the path by integration, independently of `pose_at`: the arc in small exact rotation
@@ -124,6 +124,95 @@ proptest! {
     }
 }
 
+/// The stretched radius as the toolkit found it before its closed-form Newton search: the
+/// radius bracketed by doubling, then argmin's Brent root search on the DLP's length (tolerance
+/// 1e-11 on the radius). The reference the Newton search is held against.
+fn brent_stretch(pose: &Pose, target: &Point2<f64>, r: f64, length: f64) -> Option<f64> {
+    use argmin::core::{CostFunction, Error, Executor, State};
+    struct Root<'a> {
+        pose: &'a Pose,
+        target: &'a Point2<f64>,
+        length: f64,
+    }
+    impl CostFunction for Root<'_> {
+        type Param = f64;
+        type Output = f64;
+        fn cost(&self, radius: &f64) -> Result<f64, Error> {
+            // At a larger radius the DLP keeps the turn it has at the minimum one.
+            Ok(dubins_longest_path(self.pose, self.target, *radius)
+                .unwrap()
+                .length
+                - self.length)
+        }
+    }
+    let problem = Root {
+        pose,
+        target,
+        length,
+    };
+    let (mut low, mut high) = (r, 2.0 * r);
+    while problem.cost(&high).unwrap() < 0.0 {
+        low = high;
+        high *= 2.0;
+    }
+    let solver = argmin::solver::brent::BrentRoot::new(low, high, 1e-11);
+    let result = Executor::new(problem, solver)
+        .configure(|state| state.param(high).max_iters(200))
+        .run()
+        .ok()?;
+    result.state().get_best_param().copied()
+}
+
+/// The Newton search against the Brent reference, on one case: the same radius to within the
+/// reference's own tolerance (scaled by the slope bound: L′ ≥ π), both paths of the asked
+/// length.
+fn check_against_brent(
+    pose: &Pose,
+    target: &Point2<f64>,
+    r: f64,
+    extra: f64,
+) -> Result<(), TestCaseError> {
+    let base = dubins_longest_path(pose, target, r).unwrap();
+    if base.turn == Turn::Straight || extra <= 1e-6 {
+        return Ok(());
+    }
+    let length = base.length + extra;
+    let newton = stretch_to_length(pose, target, r, length);
+    prop_assert!(
+        newton.is_ok(),
+        "{pose:?} {target:?} r {r:?} length {length:?}: {newton:?}"
+    );
+    let newton = newton.unwrap();
+    let brent = brent_stretch(pose, target, r, length).unwrap();
+    let at_brent = dubins_longest_path(pose, target, brent).unwrap();
+    prop_assert!(
+        (newton.path.length - length).abs() <= 1e-6,
+        "Newton length {}",
+        newton.path.length
+    );
+    prop_assert!((at_brent.length - length).abs() <= 1e-6, "{pose:?} {target:?} r {r:?} length {length:?}: Brent radius {brent} length {}, Newton radius {}", at_brent.length, newton.radius);
+    prop_assert!(
+        (newton.radius - brent).abs() <= 1e-9 * (1.0 + brent),
+        "Newton radius {} against Brent {brent}",
+        newton.radius
+    );
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 20_000, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// The stretched radius agrees with the Brent reference over random poses, on every
+    /// degenerate family and for extra lengths from a rounding unit to a hundred radii.
+    #[test]
+    fn newton_stretching_agrees_with_brent(
+        (pose, target, r) in prop_oneof![pose_strategy(), degenerate_in_range()],
+        extra in prop_oneof![1e-6..1e-3f64, 0.0..3.0f64, 3.0..100.0f64],
+    ) {
+        check_against_brent(&pose, &target, r, extra * r)?;
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Degenerate geometry, family by family: targets at, on, or a rounding error away from the UAV,
 // its heading line and its two turning circles; huge and tiny coordinates and radii.
@@ -144,45 +233,49 @@ fn tiny_offset(low: f64, high: f64) -> impl Strategy<Value = f64> {
 }
 
 /// Where the UAV is: near the origin, or far out (up to the geometry's coordinate limit).
-fn anywhere() -> impl Strategy<Value = (Pose, f64)> {
-    let scale = prop_oneof![Just(1.0), Just(1e6), Just(1e11)];
+fn anywhere() -> BoxedStrategy<(Pose, f64)> {
+    uav_within(prop_oneof![Just(1.0), Just(1e6), Just(1e11)])
+}
+
+/// Where the UAV is, up to 1 km out: where lengths resolve to a micrometre.
+fn near() -> BoxedStrategy<(Pose, f64)> {
+    uav_within(prop_oneof![Just(1.0), Just(1e3)])
+}
+
+fn uav_within(scale: impl Strategy<Value = f64> + 'static) -> BoxedStrategy<(Pose, f64)> {
     (scale, -1.0..1.0f64, -1.0..1.0f64, 0.0..TAU, -3.0..4.0f64)
         .prop_map(|(s, x, y, h, log_r)| (Pose::new(s * x, s * y, h), 10f64.powf(log_r)))
+        .boxed()
 }
 
 /// A target a rounding error (or exactly nothing) away from the UAV itself.
-fn at_the_uav() -> impl Strategy<Value = (Pose, Point2<f64>, f64)> {
-    (anywhere(), tiny_offset(-20.0, -4.0), 0.0..TAU).prop_map(|((pose, r), d, phi)| {
+fn at_the_uav(uav: BoxedStrategy<(Pose, f64)>) -> impl Strategy<Value = (Pose, Point2<f64>, f64)> {
+    (uav, tiny_offset(-20.0, -4.0), 0.0..TAU).prop_map(|((pose, r), d, phi)| {
         let target = pose.position + d * Vector2::new(phi.cos(), phi.sin());
         (pose, target, r)
     })
 }
 
 /// A target on the heading line (ahead or behind), or a rounding error beside it.
-fn on_the_heading_line() -> impl Strategy<Value = (Pose, Point2<f64>, f64)> {
-    (
-        anywhere(),
-        -4.0..4.0f64,
-        any::<bool>(),
-        tiny_offset(-20.0, -5.0),
-    )
-        .prop_map(|((pose, r), log_s, behind, beside)| {
+fn on_the_heading_line(
+    uav: BoxedStrategy<(Pose, f64)>,
+) -> impl Strategy<Value = (Pose, Point2<f64>, f64)> {
+    (uav, -4.0..4.0f64, any::<bool>(), tiny_offset(-20.0, -5.0)).prop_map(
+        |((pose, r), log_s, behind, beside)| {
             let along = if behind { -1.0 } else { 1.0 } * 10f64.powf(log_s);
             let d = pose.direction();
             let normal = Vector2::new(-d.y, d.x);
             (pose, pose.position + along * d + beside * normal, r)
-        })
+        },
+    )
 }
 
 /// A target on either turning circle, or a relative rounding error off it.
-fn on_a_turning_circle() -> impl Strategy<Value = (Pose, Point2<f64>, f64)> {
-    (
-        anywhere(),
-        any::<bool>(),
-        0.0..TAU,
-        tiny_offset(-16.0, -5.0),
-    )
-        .prop_map(|((pose, r), left, phi, off)| {
+fn on_a_turning_circle(
+    uav: BoxedStrategy<(Pose, f64)>,
+) -> impl Strategy<Value = (Pose, Point2<f64>, f64)> {
+    (uav, any::<bool>(), 0.0..TAU, tiny_offset(-16.0, -5.0)).prop_map(
+        |((pose, r), left, phi, off)| {
             let d = pose.direction();
             let normal = if left {
                 Vector2::new(-d.y, d.x)
@@ -192,11 +285,25 @@ fn on_a_turning_circle() -> impl Strategy<Value = (Pose, Point2<f64>, f64)> {
             let center = pose.position + r * normal;
             let target = center + r * (1.0 + off) * Vector2::new(phi.cos(), phi.sin());
             (pose, target, r)
-        })
+        },
+    )
 }
 
 fn degenerate() -> impl Strategy<Value = (Pose, Point2<f64>, f64)> {
-    prop_oneof![at_the_uav(), on_the_heading_line(), on_a_turning_circle()]
+    prop_oneof![
+        at_the_uav(anywhere()),
+        on_the_heading_line(anywhere()),
+        on_a_turning_circle(anywhere())
+    ]
+}
+
+/// The degenerate families with the UAV within 1 km of the origin.
+fn degenerate_in_range() -> impl Strategy<Value = (Pose, Point2<f64>, f64)> {
+    prop_oneof![
+        at_the_uav(near()),
+        on_the_heading_line(near()),
+        on_a_turning_circle(near())
+    ]
 }
 
 /// What every path must satisfy, whatever the input: finite, no shorter than the straight

@@ -3,13 +3,20 @@
 //! Targets (one core):
 //! - a full PTCFA and a full OCFA mission with 20 UAVs and 20 locations, at sensor range 1500 m
 //!   and 300 m: median ≤ 1 ms (the paper's Table 1 reports 19–30 ms);
-//! - PSO on 20 × 20 with the default swarm: ≤ 2 s (the paper's Table 1: 50–90 s);
+//! - PSO on 20 × 20 with the default swarm (`pso_default_20x20`): ≤ 100 ms (the paper's
+//!   Table 1: 50–90 s). Measured 104–109 ms with pooled decoders that allocate nothing per
+//!   particle, 147–154 ms before: not yet met;
 //! - the oracle on 4 × 4, proven optimal: ≤ 1 s;
 //! - ALNS on 20 × 20 with its default budget (500 000 coalitions formed): no slower than
-//!   PSO's default on the same instance, run in the same invocation (measured 148–161 ms
-//!   against PSO's 177–201 ms here), and ≤ 250 ms;
-//! - ALNS plan evaluations at 20 × 20 (insertions scored incrementally): ≥ 50 000 per second,
-//!   measured as one 10 000-evaluation search (≤ 200 ms);
+//!   PSO's default on the same instance, run in the same invocation (measured 62–66 ms against
+//!   PSO's 104–109 ms here; 136–140 ms against 147–154 ms before the allocation work), and
+//!   ≤ 250 ms;
+//! - ALNS plan evaluations at 20 × 20 (insertions scored incrementally): ≥ 600 000 per second,
+//!   measured as one 10 000-evaluation search (≤ 16.7 ms). Measured 26.8–27.6 ms (about
+//!   367 000 per second) with states rebuilt in place, previews on one reused simulator and
+//!   route moves written into one buffer, 60.6–64.4 ms (about 160 000 per second) before: not
+//!   yet met (the formation cache's hashing and lookup is now the largest part, about a
+//!   quarter);
 //! - the default lower bound (`dlp-sequencing`) on 20 × 20: ≤ 5 s per instance (about 0.1 s
 //!   here); the free-heading `transport` bound beside it, no target;
 //! - the oracle on 6 × 6, proven optimal: ≤ 10 s per instance (`oracle_6x6`, four instances in

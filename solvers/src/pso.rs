@@ -142,50 +142,84 @@ pub fn descriptor() -> SolverDescriptor {
 
 /// Decode a particle into a plan grown on `sim`; returns the simulator after decoding.
 pub fn decode<'s>(sim: &PlanSimulator<'s>, particle: &[f64]) -> PlanSimulator<'s> {
-    let scenario = sim.scenario();
-    let n = scenario.uavs.len();
-    let m = scenario.locations.len();
-    let mut sim = sim.clone();
-    // The UAVs preferring each location at one step, in UAV order: a counting sort of the step's
-    // N preferences (`start[j]..start[j + 1]` in `by_location` are location j − 1's), so a step
-    // costs N + M, not N · M.
-    let mut start = vec![0usize; m + 2];
-    let mut by_location = vec![0usize; n];
-    let mut preferences = vec![0usize; n];
-    let mut next = vec![0usize; m + 2];
-    for step in 0..m {
-        start.iter_mut().for_each(|s| *s = 0);
-        for (k, preference) in preferences.iter_mut().enumerate() {
-            // Entries are kept in [0, M] by the swarm's bounds; clamp anyway.
-            *preference = particle[k * m + step].round().clamp(0.0, m as f64) as usize;
-            start[*preference + 1] += 1;
-        }
-        for j in 1..start.len() {
-            start[j] += start[j - 1];
-        }
-        next.copy_from_slice(&start);
-        for (k, &preference) in preferences.iter().enumerate() {
-            by_location[next[preference]] = k;
-            next[preference] += 1;
-        }
-        for j in 0..m {
-            let members = &by_location[start[j + 1]..start[j + 2]];
-            if members.is_empty() || sim.is_served(j) {
-                continue;
-            }
-            let requirement = &scenario.locations[j].requirement;
-            let enough = covers(
-                requirement,
-                members.iter().map(|&k| sim.uavs()[k].remaining.as_slice()),
-            );
-            if enough {
-                // Covered coalitions always form; a geometry error cannot happen on valid
-                // scenarios, and would simply leave the location unserved.
-                let _ = sim.push(j, members);
-            }
+    let mut scratch = Decoder::new(sim);
+    scratch.decode(sim, particle);
+    scratch.sim
+}
+
+/// A particle decoder that keeps its memory between particles: a simulator reset to the start
+/// state for each one (see [`PlanSimulator::reset_to`]) and the counting sort's arrays, so a
+/// particle's decode allocates nothing once the formations it meets are cached.
+pub struct Decoder<'s> {
+    sim: PlanSimulator<'s>,
+    start: Vec<usize>,
+    by_location: Vec<usize>,
+    preferences: Vec<usize>,
+    next: Vec<usize>,
+}
+
+impl<'s> Decoder<'s> {
+    /// A decoder whose plans grow on copies of `sim` (records kept if `sim` keeps them).
+    pub fn new(sim: &PlanSimulator<'s>) -> Decoder<'s> {
+        let (n, m) = (sim.scenario().uavs.len(), sim.scenario().locations.len());
+        Decoder {
+            sim: sim.clone(),
+            start: vec![0; m + 2],
+            by_location: vec![0; n],
+            preferences: vec![0; n],
+            next: vec![0; m + 2],
         }
     }
-    sim
+
+    /// Decode `particle` into a plan grown on `from`, and return the simulator after it.
+    pub fn decode(&mut self, from: &PlanSimulator<'s>, particle: &[f64]) -> &PlanSimulator<'s> {
+        let Decoder {
+            sim,
+            start,
+            by_location,
+            preferences,
+            next,
+        } = self;
+        sim.reset_to(from);
+        let scenario = sim.scenario();
+        let m = scenario.locations.len();
+        // The UAVs preferring each location at one step, in UAV order: a counting sort of the
+        // step's N preferences (`start[j]..start[j + 1]` in `by_location` are location
+        // j − 1's), so a step costs N + M, not N · M.
+        for step in 0..m {
+            start.iter_mut().for_each(|s| *s = 0);
+            for (k, preference) in preferences.iter_mut().enumerate() {
+                // Entries are kept in [0, M] by the swarm's bounds; clamp anyway.
+                *preference = particle[k * m + step].round().clamp(0.0, m as f64) as usize;
+                start[*preference + 1] += 1;
+            }
+            for j in 1..start.len() {
+                start[j] += start[j - 1];
+            }
+            next.copy_from_slice(start);
+            for (k, &preference) in preferences.iter().enumerate() {
+                by_location[next[preference]] = k;
+                next[preference] += 1;
+            }
+            for j in 0..m {
+                let members = &by_location[start[j + 1]..start[j + 2]];
+                if members.is_empty() || sim.is_served(j) {
+                    continue;
+                }
+                let requirement = &scenario.locations[j].requirement;
+                let enough = covers(
+                    requirement,
+                    members.iter().map(|&k| sim.remaining(k)),
+                );
+                if enough {
+                    // Covered coalitions always form; a geometry error cannot happen on valid
+                    // scenarios, and would simply leave the location unserved.
+                    let _ = sim.push(j, members);
+                }
+            }
+        }
+        sim
+    }
 }
 
 /// What a plan leaves undone: how many locations it does not serve and how many resource
@@ -263,6 +297,8 @@ struct PlanCost<'a, 's> {
     stop: &'a Stop,
     /// Particles decoded, and the best complete plan's objective so far (for progress reports).
     seen: std::sync::Mutex<(u64, f64)>,
+    /// Decoders on scoring copies of `start` (no records), one per thread that evaluates.
+    decoders: std::sync::Mutex<Vec<Decoder<'s>>>,
 }
 
 /// Why a swarm stopped before its iterations: the time limit or an interruption.
@@ -333,13 +369,18 @@ impl CostFunction for PlanCost<'_, '_> {
             self.stop.timed_out.store(true, Relaxed);
             return Ok(f64::INFINITY);
         }
-        let decoded = decode(self.start, particle);
-        let value = fitness(&decoded, self.objective);
+        let pooled = self.decoders.lock().ok().and_then(|mut pool| pool.pop());
+        let mut decoder = pooled.unwrap_or_else(|| Decoder::new(&self.start.scoring_copy()));
+        let decoded = decoder.decode(self.start, particle);
+        let value = fitness(decoded, self.objective);
+        let (objective, complete) = (objective_value(decoded, self.objective), decoded.all_served());
+        if let Ok(mut pool) = self.decoders.lock() {
+            pool.push(decoder);
+        }
         if self.context.progress.is_some() {
-            let objective = objective_value(&decoded, self.objective);
             let mut seen = self.seen.lock().expect("progress lock");
             seen.0 += 1;
-            let improved = decoded.all_served() && objective < seen.1;
+            let improved = complete && objective < seen.1;
             if improved {
                 seen.1 = objective;
             }
@@ -414,6 +455,7 @@ impl Pso {
             started,
             stop: &stop,
             seen: std::sync::Mutex::new((0, f64::INFINITY)),
+            decoders: std::sync::Mutex::new(Vec::new()),
         };
         let swarm = Stoppable { swarm, stop: &stop };
         let mut executor =
@@ -463,6 +505,25 @@ impl Solver for Pso {
 mod tests {
     use super::*;
     use uav_coalitions::{generate, GeneratorSettings};
+
+    /// One pooled decoder reused across particles gives what a fresh decode gives: the same
+    /// plan and fitness, whatever particle it decoded before.
+    #[test]
+    fn a_reused_decoder_decodes_as_a_fresh_one() {
+        use rand::{RngExt, SeedableRng};
+        let s = generate(&GeneratorSettings::new(6, 7).unwrap(), 11).unwrap();
+        let start = PlanSimulator::new(&s).unwrap().with_formation_cache(10_000);
+        let mut decoder = Decoder::new(&start.scoring_copy());
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        for _ in 0..50 {
+            let particle: Vec<f64> = (0..6 * 7).map(|_| rng.random::<f64>() * 7.0).collect();
+            let fresh = decode(&start, &particle);
+            let reused = decoder.decode(&start, &particle);
+            assert_eq!(fitness(reused, Objective::MissionTime), fitness(&fresh, Objective::MissionTime));
+            assert_eq!(reused.uavs(), fresh.uavs());
+            assert!(reused.records().is_empty());
+        }
+    }
 
     #[test]
     fn seeded_runs_are_reproducible_and_complete() {

@@ -3,8 +3,12 @@
 //! The central object is the **Dubins longest path** (DLP): an arc of radius `r ≥ r_min` that
 //! turns *away* from the target's side, then the tangent straight line to the target. It always
 //! exists, because the target is always outside the turning circle. [`dubins_longest_path`]
-//! follows the paper's elementary construction (centre eqs 22–25, exit point 26–34, central
-//! angle Algorithm 1, incoming heading 35–38, length 39).
+//! computes the paper's path (centre eqs 22–25, exit point 26–34, central angle Algorithm 1,
+//! incoming heading 35–38, length 39) in the UAV's heading frame, in closed form: the tangent's
+//! length is a square root of non-negative terms and the central angle one arctangent, so the
+//! construction needs one sine–cosine pair, one arctangent and one square root, and loses
+//! nothing to cancellation where the target is near the UAV ([`paper_exit_point`] keeps the
+//! paper's slope form of the exit point, and a test holds the two together).
 //!
 //! For comparison and for bounds the module also has the two-segment shortest path
 //! ([`dubins_shortest_path`], turning toward the target), the free-heading shortest distance

@@ -1,11 +1,11 @@
 //! Radius stretching: the radius whose Dubins longest path has a required length, so that a
 //! coalition's members arrive together.
 
-use super::two_segment::turning_away_path;
+use super::two_segment::{turning_away_path_in, HeadingFrame};
 use super::{check_finite, dubins_longest_path, turning_center};
 use super::{GeometryError, Pose, Turn, TwoSegmentPath};
-use nalgebra::Point2;
-use std::f64::consts::TAU;
+use nalgebra::{Point2, Vector2};
+use std::f64::consts::{PI, TAU};
 
 /// A path stretched to a required length.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -71,7 +71,8 @@ impl ReachableLengths {
 pub const STRETCH_TOLERANCE: f64 = 1e-7;
 
 /// The radius `r ≥ min_radius` whose DLP from `pose` to `target` has length `length`, found by
-/// bracketing (doubling) and Brent's method (argmin's `BrentRoot`); |L(r) − length| ≤ 1e-6 m.
+/// safeguarded Newton steps on the closed-form length and its derivative (see `LengthCurve`);
+/// |L(r) − length| ≤ 1e-6 m.
 pub fn stretch_to_length(
     pose: &Pose,
     target: &Point2<f64>,
@@ -130,53 +131,149 @@ pub fn stretch_dlp(base: &TwoSegmentPath, length: f64) -> Result<StretchedPath, 
     }
     let turn = base.turn;
     // The turn is the DLP's, away from the target: every radius has its path.
-    let length_at = |r: f64| -> f64 { turning_away_path(pose, target, r, turn).length };
-    let mut low = min_radius;
-    let mut high = min_radius * 2.0;
-    let mut doublings = 0;
-    while length_at(high) < length {
-        low = high;
-        high *= 2.0;
-        doublings += 1;
-        if doublings > 200 || !high.is_finite() {
-            return Err(GeometryError::NoConvergence { required: length });
-        }
-    }
-    let radius = brent_root(|r| length_at(r) - length, low, high)
+    let direction = pose.direction();
+    let curve = LengthCurve::new(direction, target - pose.position, turn);
+    let radius = curve
+        .radius_for(min_radius, base.length, length)
         .ok_or(GeometryError::NoConvergence { required: length })?;
-    let path = turning_away_path(pose, target, radius, turn);
+    let path = turning_away_path_in(pose, direction, target, radius, turn);
     if (path.length - length).abs() > 1e-6 {
         return Err(GeometryError::NoConvergence { required: length });
     }
     Ok(StretchedPath { radius, path })
 }
 
-struct RootProblem<F: Fn(f64) -> f64> {
-    f: F,
+/// The length of the path that turns away from the target, as a function of its radius R, in
+/// closed form.
+///
+/// In the heading frame of [`HeadingFrame`] (the UAV at the origin heading along +x, turning
+/// left, the target at (x, −h) with h ≥ 0), the path turns by ω and flies a tangent of length
+/// s with s(R) = √(x² + h² + 2Rh), and its length is **L(R) = Rω + s**: the very numbers the
+/// path's construction computes, so the search and the path it returns agree to the bit.
+///
+/// Differentiating the frame's two equations (x = R sin ω + s cos ω,
+/// R + h = R cos ω − s sin ω) in R with the target fixed gives s′ = −sin ω − Rω′ and
+/// ω′ = (1 − cos ω)/s, so
+///
+/// > **L′(R) = ω − sin ω**,  L″(R) = (1 − cos ω)² / s ≥ 0.
+///
+/// A path that turns away turns by ω ∈ [π, 2π] (see [`HeadingFrame::arc`]), so
+/// π ≤ L′ ≤ 2π + 1: L is increasing and convex, its root is unique, and it lies in the bracket
+///
+/// > R₀ + (ℓ − L(R₀))/(2π + 1) ≤ R* ≤ R₀ + (ℓ − L(R₀))/π
+///
+/// for a wanted length ℓ ≥ L(R₀) at the minimum radius R₀. Newton's method on a convex
+/// increasing function lands right of the root after its first step and then falls
+/// monotonically onto it, quadratically; a step that would leave the bracket is replaced by
+/// bisection, so the search always converges.
+struct LengthCurve {
+    frame: HeadingFrame,
 }
 
-impl<F: Fn(f64) -> f64> argmin::core::CostFunction for RootProblem<F> {
-    type Param = f64;
-    type Output = f64;
-    fn cost(&self, r: &f64) -> Result<f64, argmin::core::Error> {
-        Ok((self.f)(*r))
+impl LengthCurve {
+    fn new(direction: Vector2<f64>, to: Vector2<f64>, turn: Turn) -> LengthCurve {
+        LengthCurve {
+            frame: HeadingFrame::of(direction, to, turn),
+        }
+    }
+
+    /// L(R) and L′(R).
+    fn length_and_slope(&self, radius: f64) -> (f64, f64) {
+        let arc = self.frame.arc(radius);
+        (arc.omega * radius + arc.straight, arc.omega - arc.sin)
+    }
+
+    /// The radius R ≥ `min_radius` with L(R) = `length`, `base_length` being L(`min_radius`)
+    /// (the bracket and the iteration are in the type's docs).
+    fn radius_for(&self, min_radius: f64, base_length: f64, length: f64) -> Option<f64> {
+        let excess = length - base_length;
+        let mut low = min_radius;
+        // The high end is widened past the rounding of `base_length`, which the path's own
+        // construction computed, not this closed form.
+        let mut high = min_radius + excess / PI * (1.0 + 1e-9) + 1e-9 * min_radius;
+        let mut radius = min_radius + excess / (TAU + 1.0);
+        for _ in 0..MAX_NEWTON_STEPS {
+            let (value, slope) = self.length_and_slope(radius);
+            let error = value - length;
+            if error == 0.0 {
+                return Some(radius);
+            }
+            if error < 0.0 {
+                low = low.max(radius);
+            } else {
+                high = high.min(radius);
+            }
+            let mut next = radius - error / slope;
+            if !(next > low && next < high) {
+                next = 0.5 * (low + high);
+            }
+            if (next - radius).abs() <= 4.0 * f64::EPSILON * radius {
+                return Some(next);
+            }
+            radius = next;
+        }
+        (high - low <= 1e-9 * high).then_some(radius)
     }
 }
 
-fn brent_root<F: Fn(f64) -> f64>(f: F, low: f64, high: f64) -> Option<f64> {
-    use argmin::core::{Executor, State};
-    let solver = argmin::solver::brent::BrentRoot::new(low, high, 1e-11);
-    let result = Executor::new(RootProblem { f }, solver)
-        .configure(|state| state.param(high).max_iters(200))
-        .run()
-        .ok()?;
-    result.state().get_best_param().copied()
-}
+/// Newton steps before the search gives up; a handful suffice (L′ lies in [π, 2π + 1]), and
+/// the bisection fallback halves the bracket at each step it takes.
+const MAX_NEWTON_STEPS: usize = 100;
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::geometry::test_support::fly;
+
+    /// The closed form is the path's own length, and its slope the derivative: against the
+    /// constructed path at radii from the minimum to forty times it, both turns.
+    #[test]
+    fn the_length_curve_is_the_path_length_and_its_slope_the_derivative() {
+        let pose = Pose::new(300.0, 400.0, 0.9);
+        for target in [
+            Point2::new(700.0, 100.0),
+            Point2::new(100.0, 700.0),
+            Point2::new(310.0, 390.0),
+            Point2::new(-500.0, -400.0),
+        ] {
+            let turn = dubins_longest_path(&pose, &target, 40.0).unwrap().turn;
+            let curve = LengthCurve::new(pose.direction(), target - pose.position, turn);
+            for radius in [40.0, 55.0, 130.0, 400.0, 1600.0] {
+                let (length, slope) = curve.length_and_slope(radius);
+                let path = turning_away_path_in(&pose, pose.direction(), &target, radius, turn);
+                assert!(
+                    (length - path.length).abs() < 1e-9 * path.length,
+                    "{radius}"
+                );
+                assert!((PI..=TAU + 1.0).contains(&slope), "slope {slope}");
+                let h = 1e-4 * radius;
+                let numeric = (curve.length_and_slope(radius + h).0
+                    - curve.length_and_slope(radius - h).0)
+                    / (2.0 * h);
+                assert!((numeric - slope).abs() < 1e-5, "{numeric} against {slope}");
+            }
+        }
+    }
+
+    /// A target a rounding unit off dead ahead, on the side the path turns away from: the
+    /// angle is a full turn, never a vanishing one, and the stretch still lands on its length.
+    #[test]
+    fn a_target_a_rounding_unit_off_ahead_stretches_round_its_loop() {
+        let pose = Pose::new(20.0, 239.991, 0.0);
+        let target = Point2::new(170.0, 239.991f64.next_down());
+        let base = dubins_longest_path(&pose, &target, 30.0).unwrap();
+        assert_eq!(base.turn, Turn::Left);
+        let curve = LengthCurve::new(pose.direction(), target - pose.position, base.turn);
+        let (length, slope) = curve.length_and_slope(30.0);
+        assert!(
+            (length - base.length).abs() < 1e-9,
+            "{length} against {}",
+            base.length
+        );
+        assert!((slope - TAU).abs() < 1e-6);
+        let s = stretch_dlp(&base, base.length + 10.0).unwrap();
+        assert!((s.path.length - base.length - 10.0).abs() <= 1e-9);
+    }
 
     #[test]
     fn stretching_a_straight_member_needs_a_full_loop() {

@@ -3,7 +3,7 @@
 
 use super::{angle_of, check_inputs, normalize_angle, GeometryError, Pose, Turn, TwoSegmentPath};
 use nalgebra::{Point2, Vector2};
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 /// Which side of the UAV's heading line the target is on: `cross(heading, target − position)`.
 /// Negative: right; positive: left; zero: exactly ahead or behind.
@@ -16,12 +16,18 @@ pub fn side_of(pose: &Pose, target: &Point2<f64>) -> f64 {
 /// The turn of the Dubins longest path: away from the target's side; straight when the target
 /// is exactly ahead (paper Algorithm 1's ω = 0); left when it is exactly behind.
 pub fn dlp_turn(pose: &Pose, target: &Point2<f64>) -> Turn {
-    let s = side_of(pose, target);
+    dlp_turn_in(pose.direction(), target - pose.position)
+}
+
+/// [`dlp_turn`] for a UAV heading along `direction` (its unit vector), `to` the vector to the
+/// target: the same products as [`side_of`], so both read one sign.
+pub(crate) fn dlp_turn_in(direction: Vector2<f64>, to: Vector2<f64>) -> Turn {
+    let s = direction.x * to.y - direction.y * to.x;
     if s < 0.0 {
         Turn::Left
     } else if s > 0.0 {
         Turn::Right
-    } else if (target - pose.position).dot(&pose.direction()) >= 0.0 {
+    } else if to.dot(&direction) >= 0.0 {
         // Exactly ahead, or the target is the UAV's own position (a zero-length path).
         Turn::Straight
     } else {
@@ -70,43 +76,6 @@ pub fn paper_exit_point(center: Point2<f64>, target: Point2<f64>, alpha2: f64) -
     Point2::new(xp, m2 * xp + c2)
 }
 
-/// Central angle from the start to the exit, in the direction of the turn (paper Algorithm 1).
-fn central_angle(alpha0: f64, alpha3: f64, turn: Turn) -> f64 {
-    match turn {
-        Turn::Left if alpha3 > alpha0 => alpha3 - alpha0,
-        Turn::Left => TAU + (alpha3 - alpha0),
-        Turn::Right if alpha0 > alpha3 => alpha0 - alpha3,
-        Turn::Right => TAU + (alpha0 - alpha3),
-        Turn::Straight => 0.0,
-    }
-}
-
-/// The central angle with its wrap decided by the target's side, not by rounding.
-///
-/// Where the exit lies within rounding of the start, the computed angle between the two radii
-/// can land a hair on the wrong side of zero, and the central angle then wraps: a vanishing arc
-/// comes out as a full turn (the path to a target a rounding unit off dead ahead, on the side
-/// it turns to, would loop), or a full turn as a vanishing arc. For a target ahead of the UAV
-/// the true angle is far from the wrap: below π/2 when the path turns toward the target's side
-/// (the heading reaches the target's bearing within a quarter turn) and above 3π/2 when it
-/// turns away or the target is on the heading line (the heading must swing past the opposite
-/// direction first). So with the target ahead, π decides: a turn toward it with an angle above π
-/// is a vanishing arc, a turn away with an angle below π a full one.
-fn unwrapped(omega: f64, pose: &Pose, target: &Point2<f64>, turn: Turn) -> f64 {
-    let ahead = (target - pose.position).dot(&pose.direction()) > 0.0;
-    if !ahead || turn == Turn::Straight {
-        return omega;
-    }
-    let toward = side_of(pose, target) * turn.sign() > 0.0;
-    if toward && omega > PI {
-        0.0
-    } else if !toward && omega < PI {
-        TAU
-    } else {
-        omega
-    }
-}
-
 /// The arc-then-tangent path with a given turn direction, or `None` when the target is inside
 /// (or on) that turning circle. `Turn::Straight` gives the straight segment.
 pub(crate) fn arc_then_tangent(
@@ -115,7 +84,7 @@ pub(crate) fn arc_then_tangent(
     radius: f64,
     turn: Turn,
 ) -> Option<TwoSegmentPath> {
-    arc_then_tangent_with(pose, target, radius, turn, false)
+    arc_then_tangent_with(pose, pose.direction(), target, radius, turn, false)
 }
 
 /// The arc-then-tangent path that turns away from the target ([`dlp_turn`]'s side, or any side
@@ -130,19 +99,31 @@ pub(crate) fn turning_away_path(
     radius: f64,
     turn: Turn,
 ) -> TwoSegmentPath {
-    arc_then_tangent_with(pose, target, radius, turn, true)
+    turning_away_path_in(pose, pose.direction(), target, radius, turn)
+}
+
+/// [`turning_away_path`] with the pose's direction (the unit vector of its heading) given.
+pub(crate) fn turning_away_path_in(
+    pose: &Pose,
+    direction: Vector2<f64>,
+    target: &Point2<f64>,
+    radius: f64,
+    turn: Turn,
+) -> TwoSegmentPath {
+    arc_then_tangent_with(pose, direction, target, radius, turn, true)
         .expect("a path is built whenever a target on or inside the circle is taken as on it")
 }
 
 fn arc_then_tangent_with(
     pose: &Pose,
+    direction: Vector2<f64>,
     target: &Point2<f64>,
     radius: f64,
     turn: Turn,
     inside_is_on: bool,
 ) -> Option<TwoSegmentPath> {
+    let to = target - pose.position;
     if turn == Turn::Straight {
-        let to = target - pose.position;
         let length = to.norm();
         let heading = if length > 0.0 {
             angle_of(to)
@@ -161,56 +142,148 @@ fn arc_then_tangent_with(
             length,
         });
     }
-    let center = turning_center(pose, radius, turn);
-    let to_target = target - center;
-    let distance = to_target.norm();
-    if distance <= radius && !inside_is_on {
+    let frame = HeadingFrame::of(direction, to, turn);
+    let squared = frame.tangent_squared(radius);
+    // The target inside (or on) the turning circle: s² = d² − r² ≤ 0.
+    if squared <= 0.0 && !inside_is_on {
         return None;
     }
-    // α1 = atan2(target − centre) (eq. 35), β = asin(r / d) (eq. 36), α2 = α1 ± β (eqs 37–38):
-    // computed as the unit vector of α1 rotated by ±β (sin β = r/d, cos β = √(1 − (r/d)²)),
-    // which saves the asin and a sin_cos; α2 itself is that vector's angle.
-    let (unit, sin_beta) = if distance > radius {
-        (to_target / distance, radius / distance)
-    } else if distance > 0.0 {
-        (to_target / distance, 1.0)
+    let arc = frame.arc(radius);
+    let (omega, straight) = (arc.omega, arc.straight);
+    let sign = turn.sign();
+    // The turn's normal, pointing at the centre (paper eqs 22–25).
+    let normal = sign * Vector2::new(-direction.y, direction.x);
+    // The exit in the frame is (r sin ω, r(1 − cos ω)), with 1 − cos ω as sin²ω / (1 + cos ω)
+    // where that loses nothing (a wrap read as 2π or 0 has cos 1 and sin 0: the start).
+    let (exit_along, exit_across) = if arc.cos > 0.0 {
+        (
+            radius * arc.sin,
+            radius * arc.sin * arc.sin / (1.0 + arc.cos),
+        )
     } else {
-        // The target on the centre itself cannot come from a target off the turning-away
-        // side; take the direction from the centre to the start so the path stays defined.
-        ((pose.position - center) / radius, 1.0)
+        (radius * arc.sin, radius * (1.0 - arc.cos))
     };
-    let cos_beta = (1.0 - sin_beta * sin_beta).max(0.0).sqrt();
-    let rotation = match turn {
-        Turn::Left => sin_beta, // eq. 37: α2 = α1 + β
-        _ => -sin_beta,         // eq. 38: α2 = α1 − β
-    };
-    let line_dir = Vector2::new(
-        unit.x * cos_beta - unit.y * rotation,
-        unit.x * rotation + unit.y * cos_beta,
-    );
-    let alpha2 = angle_of(line_dir);
-    // Exit point: the foot of the perpendicular from the centre onto the tangent line L2
-    // through the target with heading α2 (the point of eqs 32–34, in vector form).
-    let along = (center - target).dot(&line_dir);
-    let exit = target + along * line_dir;
-    // Algorithm 1 compares α0 (centre → start) and α3 (centre → exit); only their difference
-    // matters, so take it as one signed angle between the two radii (one atan2, not two).
-    let from = pose.position - center;
-    let to = exit - center;
-    let relative = (from.x * to.y - from.y * to.x).atan2(from.dot(&to));
-    let omega = unwrapped(central_angle(0.0, relative, turn), pose, target, turn);
-    let straight = (target - exit).norm();
     Some(TwoSegmentPath {
         start: *pose,
         target: *target,
         radius,
         turn,
-        center: Some(center),
+        center: Some(pose.position + radius * normal),
         omega,
-        exit,
-        incoming_heading: alpha2,
+        exit: pose.position + exit_along * direction + exit_across * normal,
+        incoming_heading: normalize_angle(reduced_heading(pose, direction) + sign * omega),
         length: omega * radius + straight, // eq. 39
     })
+}
+
+/// The pose's heading in [0, 2π), as its direction vector has it: a huge heading is reduced by
+/// the sine and cosine exactly, not by a remainder of the rounded 2π.
+fn reduced_heading(pose: &Pose, direction: Vector2<f64>) -> f64 {
+    if pose.heading.abs() <= 2.0 * TAU {
+        normalize_angle(pose.heading)
+    } else {
+        angle_of(direction)
+    }
+}
+
+/// The target in the UAV's heading frame, mirrored so that the turn is to the left: the UAV
+/// at the origin heading along +x, the centre at (0, r), the target at (`along`, −`away`).
+///
+/// An arc of angle ω then a tangent of length s reach the target exactly when
+///
+/// > along = r sin ω + s cos ω,  r + away = r cos ω − s sin ω,
+///
+/// that is, when (along, r + away) is (s, r) rotated by −ω. Their lengths agree, so
+/// **s² = along² + away² + 2r·away** (the target's squared distance from the centre less r²),
+/// and ω is the angle that turns (along, r + away) onto (s, r), counter-clockwise. Both come
+/// without the paper's intermediate angles (eqs 35–38): one square root and one arctangent,
+/// and s² is a sum of non-negative terms whenever the path turns away from the target
+/// (away ≥ 0), so it loses nothing to cancellation where the target is near the UAV.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct HeadingFrame {
+    pub along: f64,
+    pub away: f64,
+}
+
+impl HeadingFrame {
+    /// The frame of a UAV heading along `direction` (a unit vector), with `to` the vector to
+    /// the target and `turn` a left or right turn.
+    pub fn of(direction: Vector2<f64>, to: Vector2<f64>, turn: Turn) -> HeadingFrame {
+        // `side_of`'s cross product, so the turn's choice and this frame read one sign.
+        let side = direction.x * to.y - direction.y * to.x;
+        let away = -side * turn.sign();
+        HeadingFrame {
+            along: direction.dot(&to),
+            // The turning-away side has away ≥ 0; a signed zero would only flip the wrap.
+            away: if away == 0.0 { 0.0 } else { away },
+        }
+    }
+
+    /// s² at radius `radius`: negative or zero when the target is inside or on the circle.
+    pub fn tangent_squared(&self, radius: f64) -> f64 {
+        let (x, h) = (self.along, self.away);
+        x * x + h * h + 2.0 * radius * h
+    }
+
+    /// The arc and tangent at radius `radius` (a target inside the circle is taken as on it).
+    ///
+    /// The wrap of ω is decided by the target's side, not by rounding. Where the exit lies
+    /// within rounding of the start, the computed angle can land a hair on the wrong side of
+    /// zero: a vanishing arc would come out as a full turn (the path to a target a rounding
+    /// unit off dead ahead, on the side it turns to, would loop), or a full turn as a
+    /// vanishing arc. The true angles stay clear of the wrap on one side:
+    /// - a path that turns away from the target's side, or with the target on the heading
+    ///   line (away ≥ 0), turns by at least π: its circle lies in y ≥ 0 and the target in
+    ///   y ≤ 0, so the tangent points back across the line or along it (ω ∈ [π, 2π], and 0
+    ///   only for a target exactly ahead, which the DLP flies straight). A computed angle
+    ///   below π/2 is therefore a full turn's rounding, and is read as 2π;
+    /// - a path that turns toward a target ahead (away < 0, along > 0) turns by less than
+    ///   π/2 (its heading reaches the target's bearing within a quarter turn), so an angle
+    ///   above π is a vanishing arc's, and is read as 0.
+    pub fn arc(&self, radius: f64) -> FrameArc {
+        let straight = self.tangent_squared(radius).max(0.0).sqrt();
+        let (qx, qy) = (self.along, radius + self.away);
+        let (ux, uy) = (straight, radius);
+        let cross = qx * uy - qy * ux;
+        let dot = qx * ux + qy * uy;
+        let raw = cross.atan2(dot);
+        let raw = if raw < 0.0 { raw + TAU } else { raw };
+        let raw = if raw >= TAU { 0.0 } else { raw };
+        let omega = if self.away >= 0.0 {
+            if raw < FRAC_PI_2 {
+                TAU
+            } else {
+                raw
+            }
+        } else if self.along > 0.0 && raw > PI {
+            0.0
+        } else {
+            raw
+        };
+        // |q|·|u| = |u|² = s² + r² (the two vectors have one length).
+        let norm = straight * straight + radius * radius;
+        let (cos, sin) = if omega != raw || norm == 0.0 {
+            (1.0, 0.0)
+        } else {
+            (dot / norm, cross / norm)
+        };
+        FrameArc {
+            straight,
+            omega,
+            cos,
+            sin,
+        }
+    }
+}
+
+/// A [`HeadingFrame`]'s arc at one radius: the tangent's length, the central angle ω and its
+/// cosine and sine.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct FrameArc {
+    pub straight: f64,
+    pub omega: f64,
+    pub cos: f64,
+    pub sin: f64,
 }
 
 /// The Dubins longest path from `pose` to `target` with arc radius `radius`.
@@ -229,12 +302,9 @@ pub fn dubins_longest_path(
     radius: f64,
 ) -> Result<TwoSegmentPath, GeometryError> {
     check_inputs(pose, target, radius)?;
-    Ok(turning_away_path(
-        pose,
-        target,
-        radius,
-        dlp_turn(pose, target),
-    ))
+    let direction = pose.direction();
+    let turn = dlp_turn_in(direction, target - pose.position);
+    Ok(turning_away_path_in(pose, direction, target, radius, turn))
 }
 
 /// The Dubins shortest two-segment path: turn *toward* the target, then straight. `None` when

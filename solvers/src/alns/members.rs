@@ -37,7 +37,7 @@ pub fn member_options(
     if uavs.len() <= EXHAUSTIVE_UP_TO {
         return (1u32..(1u32 << uavs.len()))
             .map(|mask| (0..uavs.len()).filter(|&k| mask & (1 << k) != 0).collect::<Vec<_>>())
-            .filter(|set| covers(requirement, set.iter().map(|&m| uavs[m].remaining.as_slice())))
+            .filter(|set| covers(requirement, set.iter().map(|&m| state.remaining(m))))
             .collect();
     }
     // (free time, flight time) of each candidate, noisy.
@@ -45,8 +45,8 @@ pub fn member_options(
         .filter(|&k| useful[k])
         .filter(|&k| {
             !needs_any
-                || uavs[k]
-                    .remaining
+                || state
+                    .remaining(k)
                     .iter()
                     .zip(requirement)
                     .any(|(&h, &r)| h > 0 && r > 0)
@@ -57,7 +57,7 @@ pub fn member_options(
         .collect();
     candidates.sort_by(|a, b| (a.0 + a.1).total_cmp(&(b.0 + b.1)).then(a.2.cmp(&b.2)));
     let covered = |set: &[usize]| {
-        covers(requirement, set.iter().map(|&m| uavs[m].remaining.as_slice()))
+        covers(requirement, set.iter().map(|&m| state.remaining(m)))
     };
     let estimate = |set: &[usize]| {
         let of = |k: usize| candidates.iter().find(|c| c.2 == k).expect("a candidate");

@@ -66,12 +66,7 @@ pub fn destroy(
             chosen
         }
         Destroy::Worst => {
-            let arrival = |j: usize| {
-                last.records()
-                    .iter()
-                    .find(|r| r.location == j)
-                    .map_or(0.0, |r| r.arrival)
-            };
+            let arrival = |j: usize| schedule.arrival(j).unwrap_or(0.0);
             planned.sort_by(|&a, &b| arrival(b).total_cmp(&arrival(a)).then(a.cmp(&b)));
             (0..count).map(|_| biased_pick(&mut planned, rng)).collect()
         }

@@ -111,7 +111,7 @@ fn neighbours(kind: Move, schedule: &Schedule<'_>) -> Vec<Step> {
                     requirement.iter().all(|&r| r == 0)
                         || requirement
                             .iter()
-                            .zip(state.uavs()[k].remaining.iter())
+                            .zip(state.remaining(k).iter())
                             .any(|(&r, &h)| r > 0 && h > 0)
                 };
                 let newcomers: Vec<usize> = (0..uavs)
@@ -150,9 +150,19 @@ fn neighbours(kind: Move, schedule: &Schedule<'_>) -> Vec<Step> {
 }
 
 /// The plan after `step`, and the first position it changes.
+#[cfg(test)]
 fn apply(step: Step, coalitions: &[PlannedCoalition]) -> (Vec<PlannedCoalition>, usize) {
-    let mut plan = coalitions.to_vec();
-    let first = match step {
+    let mut plan = Vec::new();
+    let first = apply_into(step, coalitions, &mut plan);
+    (plan, first)
+}
+
+/// The plan after `step`, written into `plan`, whose memory (the list and each coalition's
+/// members) is reused: trying a move allocates nothing once `plan` has held a plan as large.
+/// Returns the first position that differs.
+fn apply_into(step: Step, coalitions: &[PlannedCoalition], plan: &mut Vec<PlannedCoalition>) -> usize {
+    copy_plan(coalitions, plan);
+    match step {
         Step::Relocate { from, to } => {
             let moved = plan.remove(from);
             plan.insert(to, moved);
@@ -200,8 +210,18 @@ fn apply(step: Step, coalitions: &[PlannedCoalition]) -> (Vec<PlannedCoalition>,
             }
             from
         }
-    };
-    (plan, first)
+    }
+}
+
+/// Make `into` a copy of `from`, reusing its coalitions' member lists.
+pub(crate) fn copy_plan(from: &[PlannedCoalition], into: &mut Vec<PlannedCoalition>) {
+    into.truncate(from.len());
+    for (mine, theirs) in into.iter_mut().zip(from) {
+        mine.location = theirs.location;
+        mine.members.clone_from(&theirs.members);
+    }
+    let have = into.len();
+    into.extend_from_slice(&from[have..]);
 }
 
 /// Improve `schedule` by first-improvement descent over the route moves: each pass tries the
@@ -214,6 +234,7 @@ pub fn descend(
     exhausted: &dyn Fn(&Schedule<'_>) -> bool,
 ) -> Vec<u64> {
     let mut taken = vec![0; Move::ALL.len()];
+    let mut plan = Vec::new();
     'pass: loop {
         let current = schedule.cost(objective).search_value();
         for (index, &kind) in Move::ALL.iter().enumerate() {
@@ -221,9 +242,9 @@ pub fn descend(
                 if exhausted(schedule) {
                     break 'pass;
                 }
-                let (plan, first) = apply(step, schedule.coalitions());
+                let first = apply_into(step, schedule.coalitions(), &mut plan);
                 if schedule
-                    .replace_if_below(plan, first, objective, current)
+                    .replace_if_below(&plan, first, objective, current)
                     .is_some()
                 {
                     taken[index] += 1;
@@ -333,7 +354,7 @@ mod tests {
                     let mut probe = schedule.clone().without_pruning();
                     assert!(
                         probe
-                            .replace_if_below(plan, first, Objective::MissionTime, after)
+                            .replace_if_below(&plan, first, Objective::MissionTime, after)
                             .is_none(),
                         "seed {seed}: {step:?} still improves"
                     );

@@ -32,7 +32,7 @@ use super::members::EXHAUSTIVE_UP_TO;
 use crate::pso::{objective_value, Penalty, Shortfall};
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
 use std::rc::Rc;
 use uav_coalitions::plan::{PlanSimulator, PlannedCoalition};
 use uav_coalitions::{Objective, Plan};
@@ -136,6 +136,11 @@ impl Previews {
 }
 
 /// An ordered plan and `states[i]`, the simulator after its first i coalitions.
+///
+/// The states are [scoring copies](PlanSimulator::scoring_copy): they keep no per-coalition
+/// records (the schedule keeps the plan, each coalition's arrival and their running sum), so a
+/// state costs the same to copy wherever it is in the plan, and rebuilding the tail writes
+/// into the states it replaces instead of allocating new ones.
 #[derive(Debug, Clone)]
 pub struct Schedule<'s> {
     coalitions: Vec<PlannedCoalition>,
@@ -143,6 +148,11 @@ pub struct Schedule<'s> {
     /// `arrivals[i]`: the sum of the first i coalitions' arrivals, in plan order from 0 (as
     /// [`Cost::of`] adds them).
     arrivals: Vec<f64>,
+    /// `arrival_of[i]`: coalition i's arrival.
+    arrival_of: Vec<f64>,
+    /// The simulator a preview runs on, reset to the state it starts from (shared by clones:
+    /// previews never overlap).
+    scratch: Rc<RefCell<Option<PlanSimulator<'s>>>>,
     /// Previews run by this schedule and every clone of it.
     previews: Rc<Cell<Previews>>,
     /// Member sets tried per insertion position (see [`member_options`]).
@@ -174,7 +184,9 @@ impl<'s> Schedule<'s> {
         let mut schedule = Schedule {
             coalitions,
             arrivals: vec![start.records().iter().map(|r| r.arrival).sum()],
-            states: vec![start.clone()],
+            arrival_of: Vec::new(),
+            scratch: Rc::default(),
+            states: vec![start.scoring_copy()],
             previews: Rc::default(),
             member_sets: member_sets.max(1),
             prune: true,
@@ -211,8 +223,19 @@ impl<'s> Schedule<'s> {
         self.states.last().expect("a schedule always holds its start state")
     }
 
+    /// The whole plan's cost: [`Cost::of`] of the simulator that grew it with its records.
     pub fn cost(&self, objective: Objective) -> Cost {
-        Cost::of(self.last(), objective)
+        let last = self.last();
+        let arrivals = *self.arrivals.last().expect("a schedule holds its start's sum");
+        Cost::from_parts(last, objective, arrivals, &FinalShortfall::of_plan(last))
+    }
+
+    /// When the coalition for `location` arrives, if the plan serves it.
+    pub fn arrival(&self, location: usize) -> Option<f64> {
+        self.coalitions
+            .iter()
+            .position(|c| c.location == location)
+            .map(|i| self.arrival_of[i])
     }
 
     pub fn plan(&self) -> Plan {
@@ -229,22 +252,30 @@ impl<'s> Schedule<'s> {
             .collect()
     }
 
-    /// Recompute the states after coalition `from` on (dropping coalitions that no longer form).
+    /// Recompute the states after coalition `from` on (dropping coalitions that no longer form),
+    /// writing into the states already there.
     fn rebuild_from(&mut self, from: usize) {
-        self.states.truncate(from + 1);
         self.arrivals.truncate(from + 1);
+        self.arrival_of.truncate(from);
         let mut index = from;
         while index < self.coalitions.len() {
-            let mut next = self.states[index].clone();
-            let c = &self.coalitions[index];
-            if let Ok(arrival) = next.push(c.location, &c.members) {
+            if self.states.len() <= index + 1 {
+                let next = self.states[index].clone();
                 self.states.push(next);
+            } else {
+                let (done, rest) = self.states.split_at_mut(index + 1);
+                rest[0].reset_to(&done[index]);
+            }
+            let c = &self.coalitions[index];
+            if let Ok(arrival) = self.states[index + 1].push(c.location, &c.members) {
                 self.arrivals.push(self.arrivals[index] + arrival);
+                self.arrival_of.push(arrival);
                 index += 1;
             } else {
                 self.coalitions.remove(index);
             }
         }
+        self.states.truncate(self.coalitions.len() + 1);
     }
 
     /// Take `locations` out of the plan. Members give in path-length order, so a member that
@@ -292,7 +323,7 @@ impl<'s> Schedule<'s> {
     /// cost then. Otherwise the schedule is unchanged (a route move that does not pay).
     pub fn replace_if_below(
         &mut self,
-        coalitions: Vec<PlannedCoalition>,
+        coalitions: &[PlannedCoalition],
         from: usize,
         objective: Objective,
         threshold: f64,
@@ -306,7 +337,7 @@ impl<'s> Schedule<'s> {
             .iter()
             .map(|c| (c.location, c.members.as_slice()));
         let cost = self.preview(from, tail, objective, &shortfall, Some(threshold))?;
-        self.coalitions = coalitions;
+        super::routes::copy_plan(coalitions, &mut self.coalitions);
         self.rebuild_from(from);
         Some(cost)
     }
@@ -410,7 +441,14 @@ impl<'s> Schedule<'s> {
         threshold: Option<f64>,
     ) -> Option<Cost> {
         let mut counts = self.previews.get();
-        let mut sim = self.states[from].scoring_copy();
+        let mut scratch = self.scratch.borrow_mut();
+        let sim = match scratch.as_mut() {
+            Some(sim) => {
+                sim.reset_to(&self.states[from]);
+                sim
+            }
+            None => scratch.insert(self.states[from].scoring_copy()),
+        };
         let mut arrivals = self.arrivals[from];
         let reached = |sim: &PlanSimulator<'_>, arrivals: f64| {
             threshold.is_some_and(|t| {
@@ -418,7 +456,7 @@ impl<'s> Schedule<'s> {
             })
         };
         for (location, members) in tail {
-            if self.prune && reached(&sim, arrivals) {
+            if self.prune && reached(sim, arrivals) {
                 counts.pruned += 1;
                 self.previews.set(counts);
                 return None;
@@ -436,8 +474,8 @@ impl<'s> Schedule<'s> {
         counts.scored += 1;
         self.previews.set(counts);
         // The plan finished: it serves exactly what the shortfall assumed.
-        let cost = Cost::from_parts(&sim, objective, arrivals, shortfall);
-        (!reached(&sim, arrivals)).then_some(cost)
+        let cost = Cost::from_parts(sim, objective, arrivals, shortfall);
+        (!reached(sim, arrivals)).then_some(cost)
     }
 }
 
@@ -586,8 +624,8 @@ mod tests {
         // At its own value a plan is not below itself; with room above, the reversal is
         // taken exactly when it scores below, and then it is what the schedule holds.
         let same = schedule.coalitions().to_vec();
-        assert!(probe.replace_if_below(same, 0, Objective::MissionTime, cost.search_value()).is_none());
-        match probe.replace_if_below(reversed.clone(), 0, Objective::MissionTime, f64::INFINITY) {
+        assert!(probe.replace_if_below(&same, 0, Objective::MissionTime, cost.search_value()).is_none());
+        match probe.replace_if_below(&reversed, 0, Objective::MissionTime, f64::INFINITY) {
             Some(c) => {
                 assert_eq!(probe.cost(Objective::MissionTime), c);
                 assert_eq!(probe.coalitions(), reversed.as_slice());

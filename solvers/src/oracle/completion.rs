@@ -111,7 +111,7 @@ impl<'s> CompletionBound<'s> {
             .collect();
         // Resources left must cover what is still required.
         for t in 0..types {
-            let left: u64 = sim.uavs().iter().map(|u| u.remaining[t] as u64).sum();
+            let left: u64 = (0..sim.uavs().len()).map(|k| sim.remaining(k)[t] as u64).sum();
             let needed: u64 = unserved
                 .iter()
                 .map(|&j| scenario.locations[j].requirement[t] as u64)
@@ -170,14 +170,14 @@ impl<'s> CompletionBound<'s> {
                 !needs_any
                     || requirement
                         .iter()
-                        .zip(sim.uavs()[k].remaining.iter())
+                        .zip(sim.remaining(k).iter())
                         .any(|(&r, &h)| r > 0 && h > 0)
             }));
             order.sort_by(|&x, &y| reach[x][a].total_cmp(&reach[y][a]));
             // The first prefix of that order that covers j: its last member's reach.
             let mut earliest = f64::INFINITY;
             for n in 1..=order.len() {
-                let members = order[..n].iter().map(|&k| sim.uavs()[k].remaining.as_slice());
+                let members = order[..n].iter().map(|&k| sim.remaining(k));
                 if covers(requirement, members) {
                     earliest = reach[order[n - 1]][a];
                     break;

@@ -314,7 +314,7 @@ impl Search<'_> {
                 let members: Vec<usize> = (0..n).filter(|&k| mask & (1 << k) != 0).collect();
                 if !covers(
                     &l.requirement,
-                    members.iter().map(|&k| sim.uavs()[k].remaining.as_slice()),
+                    members.iter().map(|&k| sim.remaining(k)),
                 ) {
                     continue;
                 }
