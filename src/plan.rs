@@ -521,7 +521,10 @@ mod tests {
         let mut fresh = other.clone();
         for j in [1, 3, 4, 5] {
             let members: Vec<usize> = (0..s.uavs.len()).filter(|k| (k + j) % 2 == 1).collect();
-            assert_eq!(fresh.push(j, &members).ok(), recording.push(j, &members).ok());
+            assert_eq!(
+                fresh.push(j, &members).ok(),
+                recording.push(j, &members).ok()
+            );
             assert_eq!(fresh.uavs(), recording.uavs());
         }
         assert_eq!(fresh.records(), recording.records());
