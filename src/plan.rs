@@ -124,10 +124,9 @@ pub struct PlanSimulator<'s> {
     search: SearchRule,
     cache: Option<Arc<FormationCache>>,
     uavs: Vec<PlannedUav>,
-    /// Every UAV's resources left, `types` per UAV in UAV order: one buffer, so a copy of the
-    /// state is three allocations whatever its size, and a reset into a copy none.
+    /// Every UAV's resources left, one amount per resource type, in UAV order: one buffer, so
+    /// a copy of the state is three allocations whatever its size, and a reset into a copy none.
     remaining: Vec<u32>,
-    types: usize,
     leaders: Arc<[usize]>,
     served: Vec<bool>,
     records: Vec<CoalitionRecord>,
@@ -164,7 +163,6 @@ impl<'s> PlanSimulator<'s> {
                 .iter()
                 .flat_map(|u| u.capacity.iter().copied())
                 .collect(),
-            types: scenario.resource_types(),
             leaders,
             served: vec![false; scenario.locations.len()],
             records: Vec::new(),
@@ -197,7 +195,13 @@ impl<'s> PlanSimulator<'s> {
 
     /// UAV `k`'s resources left, one amount per resource type.
     pub fn remaining(&self, k: usize) -> &[u32] {
-        &self.remaining[k * self.types..(k + 1) * self.types]
+        &self.remaining[self.resources_of(k)]
+    }
+
+    /// Where UAV `k`'s amounts are in the resource buffer.
+    fn resources_of(&self, k: usize) -> std::ops::Range<usize> {
+        let types = self.scenario.resource_types();
+        k * types..(k + 1) * types
     }
 
     pub fn is_served(&self, location: usize) -> bool {
@@ -215,7 +219,6 @@ impl<'s> PlanSimulator<'s> {
             cache: self.cache.clone(),
             uavs: self.uavs.clone(),
             remaining: self.remaining.clone(),
-            types: self.types,
             leaders: self.leaders.clone(),
             served: self.served.clone(),
             records: Vec::new(),
@@ -232,7 +235,6 @@ impl<'s> PlanSimulator<'s> {
     /// stays one). Both must simulate the same scenario.
     pub fn reset_to(&mut self, other: &PlanSimulator<'s>) {
         debug_assert!(std::ptr::eq(self.scenario, other.scenario));
-        self.search = other.search;
         if !self
             .cache
             .as_ref()
@@ -246,7 +248,6 @@ impl<'s> PlanSimulator<'s> {
         }
         self.uavs.clone_from(&other.uavs);
         self.remaining.clone_from(&other.remaining);
-        self.types = other.types;
         self.served.clone_from(&other.served);
         if self.recording {
             self.records.clone_from(&other.records);
@@ -392,10 +393,8 @@ impl<'s> PlanSimulator<'s> {
         let target = self.scenario.locations[location].position;
         for release in formation.releases(target) {
             let k = release.uav;
-            hand_over(
-                &mut self.remaining[k * self.types..(k + 1) * self.types],
-                release.given,
-            );
+            let resources = self.resources_of(k);
+            hand_over(&mut self.remaining[resources], release.given);
             let u = &mut self.uavs[k];
             u.free_at = formation.arrival;
             u.pose = release.pose;

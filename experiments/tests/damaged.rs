@@ -4,7 +4,7 @@
 //! resume.
 
 mod support;
-use support::{stderr, uavc};
+use support::{run_manifest, stderr, uavc};
 
 use std::path::Path;
 use std::process::Command;
@@ -33,16 +33,7 @@ series = "solver"
 
 /// A finished results folder.
 fn results(dir: &Path) -> std::path::PathBuf {
-    let manifest = dir.join("m.toml");
-    std::fs::write(&manifest, MANIFEST).unwrap();
-    let out = dir.join("out");
-    let o = uavc(&[
-        "run",
-        manifest.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let (out, o) = run_manifest(dir, MANIFEST);
     // The run ends with each solver's statuses.
     assert!(
         stderr(&o).contains("ptcfa (mission-time): heuristic 6"),

@@ -2,7 +2,7 @@
 //! `uavc plot` redrawing a results folder without solving.
 
 mod support;
-use support::{stderr, uavc};
+use support::{run_manifest, stderr, uavc};
 
 use std::path::Path;
 use uav_coalitions_lab::figure::pdf::inspect;
@@ -32,17 +32,7 @@ series = "solver"
 
 /// A finished results folder of [`MANIFEST`].
 fn results(dir: &Path) -> std::path::PathBuf {
-    let manifest = dir.join("m.toml");
-    std::fs::write(&manifest, MANIFEST).unwrap();
-    let out = dir.join("out");
-    let o = uavc(&[
-        "run",
-        manifest.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    out
+    run_manifest(dir, MANIFEST).0
 }
 
 #[test]

@@ -1,7 +1,7 @@
 //! End-to-end tests of `uavc run`, `merge` and `paper` on small manifests.
 
 mod support;
-use support::{stderr, uavc};
+use support::{stderr, uavc, write_manifest};
 
 use std::path::Path;
 use std::process::{Command, Stdio};
@@ -31,12 +31,6 @@ x = "uavs"
 y = "mission_time"
 series = "solver"
 "#;
-
-fn write_manifest(dir: &Path, text: &str) -> String {
-    let p = dir.join("m.toml");
-    std::fs::write(&p, text).unwrap();
-    p.to_string_lossy().into_owned()
-}
 
 /// The results table without the compute-time column (the only one that may differ).
 fn table_without_compute(dir: &Path) -> Vec<String> {

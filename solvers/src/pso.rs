@@ -373,14 +373,11 @@ impl CostFunction for PlanCost<'_, '_> {
         let mut decoder = pooled.unwrap_or_else(|| Decoder::new(&self.start.scoring_copy()));
         let decoded = decoder.decode(self.start, particle);
         let value = fitness(decoded, self.objective);
-        let (objective, complete) = (objective_value(decoded, self.objective), decoded.all_served());
-        if let Ok(mut pool) = self.decoders.lock() {
-            pool.push(decoder);
-        }
         if self.context.progress.is_some() {
+            let objective = objective_value(decoded, self.objective);
             let mut seen = self.seen.lock().expect("progress lock");
             seen.0 += 1;
-            let improved = complete && objective < seen.1;
+            let improved = decoded.all_served() && objective < seen.1;
             if improved {
                 seen.1 = objective;
             }
@@ -391,6 +388,9 @@ impl CostFunction for PlanCost<'_, '_> {
                 bound: None,
                 improved,
             });
+        }
+        if let Ok(mut pool) = self.decoders.lock() {
+            pool.push(decoder);
         }
         Ok(value)
     }

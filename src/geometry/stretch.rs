@@ -179,7 +179,7 @@ impl LengthCurve {
 
     /// L(R) and L′(R).
     fn length_and_slope(&self, radius: f64) -> (f64, f64) {
-        let arc = self.frame.arc(radius);
+        let arc = self.frame.arc(radius, self.frame.tangent_squared(radius));
         (arc.omega * radius + arc.straight, arc.omega - arc.sin)
     }
 

@@ -8,9 +8,7 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 /// Which side of the UAV's heading line the target is on: `cross(heading, target − position)`.
 /// Negative: right; positive: left; zero: exactly ahead or behind.
 pub fn side_of(pose: &Pose, target: &Point2<f64>) -> f64 {
-    let d = pose.direction();
-    let to = target - pose.position;
-    d.x * to.y - d.y * to.x
+    pose.direction().perp(&(target - pose.position))
 }
 
 /// The turn of the Dubins longest path: away from the target's side; straight when the target
@@ -20,9 +18,9 @@ pub fn dlp_turn(pose: &Pose, target: &Point2<f64>) -> Turn {
 }
 
 /// [`dlp_turn`] for a UAV heading along `direction` (its unit vector), `to` the vector to the
-/// target: the same products as [`side_of`], so both read one sign.
+/// target: the same cross product as [`side_of`], so both read one sign.
 pub(crate) fn dlp_turn_in(direction: Vector2<f64>, to: Vector2<f64>) -> Turn {
-    let s = direction.x * to.y - direction.y * to.x;
+    let s = direction.perp(&to);
     if s < 0.0 {
         Turn::Left
     } else if s > 0.0 {
@@ -148,7 +146,7 @@ fn arc_then_tangent_with(
     if squared <= 0.0 && !inside_is_on {
         return None;
     }
-    let arc = frame.arc(radius);
+    let arc = frame.arc(radius, squared);
     let (omega, straight) = (arc.omega, arc.straight);
     let sign = turn.sign();
     // The turn's normal, pointing at the centre (paper eqs 22–25).
@@ -210,7 +208,7 @@ impl HeadingFrame {
     /// the target and `turn` a left or right turn.
     pub fn of(direction: Vector2<f64>, to: Vector2<f64>, turn: Turn) -> HeadingFrame {
         // `side_of`'s cross product, so the turn's choice and this frame read one sign.
-        let side = direction.x * to.y - direction.y * to.x;
+        let side = direction.perp(&to);
         let away = -side * turn.sign();
         HeadingFrame {
             along: direction.dot(&to),
@@ -240,8 +238,10 @@ impl HeadingFrame {
     /// - a path that turns toward a target ahead (away < 0, along > 0) turns by less than
     ///   π/2 (its heading reaches the target's bearing within a quarter turn), so an angle
     ///   above π is a vanishing arc's, and is read as 0.
-    pub fn arc(&self, radius: f64) -> FrameArc {
-        let straight = self.tangent_squared(radius).max(0.0).sqrt();
+    ///
+    /// `squared` is [`HeadingFrame::tangent_squared`] at `radius`, which the caller has.
+    pub fn arc(&self, radius: f64, squared: f64) -> FrameArc {
+        let straight = squared.max(0.0).sqrt();
         let (qx, qy) = (self.along, radius + self.away);
         let (ux, uy) = (straight, radius);
         let cross = qx * uy - qy * ux;

@@ -11,7 +11,7 @@
 //! first coalition it changes and pruned on the same proven bound as the insertions; a move is
 //! taken only when the plan's search value strictly drops, so a descent always ends.
 
-use super::schedule::Schedule;
+use super::schedule::{copy_plan, Schedule};
 use uav_coalitions::plan::PlannedCoalition;
 use uav_coalitions::Objective;
 
@@ -211,17 +211,6 @@ fn apply_into(step: Step, coalitions: &[PlannedCoalition], plan: &mut Vec<Planne
             from
         }
     }
-}
-
-/// Make `into` a copy of `from`, reusing its coalitions' member lists.
-pub(crate) fn copy_plan(from: &[PlannedCoalition], into: &mut Vec<PlannedCoalition>) {
-    into.truncate(from.len());
-    for (mine, theirs) in into.iter_mut().zip(from) {
-        mine.location = theirs.location;
-        mine.members.clone_from(&theirs.members);
-    }
-    let have = into.len();
-    into.extend_from_slice(&from[have..]);
 }
 
 /// Improve `schedule` by first-improvement descent over the route moves: each pass tries the

@@ -223,7 +223,8 @@ impl<'s> Schedule<'s> {
         self.states.last().expect("a schedule always holds its start state")
     }
 
-    /// The whole plan's cost: [`Cost::of`] of the simulator that grew it with its records.
+    /// The whole plan's cost, from the arrivals the schedule keeps: what [`Cost::of`] gives for
+    /// a simulator that grew the plan with its records.
     pub fn cost(&self, objective: Objective) -> Cost {
         let last = self.last();
         let arrivals = *self.arrivals.last().expect("a schedule holds its start's sum");
@@ -337,7 +338,7 @@ impl<'s> Schedule<'s> {
             .iter()
             .map(|c| (c.location, c.members.as_slice()));
         let cost = self.preview(from, tail, objective, &shortfall, Some(threshold))?;
-        super::routes::copy_plan(coalitions, &mut self.coalitions);
+        copy_plan(coalitions, &mut self.coalitions);
         self.rebuild_from(from);
         Some(cost)
     }
@@ -479,6 +480,17 @@ impl<'s> Schedule<'s> {
     }
 }
 
+/// Make `into` a copy of `from`, reusing its coalitions' member lists.
+pub(crate) fn copy_plan(from: &[PlannedCoalition], into: &mut Vec<PlannedCoalition>) {
+    into.truncate(from.len());
+    for (mine, theirs) in into.iter_mut().zip(from) {
+        mine.location = theirs.location;
+        mine.members.clone_from(&theirs.members);
+    }
+    let have = into.len();
+    into.extend_from_slice(&from[have..]);
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -508,6 +520,19 @@ mod tests {
         assert!(outcome.complete);
         let makespan = outcome.coalitions.iter().map(|c| c.arrival).fold(0.0, f64::max);
         assert_eq!(makespan, schedule.last().mission_time());
+        // Its cost, from the arrivals it keeps, is the cost of a simulator that grew the same
+        // plan with its records; each location's arrival is the engine's.
+        let mut grown = start.clone();
+        for c in &schedule.plan().coalitions {
+            grown.push(c.location, &c.members).unwrap();
+        }
+        assert_eq!(
+            schedule.cost(Objective::MissionTime),
+            Cost::of(&grown, Objective::MissionTime)
+        );
+        for r in &outcome.coalitions {
+            assert_eq!(schedule.arrival(r.location), Some(r.arrival));
+        }
     }
 
     #[test]
