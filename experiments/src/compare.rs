@@ -1,10 +1,10 @@
-//! Paired solver comparisons of one results folder: for each cell and over all cells, each
-//! solver against a baseline on the same instances — win/tie/loss, mean and median ratio,
+//! Paired comparisons of the configurations of one results folder: for each cell and over all
+//! cells, each configuration ([`crate::manifest::Variant`]) against a baseline on the same instances — win/tie/loss, mean and median ratio,
 //! Wilcoxon's signed-rank test ([`crate::stats`]), Holm-adjusted p-values and the matched-pairs
 //! rank-biserial correlation.
 //!
 //! A pair is one instance (cell, repetition, instance seed) and one objective: the baseline's
-//! and the solver's values of the metric, both from complete missions. Lower is better for
+//! and the configuration's values of the metric, both from complete missions. Lower is better for
 //! every metric, so a *win* is a smaller value than the baseline's. An instance where either
 //! side did not complete (refused, incomplete, no instance) is left out, and the table says how
 //! many and why. The Holm family is the per-cell rows of one table; the all-cells rows are a
@@ -16,13 +16,15 @@ use crate::runner::{ResultRow, BOUND};
 use crate::stats::{holm, median, wilcoxon, Method};
 use std::collections::BTreeMap;
 
-/// One solver's value of the metric on one instance (`None` when the mission did not complete).
+/// One configuration's value of the metric on one instance (`None` when the mission did not
+/// complete).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Observation {
     pub cell: usize,
     pub rep: usize,
     pub seed: u64,
-    pub solver: String,
+    /// The configuration's name.
+    pub variant: String,
     pub objective: String,
     pub status: String,
     pub value: Option<f64>,
@@ -35,7 +37,7 @@ impl Observation {
             cell: row.cell,
             rep: row.rep,
             seed: row.seed,
-            solver: row.solver.clone(),
+            variant: row.variant.clone(),
             objective: row.objective.clone(),
             status: row.status.clone(),
             value: row.metric(metric).filter(|_| row.is_complete()),
@@ -48,30 +50,30 @@ impl Observation {
 pub enum CompareError {
     #[error("unknown metric '{0}' (known: {known})", known = METRICS.join(", "))]
     UnknownMetric(String),
-    #[error("the baseline '{baseline}' did not run (solvers: {solvers})")]
-    BaselineNotRun { baseline: String, solvers: String },
+    #[error("the baseline '{baseline}' did not run (configurations: {variants})")]
+    BaselineNotRun { baseline: String, variants: String },
     #[error("objective '{objective}' did not run (objectives: {objectives})")]
     ObjectiveNotRun {
         objective: String,
         objectives: String,
     },
-    #[error("a comparison needs at least two solvers; the results hold {0}")]
+    #[error("a comparison needs at least two configurations; the results hold {0}")]
     TooFewSolvers(String),
     #[error("the results hold no row")]
     NoRows,
 }
 
-/// One solver against the baseline, in one cell (`cell: None`: over all cells).
+/// One configuration against the baseline, in one cell (`cell: None`: over all cells).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ComparisonRow {
     pub cell: Option<usize>,
     /// The cell's parameters (NaN over all cells).
     pub parameters: Vec<(String, f64)>,
-    pub solver: String,
+    pub variant: String,
     pub baseline: String,
     pub n: usize,
     pub left_out: usize,
-    /// "solver status ×count" for the left-out instances.
+    /// "configuration status ×count" for the left-out instances.
     pub left_out_reasons: String,
     pub wins: usize,
     pub ties: usize,
@@ -82,7 +84,7 @@ pub struct ComparisonRow {
     pub statistic: f64,
     pub p_value: f64,
     pub p_holm: f64,
-    /// Rank-biserial correlation of solver − baseline: negative when the solver tends lower.
+    /// Rank-biserial correlation of variant − baseline: negative when the variant tends lower.
     pub effect_size: f64,
     pub method: Method,
 }
@@ -93,7 +95,7 @@ pub struct Comparison {
     pub metric: String,
     pub objective: String,
     pub baseline: String,
-    pub solvers: Vec<String>,
+    pub variants: Vec<String>,
     pub rows: Vec<ComparisonRow>,
     /// The parameters that are counts (written as integers in JSON).
     pub integer_parameters: Vec<String>,
@@ -106,24 +108,24 @@ signed-rank test as scipy.stats.wilcoxon(x, y) with its defaults (zero differenc
 null distribution up to 50 pairs without ties or zeros, exact permutation distribution up to 13 \
 pairs with them, else the normal approximation with tie correction and no continuity \
 correction). p_holm: Holm–Bonferroni over the per-cell rows of the table (the all-cells rows are \
-a second family). Effect: matched-pairs rank-biserial correlation of solver − baseline (−1: \
-the solver is always lower). With 5 or fewer non-zero differences no two-sided p-value can fall \
+a second family). Effect: matched-pairs rank-biserial correlation of configuration − baseline (−1: \
+it is always lower). With 5 or fewer non-zero differences no two-sided p-value can fall \
 below 0.05.";
 
-/// Pair solver with baseline in one group of observations, keyed by instance.
+/// Pair a configuration with the baseline in one group of observations, keyed by instance.
 fn pair_row(
     cell: Option<usize>,
     parameters: Vec<(String, f64)>,
-    solver: &str,
+    variant: &str,
     baseline: &str,
     by_instance: &BTreeMap<(usize, usize, u64), BTreeMap<&str, &Observation>>,
 ) -> ComparisonRow {
-    let mut x = Vec::new(); // the solver's values
+    let mut x = Vec::new(); // the configuration's values
     let mut y = Vec::new(); // the baseline's
     let mut reasons: BTreeMap<String, usize> = BTreeMap::new();
     let mut left_out = 0;
-    for by_solver in by_instance.values() {
-        let (s, b) = (by_solver.get(solver), by_solver.get(baseline));
+    for by_variant in by_instance.values() {
+        let (s, b) = (by_variant.get(variant), by_variant.get(baseline));
         match (s.and_then(|o| o.value), b.and_then(|o| o.value)) {
             (Some(v), Some(w)) => {
                 x.push(v);
@@ -131,7 +133,7 @@ fn pair_row(
             }
             _ => {
                 left_out += 1;
-                for (name, o) in [(solver, s), (baseline, b)] {
+                for (name, o) in [(variant, s), (baseline, b)] {
                     let why = match o {
                         None => "missing".to_string(),
                         Some(o) if o.value.is_none() => o.status.clone(),
@@ -157,7 +159,7 @@ fn pair_row(
     ComparisonRow {
         cell,
         parameters,
-        solver: solver.to_string(),
+        variant: variant.to_string(),
         baseline: baseline.to_string(),
         n: x.len(),
         left_out,
@@ -179,18 +181,21 @@ fn pair_row(
     }
 }
 
-/// The solvers of the observations in order of first appearance (unit order), the bound aside.
-pub fn solvers_of(observations: &[Observation]) -> Vec<String> {
-    let mut solvers: Vec<String> = Vec::new();
+/// The configurations of the observations in order of first appearance (unit order), the bound
+/// aside.
+pub fn variants_of(observations: &[Observation]) -> Vec<String> {
+    let mut variants: Vec<String> = Vec::new();
     for o in observations {
-        if o.solver != BOUND && !solvers.contains(&o.solver) {
-            solvers.push(o.solver.clone());
+        if o.variant != BOUND && !variants.contains(&o.variant) {
+            variants.push(o.variant.clone());
         }
     }
-    solvers
+    variants
 }
 
-/// Compare every solver of `observations` with the baseline, per cell and over all cells.
+/// Compare every configuration of `observations` with the baseline, per cell and over all
+/// cells. Each configuration is its own row: two are never pooled, and each instance counts
+/// once.
 pub fn compare(
     experiment: &Experiment,
     observations: &[Observation],
@@ -213,22 +218,22 @@ pub fn compare(
             objectives: objectives.join(", "),
         });
     }
-    let solvers = solvers_of(observations);
+    let variants = variants_of(observations);
     let baseline = spec
         .baseline
         .clone()
-        .or_else(|| experiment.solvers.first().cloned())
+        .or_else(|| experiment.variants.first().map(|v| v.name.clone()))
         .unwrap_or_default();
-    if !solvers.contains(&baseline) {
+    if !variants.contains(&baseline) {
         return Err(CompareError::BaselineNotRun {
             baseline,
-            solvers: solvers.join(", "),
+            variants: variants.join(", "),
         });
     }
-    if solvers.len() < 2 {
-        return Err(CompareError::TooFewSolvers(solvers.join(", ")));
+    if variants.len() < 2 {
+        return Err(CompareError::TooFewSolvers(variants.join(", ")));
     }
-    // (cell, rep, seed) → solver → observation, for this objective only.
+    // (cell, rep, seed) → configuration → observation, for this objective only.
     type Instances<'o> = BTreeMap<(usize, usize, u64), BTreeMap<&'o str, &'o Observation>>;
     let mut by_cell: BTreeMap<usize, Instances<'_>> = BTreeMap::new();
     let mut all: Instances<'_> = BTreeMap::new();
@@ -239,11 +244,11 @@ pub fn compare(
             .or_default()
             .entry(key)
             .or_default()
-            .insert(&o.solver, o);
-        all.entry(key).or_default().insert(&o.solver, o);
+            .insert(&o.variant, o);
+        all.entry(key).or_default().insert(&o.variant, o);
     }
     let names = experiment.cell_parameter_names();
-    let others: Vec<&String> = solvers.iter().filter(|s| **s != baseline).collect();
+    let others: Vec<&String> = variants.iter().filter(|s| **s != baseline).collect();
     let mut rows = Vec::new();
     for (&cell, instances) in &by_cell {
         let parameters = names
@@ -253,20 +258,20 @@ pub fn compare(
                 (n.clone(), v.unwrap_or(f64::NAN))
             })
             .collect::<Vec<_>>();
-        for solver in &others {
+        for variant in &others {
             rows.push(pair_row(
                 Some(cell),
                 parameters.clone(),
-                solver,
+                variant,
                 &baseline,
                 instances,
             ));
         }
     }
     let per_cell = rows.len();
-    for solver in &others {
+    for variant in &others {
         let parameters = names.iter().map(|n| (n.clone(), f64::NAN)).collect();
-        rows.push(pair_row(None, parameters, solver, &baseline, &all));
+        rows.push(pair_row(None, parameters, variant, &baseline, &all));
     }
     // Two Holm families: the per-cell rows, then the all-cells rows.
     for range in [0..per_cell, per_cell..rows.len()] {
@@ -290,7 +295,7 @@ pub fn compare(
         metric: spec.metric.clone(),
         objective,
         baseline,
-        solvers,
+        variants,
         rows,
     })
 }
@@ -306,7 +311,7 @@ impl Comparison {
             .unwrap_or_default();
         header.extend(
             [
-                "solver",
+                "variant",
                 "baseline",
                 "n",
                 "left_out",
@@ -340,7 +345,7 @@ impl Comparison {
                     })
                     .collect();
                 cells.extend([
-                    r.solver.clone().into(),
+                    r.variant.clone().into(),
                     r.baseline.clone().into(),
                     r.n.to_string().into(),
                     r.left_out.to_string().into(),
@@ -372,7 +377,7 @@ impl Comparison {
                     "metric": self.metric,
                     "objective": self.objective,
                     "cell": r.cell,
-                    "solver": r.solver,
+                    "variant": r.variant,
                     "baseline": r.baseline,
                     "n": r.n,
                     "left_out": r.left_out,
@@ -414,12 +419,12 @@ mod tests {
         parse("t.toml", text, &Arc::new(Registry::builtin())).unwrap()
     }
 
-    fn obs(cell: usize, rep: usize, solver: &str, value: Option<f64>) -> Observation {
+    fn obs(cell: usize, rep: usize, variant: &str, value: Option<f64>) -> Observation {
         Observation {
             cell,
             rep,
             seed: (cell * 10 + rep) as u64,
-            solver: solver.into(),
+            variant: variant.into(),
             objective: "mission-time".into(),
             status: if value.is_some() {
                 "heuristic"

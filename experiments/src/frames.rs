@@ -88,6 +88,7 @@ pub fn results_frame(experiment: &Experiment, rows: &[ResultRow]) -> PolarsResul
             rows.iter().map(|r| r.seed).collect::<Vec<u64>>(),
         ),
         s("solver", &|r| r.solver.clone()),
+        s("variant", &|r| r.variant.clone()),
         s("objective", &|r| r.objective.clone()),
         u("uavs", &|r| r.uavs as u64),
         u("locations", &|r| r.locations as u64),
@@ -134,12 +135,15 @@ pub fn results_frame(experiment: &Experiment, rows: &[ResultRow]) -> PolarsResul
     DataFrame::new_infer_height(columns)
 }
 
-/// One row of the summary: a cell × solver × objective.
+/// One row of the summary: a cell × configuration × objective.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SummaryRow {
     pub cell: usize,
+    /// The cell's parameters, then the swept solver parameters (NaN for another solver's).
     pub parameters: Vec<(String, f64)>,
     pub solver: String,
+    /// The configuration ([`crate::manifest::Variant`]).
+    pub variant: String,
     pub objective: String,
     /// Rows averaged: complete missions; for an exact solver, proven optima only.
     pub n: usize,
@@ -170,17 +174,17 @@ impl SummaryRow {
     }
 }
 
-/// (cell, solver, objective)
+/// (cell, configuration, objective)
 type GroupKey = (usize, String, String);
 
-/// Summaries per (cell, solver, objective), in unit order.
+/// Summaries per (cell, configuration, objective), in unit order.
 pub fn summarise(experiment: &Experiment, rows: &[ResultRow]) -> Vec<SummaryRow> {
-    let parameters = experiment.cell_parameter_names();
+    let parameters = experiment.summary_parameter_names();
     // Groups in order of first appearance (unit order).
     let mut index: std::collections::HashMap<GroupKey, usize> = Default::default();
     let mut groups: Vec<(GroupKey, Vec<&ResultRow>)> = Vec::new();
     for r in rows {
-        let key = (r.cell, r.solver.clone(), r.objective.clone());
+        let key = (r.cell, r.variant.clone(), r.objective.clone());
         match index.get(&key) {
             Some(&i) => groups[i].1.push(r),
             None => {
@@ -191,7 +195,8 @@ pub fn summarise(experiment: &Experiment, rows: &[ResultRow]) -> Vec<SummaryRow>
     }
     groups
         .into_iter()
-        .map(|((cell, solver, objective), group)| {
+        .map(|((cell, variant, objective), group)| {
+            let solver = group[0].solver.clone();
             let exact = experiment
                 .registry
                 .get(&solver)
@@ -218,6 +223,7 @@ pub fn summarise(experiment: &Experiment, rows: &[ResultRow]) -> Vec<SummaryRow>
                     .map(|p| (p.clone(), group[0].parameter(p).unwrap_or(f64::NAN)))
                     .collect(),
                 solver,
+                variant,
                 objective,
                 n: complete.len(),
                 incomplete: group.len() - complete.len() - not_proven,
@@ -270,6 +276,13 @@ pub fn summary_frame(experiment: &Experiment, summary: &[SummaryRow]) -> PolarsR
         summary
             .iter()
             .map(|s| s.solver.clone())
+            .collect::<Vec<String>>(),
+    ));
+    columns.push(Column::new(
+        "variant".into(),
+        summary
+            .iter()
+            .map(|s| s.variant.clone())
             .collect::<Vec<String>>(),
     ));
     columns.push(Column::new(
@@ -334,7 +347,7 @@ pub fn read_summary(experiment: &Experiment, path: &Path) -> anyhow::Result<Vec<
     };
     let texts = |name: &str| table.required(name, |t| Some(t.to_string()), "a name");
     let counts = |name: &str| table.required(name, |t| t.parse::<usize>().ok(), "a count");
-    let names = experiment.cell_parameter_names();
+    let names = experiment.summary_parameter_names();
     let parameters: Vec<Vec<f64>> = names
         .iter()
         .map(|n| numbers(n))
@@ -361,6 +374,12 @@ pub fn read_summary(experiment: &Experiment, path: &Path) -> anyhow::Result<Vec<
         vec![None; table.height()]
     };
     let (solver, objective) = (texts("solver")?, texts("objective")?);
+    // Folders written before configurations existed have one per solver, named as it.
+    let variant = if table.has("variant") {
+        texts("variant")?
+    } else {
+        solver.clone()
+    };
     Ok((0..table.height())
         .map(|i| SummaryRow {
             cell: cell[i],
@@ -370,6 +389,7 @@ pub fn read_summary(experiment: &Experiment, path: &Path) -> anyhow::Result<Vec<
                 .map(|(name, values)| (name.clone(), values[i]))
                 .collect(),
             solver: solver[i].clone(),
+            variant: variant[i].clone(),
             objective: objective[i].clone(),
             n: n[i],
             incomplete: incomplete[i],

@@ -45,13 +45,13 @@ pub struct InstanceReferences {
 
 impl InstanceReferences {
     pub fn of(objective: Objective, instance: &[&ResultRow]) -> Self {
-        let of = |name: &str| instance.iter().find(|r| r.solver == name);
+        let of = |name: &str| instance.iter().find(|r| r.variant == name);
         let oracle = of(ORACLE)
             .filter(|r| r.status == "optimal" && r.objective == objective.as_str())
             .and_then(|r| objective_value(objective, r));
         let best_known = instance
             .iter()
-            .filter(|r| r.solver != BOUND && r.objective == objective.as_str() && r.is_complete())
+            .filter(|r| r.variant != BOUND && r.objective == objective.as_str() && r.is_complete())
             .filter_map(|r| objective_value(objective, r))
             .min_by(f64::total_cmp);
         let bound = of(BOUND)
@@ -99,10 +99,10 @@ pub fn gap_statistics(objective: Objective, rows: &[ResultRow]) -> Vec<CellGaps>
         let refs = InstanceReferences::of(objective, &instance);
         let mut values: Vec<(String, usize, usize, f64)> = instance
             .iter()
-            .filter(|r| r.solver != BOUND && r.solver != ORACLE)
+            .filter(|r| r.variant != BOUND && r.variant != ORACLE)
             .filter(|r| r.objective == objective.as_str() && r.is_complete())
             .filter_map(|r| {
-                objective_value(objective, r).map(|v| (r.solver.clone(), r.uavs, r.locations, v))
+                objective_value(objective, r).map(|v| (r.variant.clone(), r.uavs, r.locations, v))
             })
             .collect();
         if let (Some(best), Some(first)) = (refs.best_known, instance.first()) {
@@ -190,7 +190,7 @@ pub const GAP_COLUMNS: &str = "gap_oracle: (value − the oracle's proven optimu
 
 /// "The oracle proved K of N instances optimal."
 pub fn oracle_sentence(rows: &[ResultRow]) -> String {
-    let oracle_rows: Vec<&ResultRow> = rows.iter().filter(|r| r.solver == ORACLE).collect();
+    let oracle_rows: Vec<&ResultRow> = rows.iter().filter(|r| r.variant == ORACLE).collect();
     let optimal = oracle_rows.iter().filter(|r| r.status == "optimal").count();
     format!(
         "The oracle proved {optimal} of {} instances optimal.",
@@ -241,7 +241,7 @@ mod tests {
     fn row(solver: &str, status: &str, mission_time: f64) -> ResultRow {
         serde_json::from_value(serde_json::json!({
             "experiment": "test", "unit": 0, "cell": 0, "rep": 0, "seed": 1,
-            "solver": solver, "objective": "mission-time", "uavs": 5, "locations": 5,
+            "solver": solver, "variant": solver, "objective": "mission-time", "uavs": 5, "locations": 5,
             "resource_types": 3, "sensor_range": 1500.0, "side": 1000.0, "margin": 100.0,
             "speed": 20.0, "min_turn_radius": 50.0, "requirement_max": 5, "capacity_max": 5,
             "feasibility_filter": true, "status": status, "mission_time": mission_time,

@@ -1,13 +1,14 @@
 //! # uav-coalitions-lab
 //!
 //! The experiment side of uav-coalitions, usable as a library: TOML manifests
-//! ([`manifest::parse`] → [`Experiment`]), the sweep runner with its crash-safe journal, resume
+//! ([`manifest::parse`] → [`Experiment`], its cells and solver configurations
+//! [`manifest::Variant`]), the sweep runner with its crash-safe journal, resume
 //! and shards ([`runner`]), the versioned seed contract ([`seeds`]) and the run record each
 //! results folder keeps ([`record::RunRecord`]), polars tables ([`frames`]) and their booktabs LaTeX ([`latex`]), print-safe
 //! charts as PNG, SVG and PDF ([`charts`], [`figure`]), missions and Dubins paths drawn to scale
 //! from the engine's recorded flight ([`drawing`]), the
-//! paper's embedded manifests and comparison tables ([`paper`]), paired solver comparisons and
-//! performance profiles ([`compare`], [`stats`], [`profiles`]), and the `uavc` command line
+//! paper's embedded manifests and comparison tables ([`paper`]), paired comparisons of configurations
+//! and performance profiles ([`compare`], [`stats`], [`profiles`]), and the `uavc` command line
 //! ([`cli::main`]).
 //!
 //! Every solver comes from a [`Registry`]: a binary of your own can register its solvers beside
@@ -29,11 +30,14 @@
 //! pso.iterations = [10, 20]
 //! "#;
 //! let experiment = manifest::parse("demo.toml", text, &registry).unwrap();
-//! // Sweep keys in sorted order, the first varying slowest: (10, 3), (10, 4), (20, 3), (20, 4).
+//! // Generator settings make the cells; a solver's swept parameter makes configurations
+//! // ([`manifest::Variant`]), each run once per instance beside the others.
 //! let cells = experiment.cells();
-//! assert_eq!(cells.len(), 4);
-//! assert_eq!(cells[2].parameters["pso"]["iterations"], 20);
-//! assert_eq!(cells[2].generator.uavs, 3);
+//! assert_eq!(cells.len(), 2);
+//! assert_eq!(cells[1].generator.uavs, 4);
+//! let names: Vec<&str> = experiment.variants.iter().map(|v| v.name.as_str()).collect();
+//! assert_eq!(names, ["ptcfa", "pso@iterations=10", "pso@iterations=20"]);
+//! assert_eq!(experiment.variants[2].parameters["iterations"], 20);
 //! ```
 
 // First, so that its `outln!` and `out!` macros are in scope in every module after it.

@@ -292,11 +292,12 @@ pub fn trace(experiment: &Experiment, dir: &Path) -> anyhow::Result<()> {
     let mut rows = Vec::new();
     let mut totals = Vec::new();
     let mut reports = Vec::new();
-    for name in &experiment.solvers {
+    for variant in &experiment.variants {
+        let name = &variant.name;
         let solver = experiment
             .registry
-            .get(name)?
-            .build(&cell.parameters[name.as_str()])?;
+            .get(variant.solver)?
+            .build(&variant.parameters)?;
         // Recorded for the drawing; recording changes nothing in the mission.
         let context = SolveContext::new(experiment.objectives[0])
             .with_seed(seed)

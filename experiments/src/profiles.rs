@@ -1,5 +1,5 @@
-//! Performance profiles (Dolan & Moré 2002) and gap ECDFs of the solvers of one results set,
-//! drawn as step charts (PNG, SVG, PDF).
+//! Performance profiles (Dolan & Moré 2002) and gap ECDFs of the configurations of one results
+//! set ("solvers" below: each configuration is one), drawn as step charts (PNG, SVG, PDF).
 //!
 //! On each instance (cell, repetition, seed) of one objective, solver s's ratio is its value
 //! over the best value of any solver there; ρ_s(τ) is the share of instances with ratio ≤ τ. A
@@ -8,7 +8,7 @@
 //! the oracle's proven optimum where it has one, else the best value of any solver.
 
 use crate::charts::{tick_label, Look};
-use crate::compare::{solvers_of, Observation};
+use crate::compare::{variants_of, Observation};
 use crate::figure::style::{LegendPosition, MarkerElement, SeriesStyle};
 use crate::figure::{write_figure, Canvas, Figure, Format};
 use crate::manifest::ORACLE;
@@ -35,7 +35,7 @@ fn instances<'o>(
     for o in observations.iter().filter(|o| o.objective == objective) {
         by.entry((o.cell, o.rep, o.seed))
             .or_default()
-            .insert(&o.solver, o);
+            .insert(&o.variant, o);
     }
     by
 }
@@ -45,7 +45,7 @@ fn curves(
     objective: &str,
     score: impl Fn(f64, &BTreeMap<&str, &Observation>, f64) -> f64,
 ) -> Curves {
-    let solvers = solvers_of(observations);
+    let solvers = variants_of(observations);
     let mut values: Vec<Vec<f64>> = vec![Vec::new(); solvers.len()];
     let mut count = 0;
     for by_solver in instances(observations, objective).values() {
@@ -286,7 +286,7 @@ fn curve_labels(curves: &Curves) -> Vec<String> {
         .iter()
         .enumerate()
         .map(|(j, (solver, values))| {
-            let label = solver.to_uppercase();
+            let label = crate::charts::variant_label(solver);
             match curves.solvers[..j].iter().find(|(_, v)| v == values) {
                 Some((earlier, _)) => format!("{label} (= {})", earlier.to_uppercase()),
                 None => label,
@@ -327,7 +327,7 @@ mod tests {
             cell: 0,
             rep,
             seed: rep as u64,
-            solver: solver.into(),
+            variant: solver.into(),
             objective: "mission-time".into(),
             status: status.into(),
             value,

@@ -6,7 +6,7 @@
 //! are built from the rows sorted by unit, so they are identical whatever the thread count,
 //! interruptions or sharding (compute-time columns aside).
 
-use crate::manifest::{Cell, Experiment, Kind, ORACLE};
+use crate::manifest::{Cell, Experiment, Kind, Variant};
 use crate::record::{RunRecord, RUN_RECORD};
 use anyhow::Context;
 use serde::{Deserialize, Serialize};
@@ -27,6 +27,10 @@ pub struct ResultRow {
     pub rep: usize,
     pub seed: u64,
     pub solver: String,
+    /// The configuration ([`Variant`]) the row is of; [`BOUND`] for a gap's bound. Journals
+    /// written before configurations existed have none: read as the solver's name.
+    #[serde(default)]
+    pub variant: String,
     pub objective: String,
     pub uavs: usize,
     pub locations: usize,
@@ -39,8 +43,8 @@ pub struct ResultRow {
     pub requirement_max: u32,
     pub capacity_max: u32,
     pub feasibility_filter: bool,
-    /// Every parameter of every solver in the run, by column name (`pso_iterations`, …): the
-    /// cell's settings, whichever solver the row is of.
+    /// Every parameter of every solver in the run, by column name (`pso_iterations`, …): its
+    /// configuration's values, null in another solver's columns.
     #[serde(flatten)]
     pub parameters: BTreeMap<String, serde_json::Value>,
     pub status: String,
@@ -100,14 +104,13 @@ impl ResultRow {
     /// The row of `unit` before it runs: every parameter, no metric yet.
     fn new(experiment: &Experiment, cell: &Cell, unit: &Unit, seed: u64) -> ResultRow {
         let g = &cell.generator;
+        let variant = experiment.variant(&unit.variant);
         let parameters = experiment
             .parameter_columns()
             .into_iter()
             .map(|c| {
-                let value = cell
-                    .parameters
-                    .get(c.solver)
-                    .and_then(|p| p.get(c.parameter.name))
+                let value = variant
+                    .and_then(|v| v.column(&c.column))
                     .cloned()
                     .unwrap_or(serde_json::Value::Null);
                 (c.column, value)
@@ -120,6 +123,7 @@ impl ResultRow {
             rep: unit.rep,
             seed,
             solver: unit.solver.clone(),
+            variant: unit.variant.clone(),
             objective: unit.objective.as_str().into(),
             uavs: g.uavs,
             locations: g.locations,
@@ -191,12 +195,14 @@ impl ResultRow {
     }
 }
 
-/// One unit of work.
+/// One unit of work: a configuration (or a gap's bound) on one instance, for one objective.
 #[derive(Debug, Clone)]
 pub struct Unit {
     pub index: usize,
     pub cell: usize,
     pub rep: usize,
+    /// The configuration's name ([`BOUND`] for a gap's bound).
+    pub variant: String,
     pub solver: String,
     pub objective: Objective,
 }
@@ -216,11 +222,11 @@ pub const ROW_STATUSES: [&str; 10] = [
     "needs-full-knowledge",
 ];
 
-/// How the rows of one (solver, objective) ended: each status with its count.
+/// How the rows of one (configuration, objective) ended: each status with its count.
 pub type StatusCounts = (String, String, Vec<(String, usize)>);
 
-/// How the rows ended, per (solver, objective): each status with its count, statuses in
-/// [`ROW_STATUSES`] order.
+/// How the rows ended, per (configuration, objective): each status with its count, statuses
+/// in [`ROW_STATUSES`] order.
 pub fn status_counts<'a>(rows: impl IntoIterator<Item = &'a ResultRow>) -> Vec<StatusCounts> {
     let mut counts: BTreeMap<(String, String), BTreeMap<usize, usize>> = BTreeMap::new();
     for r in rows {
@@ -229,7 +235,7 @@ pub fn status_counts<'a>(rows: impl IntoIterator<Item = &'a ResultRow>) -> Vec<S
             .position(|s| *s == r.status)
             .unwrap_or(ROW_STATUSES.len());
         *counts
-            .entry((r.solver.clone(), r.objective.clone()))
+            .entry((r.variant.clone(), r.objective.clone()))
             .or_default()
             .entry(rank)
             .or_default() += 1;
@@ -252,33 +258,32 @@ pub fn status_counts<'a>(rows: impl IntoIterator<Item = &'a ResultRow>) -> Vec<S
 /// The pseudo-solver name of the LP bound in gap experiments.
 pub const BOUND: &str = "bound";
 
-/// Every unit of an experiment, in order: cell, repetition, solver, objective.
+/// Every unit of an experiment, in order: cell, repetition, configuration (a gap's bound
+/// last), objective.
 pub fn units(experiment: &Experiment, cells: &[Cell]) -> Vec<Unit> {
     let mut units = Vec::new();
     for cell in cells {
         for rep in 0..experiment.repetitions {
-            let mut solvers: Vec<String> = experiment.solvers.clone();
-            if experiment.kind == Kind::Gap {
-                if cell.generator.uavs <= experiment.oracle_max_uavs
-                    && !solvers.iter().any(|s| s == ORACLE)
-                {
-                    solvers.push(ORACLE.into());
-                }
-                solvers.push(BOUND.into());
-            }
-            for solver in solvers {
+            let mut push = |variant: &str, solver: &str, objective: Objective| {
+                units.push(Unit {
+                    index: units.len(),
+                    cell: cell.index,
+                    rep,
+                    variant: variant.to_string(),
+                    solver: solver.to_string(),
+                    objective,
+                })
+            };
+            for variant in experiment.cell_variants(cell) {
                 for &objective in &experiment.objectives {
-                    if solver == BOUND && objective != Objective::MissionTime {
-                        continue; // the LP bound is on mission time only
-                    }
-                    units.push(Unit {
-                        index: units.len(),
-                        cell: cell.index,
-                        rep,
-                        solver: solver.clone(),
-                        objective,
-                    });
+                    push(&variant.name, variant.solver, objective);
                 }
+            }
+            // The LP bound is on mission time only.
+            if experiment.kind == Kind::Gap
+                && experiment.objectives.contains(&Objective::MissionTime)
+            {
+                push(BOUND, BOUND, Objective::MissionTime);
             }
         }
     }
@@ -317,7 +322,9 @@ fn run_unit(
     let seed = cell.instance_seed(experiment.seed, unit.rep);
     let mut row = ResultRow::new(experiment, cell, unit, seed);
     let no_parameters = serde_json::Map::new();
-    let parameters = cell.parameters.get(&unit.solver).unwrap_or(&no_parameters);
+    let parameters = experiment
+        .variant(&unit.variant)
+        .map_or(&no_parameters, |v: &Variant| &v.parameters);
     // The same instance, solver, parameters and objective give the same measurement.
     let key = format!(
         "{}|{seed}|{}|{}|{}",
@@ -420,8 +427,11 @@ fn read_journal(path: &Path) -> anyhow::Result<Journal> {
                     ROW_STATUSES.join(", ")
                 ));
             }
-            Ok(row) => {
+            Ok(mut row) => {
                 good_bytes += line.len() as u64 + 1;
+                if row.variant.is_empty() {
+                    row.variant = row.solver.clone();
+                }
                 journal.rows.push(row);
             }
             // A run killed mid-write leaves a torn last line: resume drops it.
@@ -521,11 +531,11 @@ pub fn execute_units(
                             return e;
                         }
                         e.context(format!(
-                            "unit {} (cell {}, repetition {}, solver {}, objective {})",
+                            "unit {} (cell {}, repetition {}, configuration {}, objective {})",
                             unit.index,
                             cells[unit.cell].describe(),
                             unit.rep,
-                            unit.solver,
+                            unit.variant,
                             unit.objective
                         ))
                     },

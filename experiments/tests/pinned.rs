@@ -26,12 +26,15 @@ fn instance_seeds_are_pinned() {
         ("fig13_mission_time", 0, 0, 15_769_713_210_398_517_220),
         ("fig13_mission_time", 15, 99, 14_637_077_996_183_318_137),
         ("fig11_sensor_range", 23, 99, 2_276_770_899_958_543_196),
-        // pso.iterations is a solver parameter: it does not change the instance.
+        // pso.iterations is a solver parameter: it makes configurations, not cells, and the
+        // instances are those the cells (uavs 5, 10, 20) had before configurations existed.
         ("pso_budget", 0, 0, 11_922_352_991_635_194_601),
-        ("pso_budget", 9, 0, 11_922_352_991_635_194_601),
-        ("pso_budget", 17, 19, 5_504_594_188_718_722_506),
+        ("pso_budget", 2, 19, 5_504_594_188_718_722_506),
     ] {
         let e = named(&all, name);
+        if name == "pso_budget" {
+            assert_eq!((e.cells().len(), e.variants.len()), (3, 7));
+        }
         assert_eq!(
             e.cells()[cell].instance_seed(e.seed, rep),
             seed,
@@ -55,7 +58,7 @@ fn pso_missions_are_pinned() {
             .registry
             .get("pso")
             .unwrap()
-            .build(&cell.parameters["pso"])
+            .build(&e.variant("pso").unwrap().parameters)
             .unwrap();
         let report = pso
             .solve(
@@ -87,7 +90,7 @@ fn the_table2_trace_is_pinned() {
             .registry
             .get(name)
             .unwrap()
-            .build(&cell.parameters[name])
+            .build(&e.variant(name).unwrap().parameters)
             .unwrap();
         let report = solver
             .solve(&scenario, &SolveContext::new(e.objectives[0]))

@@ -59,7 +59,7 @@ fn a_run_writes_pdf_charts_with_their_font_and_tex_tables() {
         let svg = std::fs::read_to_string(out.join(format!("{stem}.svg"))).unwrap();
         assert!(svg.starts_with("<svg width=\"8.500cm\""), "{stem}.svg");
     }
-    // The comparison table: booktabs, one row per (cell, solver) pair besides the baseline.
+    // The comparison table: booktabs, one row per (cell, configuration) pair besides the baseline.
     let tex = std::fs::read_to_string(out.join("compare.tex")).unwrap();
     assert!(tex.contains("\\toprule") && tex.contains("\\bottomrule"));
     let body = tex.split("\\midrule\n").nth(1).unwrap();
@@ -69,7 +69,7 @@ fn a_run_writes_pdf_charts_with_their_font_and_tex_tables() {
     assert!(rows.iter().any(|r| r.starts_with("$3$ & $3$")), "{tex}");
     // A column with one value in every row is said once, in the caption.
     assert!(
-        tex.contains("In every row: solver ocfa, baseline ptcfa"),
+        tex.contains("In every row: variant ocfa, baseline ptcfa"),
         "{tex}"
     );
     assert!(!tex.contains("ocfa & ptcfa"), "{tex}");

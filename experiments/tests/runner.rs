@@ -121,11 +121,13 @@ fn output_is_identical_across_thread_counts_and_summaries_are_complete() {
         "the oracle is not run here"
     );
     let swarm = columns.iter().position(|c| *c == "pso_swarm_size").unwrap();
+    let solver = columns.iter().position(|c| *c == "solver").unwrap();
     for line in results.lines().skip(1) {
+        let fields: Vec<&str> = line.split(',').collect();
+        let expected = if fields[solver] == "pso" { "12" } else { "" };
         assert_eq!(
-            line.split(',').nth(swarm),
-            Some("12"),
-            "[solver.pso] reaches every row"
+            fields[swarm], expected,
+            "[solver.pso] reaches every PSO row, and only those: {line}"
         );
     }
     // A second run into the same folder refuses instead of mixing results.
@@ -370,7 +372,7 @@ fn a_failing_unit_stops_the_run_naming_it_and_keeps_the_finished_rows() {
     let e = uav_coalitions_lab::execute(&experiment, &out, &options, None).unwrap_err();
     let message = format!("{e:#}");
     assert!(
-        message.contains("unit 30 (cell uavs=6, repetition 0, solver fails-on-large")
+        message.contains("unit 30 (cell uavs=6, repetition 0, configuration fails-on-large")
             && message.contains("the backend gave up"),
         "{message}"
     );
@@ -575,7 +577,7 @@ fn compare_pairs_the_solvers_of_a_results_folder() {
     assert_eq!(rows.len(), 2 * 2 + 2);
     for r in &rows {
         for key in [
-            "solver",
+            "variant",
             "baseline",
             "n",
             "wins",
@@ -691,10 +693,12 @@ fn run_set_overrides_a_parameter_and_the_folder_records_it() {
     let results = std::fs::read_to_string(out.join("results.csv")).unwrap();
     let header: Vec<&str> = results.lines().next().unwrap().split(',').collect();
     let at = header.iter().position(|h| *h == "pso_iterations").unwrap();
-    assert!(results
-        .lines()
-        .skip(1)
-        .all(|l| l.split(',').nth(at) == Some("7")));
+    let solver = header.iter().position(|h| *h == "solver").unwrap();
+    for line in results.lines().skip(1) {
+        let fields: Vec<&str> = line.split(',').collect();
+        let expected = if fields[solver] == "pso" { "7" } else { "" };
+        assert_eq!(fields[at], expected, "{line}");
+    }
     // The same command resumes; without the --set the run would make other rows.
     let o = uavc(&[
         "run",
@@ -709,7 +713,7 @@ fn run_set_overrides_a_parameter_and_the_folder_records_it() {
     let o = uavc(&["run", &m, "--out", out_arg, "--resume"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(
-        stderr(&o).contains("the solver parameters of cell 0"),
+        stderr(&o).contains("iterations of configuration pso is 15 here, 7 in the stored"),
         "{}",
         stderr(&o)
     );
@@ -746,4 +750,75 @@ fn run_set_overrides_a_parameter_and_the_folder_records_it() {
         "{}",
         stderr(&o)
     );
+}
+
+/// Sweeping one solver's parameter makes one configuration per value and runs no other
+/// configuration again; `compare` keeps every configuration apart and counts each instance
+/// once (the unit of comparison is the configuration, never the solver).
+#[test]
+fn a_swept_solver_parameter_makes_configurations_that_compare_never_pools() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = "name = \"budget\"\nrepetitions = 3\nseed = 8\nsolvers = [\"ptcfa\", \"pso\"]\n\
+                [generator]\nuavs = 3\nlocations = 4\n\
+                [[variant]]\nname = \"pso-small\"\nsolver = \"pso\"\nswarm_size = 6\n\
+                [sweep]\npso.iterations = [10, 20]\n";
+    let (out, _) = support::run_manifest(dir.path(), text);
+    let results = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let header: Vec<&str> = results.lines().next().unwrap().split(',').collect();
+    let at = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (variant, seed, iterations) = (at("variant"), at("seed"), at("pso_iterations"));
+    let mut by_variant: std::collections::BTreeMap<String, Vec<String>> = Default::default();
+    for line in results.lines().skip(1) {
+        let fields: Vec<&str> = line.split(',').collect();
+        by_variant
+            .entry(fields[variant].to_string())
+            .or_default()
+            .push(fields[seed].to_string());
+        let expected = match fields[variant].split_once("@iterations=") {
+            Some((_, n)) => n,
+            None => "",
+        };
+        assert_eq!(fields[iterations], expected, "{line}");
+    }
+    let names: Vec<&str> = by_variant.keys().map(String::as_str).collect();
+    assert_eq!(
+        names,
+        [
+            "pso-small@iterations=10",
+            "pso-small@iterations=20",
+            "pso@iterations=10",
+            "pso@iterations=20",
+            "ptcfa"
+        ]
+    );
+    // Every configuration ran once on each of the 3 instances, the same 3.
+    for seeds in by_variant.values() {
+        assert_eq!(seeds, &by_variant["ptcfa"]);
+        assert_eq!(seeds.len(), 3);
+    }
+    let o = uavc(&["compare", out.to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rows: Vec<serde_json::Value> = serde_json::from_slice(&o.stdout).unwrap();
+    let pooled: Vec<&serde_json::Value> = rows.iter().filter(|r| r["cell"].is_null()).collect();
+    assert_eq!(
+        pooled.len(),
+        4,
+        "one all-cells row per configuration: {rows:?}"
+    );
+    for r in &pooled {
+        assert_eq!(r["baseline"], "ptcfa");
+        let counted = r["n"].as_u64().unwrap() + r["left_out"].as_u64().unwrap();
+        assert_eq!(counted, 3, "each instance once: {r}");
+    }
+    let o = uavc(&[
+        "compare",
+        out.to_str().unwrap(),
+        "--baseline",
+        "pso@iterations=20",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = uavc(&["compare", out.to_str().unwrap(), "--baseline", "pso"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("pso@iterations=10"), "{}", stderr(&o));
 }

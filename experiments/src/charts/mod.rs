@@ -65,9 +65,39 @@ fn unit_title(name: &str) -> String {
     }
 }
 
+/// The line a configuration's summary row belongs to: its name without the swept values the
+/// chart shows on its axis or panels, so `pso@iterations=25` and `pso@iterations=100` are one
+/// line over `x = "pso_iterations"` and two lines over `x = "uavs"`.
+fn line_of(r: &SummaryRow, x: &str, panel_keys: &[&str]) -> String {
+    let Some((base, swept)) = r.variant.split_once('@') else {
+        return r.variant.clone();
+    };
+    let shown = |part: &&str| {
+        let parameter = part.split_once('=').map_or(*part, |(p, _)| p);
+        let column = format!("{}_{parameter}", r.solver);
+        column != x && !panel_keys.contains(&column.as_str())
+    };
+    let kept: Vec<&str> = swept.split(',').filter(shown).collect();
+    if kept.is_empty() {
+        base.to_string()
+    } else {
+        format!("{base}@{}", kept.join(","))
+    }
+}
+
+/// A configuration's legend label: its solver part in capitals (`PSO@iterations=25`,
+/// `PSO-400`), the values the sweep gave it as written.
+pub fn variant_label(name: &str) -> String {
+    match name.split_once('@') {
+        Some((base, swept)) => format!("{}@{swept}", base.to_uppercase()),
+        None => name.to_uppercase(),
+    }
+}
+
 fn series_label(key: &str, value: &str) -> String {
     match key {
         "solver" | "objective" => value.to_uppercase(),
+        "variant" => variant_label(value),
         "uavs" => format!("{value} UAVs"),
         "locations" => format!("{value} locations"),
         "resource_types" => format!("{value} types"),
@@ -156,6 +186,7 @@ fn panels(spec: &ChartSpec, summary: &[SummaryRow], objective: &str) -> Vec<Pane
             let in_panel: Vec<&&SummaryRow> = rows.iter().filter(|r| panel_of(r) == *pv).collect();
             let mut keys: Vec<String> = Vec::new();
             let series_key = |r: &SummaryRow| match spec.series.as_str() {
+                "variant" => line_of(r, &spec.x, &panel_keys),
                 "solver" => r.solver.clone(),
                 "objective" => r.objective.clone(),
                 p => format_value(r.parameter(p).unwrap_or(f64::NAN)),
@@ -200,6 +231,7 @@ fn panels(spec: &ChartSpec, summary: &[SummaryRow], objective: &str) -> Vec<Pane
                     }
                 })
                 .collect();
+            let series = with_reference_levels(series);
             let title = if panel_keys.is_empty() || panel_values.len() < 2 {
                 String::new()
             } else {
@@ -216,6 +248,39 @@ fn panels(spec: &ChartSpec, summary: &[SummaryRow], objective: &str) -> Vec<Pane
             }
         })
         .collect()
+}
+
+/// A configuration the horizontal axis' parameter is not one of (PTCFA on a chart against PSO's
+/// iterations) has one point without x: it is drawn as a level across the other series' span,
+/// labelled "(reference)". A series with a point without x among points with x drops it.
+fn with_reference_levels(mut series: Vec<Series>) -> Vec<Series> {
+    let xs = series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.0))
+        .filter(|x| x.is_finite());
+    let (low, high) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| {
+        (l.min(x), h.max(x))
+    });
+    for s in &mut series {
+        let level = s.points.len() == 1 && !s.points[0].0.is_finite();
+        if level && low <= high {
+            let (_, mean, ci) = s.points[0];
+            let counts = s.counts[0];
+            s.points = vec![(low, mean, ci), (high, mean, ci)];
+            s.counts = vec![counts, counts];
+            s.label.push_str(" (reference)");
+        } else {
+            let (points, counts) = s
+                .points
+                .iter()
+                .zip(&s.counts)
+                .filter(|(p, _)| p.0.is_finite())
+                .map(|(p, c)| (*p, *c))
+                .unzip();
+            (s.points, s.counts) = (points, counts);
+        }
+    }
+    series
 }
 
 /// A series equal to an earlier one at every point is drawn beneath it, so its label says so.

@@ -1,4 +1,4 @@
-//! `uavc compare`: paired comparison of the solvers of a results folder (one run or a merged
+//! `uavc compare`: paired comparison of the configurations of a results folder (one run or a merged
 //! one) — win/tie/loss, ratios, Wilcoxon signed-rank p-values with Holm adjustment, effect
 //! sizes — and, with `--out`, the tables and performance profiles as files.
 
@@ -23,13 +23,13 @@ pub struct CompareArgs {
     /// The metric compared (a results column: mission_time, compute_ms, …).
     #[arg(long, default_value = "mission_time")]
     metric: String,
-    /// The solver every other is compared with (default: the manifest's first).
+    /// The configuration every other is compared with (default: the manifest's first).
     #[arg(long)]
     baseline: Option<String>,
     /// The objective whose rows are compared (default: the manifest's first).
     #[arg(long, value_parser = parse_objective)]
     objective: Option<Objective>,
-    /// Print the table as one JSON array, an object per (cell, solver) row.
+    /// Print the table as one JSON array, an object per (cell, configuration) row.
     #[arg(long)]
     json: bool,
     /// Also write compare.csv, compare.md and the profile charts into this folder.
@@ -53,7 +53,12 @@ impl ResultsTable {
         let rep = table.required("rep", count, "a count")?;
         let seed = table.required("seed", count, "a seed (an unsigned 64-bit integer)")?;
         let unserved = table.required("unserved", count, "a count")?;
-        let solver = table.required("solver", text, "a solver name")?;
+        // Folders written before configurations existed have one per solver, named as it.
+        let variant = if table.has("variant") {
+            table.required("variant", text, "a configuration name")?
+        } else {
+            table.required("solver", text, "a solver name")?
+        };
         let objective = table.required(
             "objective",
             |t| t.parse::<Objective>().ok().map(|_| t.to_string()),
@@ -78,7 +83,7 @@ impl ResultsTable {
                     cell: cell[i] as usize,
                     rep: rep[i] as usize,
                     seed: seed[i],
-                    solver: solver[i].clone(),
+                    variant: variant[i].clone(),
                     objective: objective[i].clone(),
                     status: status[i].clone(),
                     value: value[i].filter(|_| complete),
@@ -132,7 +137,7 @@ pub fn run(args: CompareArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
         experiment.name,
         comparison.metric,
         comparison.objective,
-        comparison.solvers.join(", "),
+        comparison.variants.join(", "),
         comparison.baseline
     );
     let (header, rows) = comparison.table();

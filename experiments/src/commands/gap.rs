@@ -161,8 +161,8 @@ pub fn run(args: GapArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
         let mut instances = Vec::new();
         for instance in rows_by_instance(&rows).values() {
             let first = instance[0];
-            let oracle = instance.iter().find(|r| r.solver == ORACLE);
-            let bound = instance.iter().find(|r| r.solver == BOUND);
+            let oracle = instance.iter().find(|r| r.variant == ORACLE);
+            let bound = instance.iter().find(|r| r.variant == BOUND);
             let refs = InstanceReferences::of(objective, instance);
             let mut v = json!({
                 "seed": first.seed,
@@ -180,16 +180,19 @@ pub fn run(args: GapArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
                 "best_known": refs.best_known,
                 "certified_gap": refs.best_known.and_then(|b| refs.certified_gap(b)),
             });
-            for r in instance.iter().filter(|r| args.solvers.contains(&r.solver)) {
+            for r in instance
+                .iter()
+                .filter(|r| args.solvers.contains(&r.variant))
+            {
                 let value = objective_value(objective, r).filter(|_| r.is_complete());
-                v[format!("{}_mission_time", r.solver)] = json!(r.mission_time);
-                v[format!("{}_objective", r.solver)] = json!(objective_value(objective, r));
-                v[format!("{}_gap_to_best", r.solver)] =
+                v[format!("{}_mission_time", r.variant)] = json!(r.mission_time);
+                v[format!("{}_objective", r.variant)] = json!(objective_value(objective, r));
+                v[format!("{}_gap_to_best", r.variant)] =
                     json!(value.and_then(|x| refs.gap_to_best(x)));
-                v[format!("{}_certified_gap", r.solver)] =
+                v[format!("{}_certified_gap", r.variant)] =
                     json!(value.and_then(|x| refs.certified_gap(x)));
-                v[format!("{}_status", r.solver)] = json!(r.status);
-                v[format!("{}_compute_ms", r.solver)] = json!(r.compute_ms);
+                v[format!("{}_status", r.variant)] = json!(r.status);
+                v[format!("{}_compute_ms", r.variant)] = json!(r.compute_ms);
             }
             instances.push(v);
         }

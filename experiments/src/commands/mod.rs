@@ -184,6 +184,17 @@ fn with_overrides(
                     "--set {key}: the manifest sweeps {key}; change its [sweep] instead"
                 ));
             }
+            // A [[variant]]'s own key wins over the solver table --set writes to.
+            if let Some(v) = experiment
+                .variants
+                .iter()
+                .find(|v| v.solver == solver.as_str() && v.own_keys.contains(parameter))
+            {
+                return bad_input(format!(
+                    "--set {key}: configuration {} sets {parameter} itself; change its [[variant]] instead",
+                    v.name
+                ));
+            }
             let value: toml::Value = match value {
                 serde_json::Value::Bool(b) => (*b).into(),
                 serde_json::Value::Number(n) if n.is_i64() => n.as_i64().unwrap_or(0).into(),

@@ -248,11 +248,11 @@ pub(super) fn check_chart(
             format!("unknown metric '{}' (known: {})", c.y, METRICS.join(", ")),
         ));
     }
-    if c.series != "solver" && c.series != "objective" && !param_ok(&c.series) {
+    if !SERIES_NAMES.contains(&c.series.as_str()) && !param_ok(&c.series) {
         return Err(error(
             "chart.series",
             format!(
-                "'{}' is neither a swept parameter nor solver/objective",
+                "'{}' is neither a swept parameter nor variant/solver/objective",
                 c.series
             ),
         ));
@@ -276,7 +276,7 @@ pub(super) fn check_chart(
     if !METRICS.contains(&spec.x.as_str()) {
         spec.x = canonical(&spec.x);
     }
-    if !matches!(spec.series.as_str(), "solver" | "objective") {
+    if !SERIES_NAMES.contains(&spec.series.as_str()) {
         spec.series = canonical(&spec.series);
     }
     spec.panel = spec.panel.as_deref().map(|panel| {
@@ -286,7 +286,12 @@ pub(super) fn check_chart(
     Ok(spec)
 }
 
-/// The `[compare]` table: a known metric, a baseline that runs, and two solvers at least.
+/// What a chart's `series` may name besides a swept parameter: one line per configuration, per
+/// solver (its configurations joined in one line, e.g. a budget curve), or per objective.
+pub const SERIES_NAMES: [&str; 3] = ["variant", "solver", "objective"];
+
+/// The `[compare]` table: a known metric, a baseline configuration that runs, and two
+/// configurations at least.
 pub(super) fn check_compare(
     cx: &Context<'_>,
     raw: &Spanned<RawCompare>,
@@ -307,7 +312,7 @@ pub(super) fn check_compare(
                 raw.span(),
                 "compare.baseline",
                 format!(
-                    "'{b}' is not among the solvers ({})",
+                    "'{b}' is not among the configurations ({})",
                     run_solvers.join(", ")
                 ),
             ));
@@ -317,7 +322,7 @@ pub(super) fn check_compare(
         return Err(cx.error(
             raw.span(),
             "compare",
-            "a comparison needs two solvers at least",
+            "a comparison needs two configurations at least",
         ));
     }
     Ok(CompareSpec {

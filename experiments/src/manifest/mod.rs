@@ -33,8 +33,11 @@ mod overrides;
 mod raw;
 mod same;
 mod sweep;
+mod variants;
 
+pub use checks::SERIES_NAMES;
 pub use overrides::override_charts;
+pub use variants::Variant;
 
 pub use sweep::{
     apply_generator, generator_key_type, ColumnType, ParameterColumn, SweepKey, Value,
@@ -42,14 +45,12 @@ pub use sweep::{
 };
 
 use crate::figure::style::{LegendPosition, Length};
-use checks::{
-    check_charts, check_compare, checked_sweep, registry_error_parameter, solver_overrides,
-    sweep_entries,
-};
+use checks::{check_charts, check_compare, checked_sweep, solver_overrides, sweep_entries};
 use raw::{line_column, Context, RawManifest};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::sync::Arc;
+use toml::Spanned;
 use uav_coalitions::{GeneratorSettings, Objective};
 use uav_coalitions_solvers::registry::{ParameterValues, Registry};
 
@@ -177,13 +178,20 @@ pub struct Experiment {
     pub notes: Vec<String>,
     pub repetitions: usize,
     pub seed: u64,
+    /// The solvers of its configurations, each once, in declaration order.
     pub solvers: Vec<String>,
+    /// The configurations it compares, in declaration order ([`Variant`]).
+    pub variants: Vec<Variant>,
+    /// A gap experiment's reference, when no configuration is named `oracle`: run only on
+    /// cells of at most [`Experiment::oracle_max_uavs`] UAVs.
+    pub gap_oracle: Option<Variant>,
     pub objectives: Vec<Objective>,
     pub generator: GeneratorSettings,
     /// The solvers the manifest may name, and how to build them.
     pub registry: Arc<Registry>,
     /// Swept parameters in sweep order (keys as written, sorted), each with its values; keys
-    /// are stored as their column names (`uavs`, `pso_iterations`).
+    /// are stored as their column names (`uavs`, `pso_iterations`). Generator settings make
+    /// the cells; solver parameters make the configurations.
     pub sweep: Vec<(String, Vec<Value>)>,
     pub charts: Vec<ChartSpec>,
     /// Run the oracle (gap experiments) only up to this many UAVs.
@@ -203,14 +211,13 @@ pub struct Experiment {
     cells: Vec<Cell>,
 }
 
-/// One cell of the sweep: its parameter values, the generator settings and the parameters of
-/// every solver in the run.
+/// One cell of the sweep: its swept generator values and its generator settings. Every
+/// configuration runs on every cell.
 #[derive(Debug, Clone)]
 pub struct Cell {
     pub index: usize,
     pub values: Vec<(String, Value)>,
     pub generator: GeneratorSettings,
-    pub parameters: SolverParameters,
     /// The settings its instance seeds are derived from: `generator`, with the experiment's
     /// paired settings at the manifest's own values.
     pub seed_settings: GeneratorSettings,
@@ -314,30 +321,37 @@ pub fn parse(
             format!("must be at least 1, got {reps}"),
         ));
     }
-    let solvers: Vec<String> = match &raw.solvers {
-        Some(list) => {
-            if list.get_ref().is_empty() && matches!(kind, Kind::Sweep | Kind::Gap | Kind::Trace) {
-                return Err(cx.error(list.span(), "solvers", "lists no solver"));
+    let listed: &[Spanned<String>] = raw.solvers.as_ref().map_or(&[], |l| l.get_ref());
+    if listed.is_empty() && raw.variant.is_empty() {
+        match &raw.solvers {
+            Some(list) if kind != Kind::Energy => {
+                return Err(cx.error(list.span(), "solvers", "lists no solver"))
             }
-            for s in list.get_ref() {
-                if let Err(e) = registry.get(s.get_ref()) {
-                    return Err(cx.error(s.span(), "solvers", e.to_string()));
-                }
+            None if kind != Kind::Energy => {
+                return Err(cx.error(
+                    0..0,
+                    "solvers",
+                    format!(
+                        "is missing, and no [[variant]] names a solver (known: {})",
+                        registry.names().join(", ")
+                    ),
+                ))
             }
-            list.get_ref().iter().map(|s| s.get_ref().clone()).collect()
+            _ => {}
         }
-        None if kind == Kind::Energy => Vec::new(),
-        None => {
-            return Err(cx.error(
-                0..0,
-                "solvers",
-                format!("is missing (known: {})", registry.names().join(", ")),
-            ))
+    }
+    let declared = variants::declared(&cx, listed, &raw.variant, registry)?;
+    let mut solvers: Vec<String> = Vec::new();
+    for d in &declared {
+        if !solvers.iter().any(|s| s == d.solver) {
+            solvers.push(d.solver.to_string());
         }
-    };
+    }
+    // The gap's reference is the configuration named `oracle`: added when none is declared.
+    let adds_oracle = kind == Kind::Gap && !declared.iter().any(|d| d.name == ORACLE);
     // The solvers whose parameters the run records: the listed ones, and the oracle of a gap.
     let mut run_solvers = solvers.clone();
-    if kind == Kind::Gap && !run_solvers.iter().any(|s| s == ORACLE) {
+    if adds_oracle && !run_solvers.iter().any(|s| s == ORACLE) {
         registry.get(ORACLE).map_err(|e| {
             cx.error(
                 0..0,
@@ -370,9 +384,39 @@ pub fn parse(
     };
     let entries = sweep_entries(&cx, &raw.sweep)?;
     let sweep = checked_sweep(&cx, &entries, registry, &overrides)?;
+    let solver_sweeps = variants::solver_sweeps(registry, &entries, &sweep);
     // Sizes before anything is built: a sweep's product and its units grow multiplicatively.
+    // Only generator settings make cells; a solver's swept parameter makes configurations.
+    let configurations = solver_sweeps
+        .iter()
+        .try_fold(declared.len(), |n, s| n.checked_mul(s.values.len()))
+        .filter(|&n| n <= MAX_CELLS);
+    let Some(_) = configurations else {
+        return Err(cx.error(
+            0..0,
+            "sweep",
+            format!("the swept solver parameters make more than {MAX_CELLS} configurations"),
+        ));
+    };
+    let variants = variants::expand(&cx, &declared, &overrides, &solver_sweeps, registry)?;
+    let gap_oracle = if adds_oracle {
+        let parameters = registry
+            .get(ORACLE)
+            .and_then(|d| d.resolve(overrides.get(ORACLE).unwrap_or(&Default::default())))
+            .map_err(|e| cx.error(0..0, "solver.oracle", e.to_string()))?;
+        Some(Variant {
+            name: ORACLE.to_string(),
+            solver: ORACLE,
+            parameters,
+            swept: Vec::new(),
+            own_keys: Vec::new(),
+        })
+    } else {
+        None
+    };
     let cell_count = sweep
         .iter()
+        .filter(|(k, _)| generator_key_type(k).is_some())
         .try_fold(1usize, |n, (_, values)| n.checked_mul(values.len()))
         .filter(|&n| n <= MAX_CELLS);
     let Some(cell_count) = cell_count else {
@@ -390,6 +434,8 @@ pub fn parse(
         repetitions: reps as usize,
         seed: raw.seed,
         solvers,
+        variants,
+        gap_oracle,
         objectives,
         generator,
         registry: Arc::clone(registry),
@@ -410,28 +456,27 @@ pub fn parse(
     )
     .map_err(|message| cx.error(raw.repetitions.span(), "repetitions", message))?;
     // Every cell's settings must be valid before anything runs.
-    experiment.cells = experiment
-        .build_cells(&overrides)
-        .map_err(|(key, message)| {
-            let span = if generator_key_type(&key).is_some() || key == "generator" {
-                generator_span.clone()
-            } else {
-                entries
-                    .iter()
-                    .find(|e| {
-                        SweepKey::parse(registry, &e.key).map(SweepKey::column) == Some(key.clone())
-                    })
-                    .map_or(0..0, |e| e.key_span.clone())
-            };
-            let named = if key == "generator" {
-                key
-            } else {
-                format!("sweep.{key}")
-            };
-            cx.error(span, &named, message)
-        })?;
+    experiment.cells = experiment.build_cells().map_err(|(key, message)| {
+        let span = if generator_key_type(&key).is_some() || key == "generator" {
+            generator_span.clone()
+        } else {
+            entries
+                .iter()
+                .find(|e| {
+                    SweepKey::parse(registry, &e.key).map(SweepKey::column) == Some(key.clone())
+                })
+                .map_or(0..0, |e| e.key_span.clone())
+        };
+        let named = if key == "generator" {
+            key
+        } else {
+            format!("sweep.{key}")
+        };
+        cx.error(span, &named, message)
+    })?;
     if let Some(c) = &raw.compare {
-        experiment.compare = Some(check_compare(&cx, c, &run_solvers)?);
+        let names: Vec<String> = experiment.run_variants().map(|v| v.name.clone()).collect();
+        experiment.compare = Some(check_compare(&cx, c, &names)?);
     }
     if let Some(t) = &raw.paper_table {
         if t.get_ref() != "table1" {
@@ -509,7 +554,7 @@ fn units_within_limit(
     match units {
         Some(units) if units <= MAX_UNITS => Ok(()),
         _ => Err(format!(
-            "{cells} cells × {repetitions} repetitions × {per_repetition} solver-objective pairs exceed the limit of {MAX_UNITS} units"
+            "{cells} cells × {repetitions} repetitions × {per_repetition} units (configurations × objectives, a gap's bound) exceed the limit of {MAX_UNITS} units"
         )),
     }
 }
@@ -568,11 +613,33 @@ impl Experiment {
         }
     }
 
-    /// Solver-objective pairs run per repetition of a cell (the gap oracle included).
+    /// Units run per repetition of a cell: every configuration (the gap's oracle included)
+    /// with every objective, and a gap's bound unit.
     fn units_per_repetition(&self) -> usize {
-        let oracle =
-            usize::from(self.kind == Kind::Gap && !self.solvers.iter().any(|s| s == ORACLE));
-        (self.solvers.len() + oracle).max(1) * self.objectives.len()
+        let bound = usize::from(
+            self.kind == Kind::Gap && self.objectives.contains(&Objective::MissionTime),
+        );
+        self.run_variants().count().max(1) * self.objectives.len() + bound
+    }
+
+    /// Every configuration that runs: the declared ones, then a gap's added oracle.
+    pub fn run_variants(&self) -> impl Iterator<Item = &Variant> {
+        self.variants.iter().chain(&self.gap_oracle)
+    }
+
+    /// The configurations run on `cell`: every declared one, and a gap's added oracle where the
+    /// cell is small enough for it.
+    pub fn cell_variants(&self, cell: &Cell) -> impl Iterator<Item = &Variant> {
+        let oracle = self
+            .gap_oracle
+            .as_ref()
+            .filter(|_| cell.generator.uavs <= self.oracle_max_uavs);
+        self.variants.iter().chain(oracle)
+    }
+
+    /// The configuration named `name`.
+    pub fn variant(&self, name: &str) -> Option<&Variant> {
+        self.run_variants().find(|v| v.name == name)
     }
 
     /// Every cell of the sweep, in sweep order (the first key varies slowest).
@@ -581,12 +648,24 @@ impl Experiment {
     }
 
     /// The parameters that name a cell in tables: the generator's main settings, then every
-    /// swept key.
+    /// swept generator setting.
     pub fn cell_parameter_names(&self) -> Vec<String> {
         let mut names: Vec<String> = ["uavs", "locations", "resource_types", "sensor_range"]
             .iter()
             .map(|s| s.to_string())
             .collect();
+        for (k, _) in &self.sweep {
+            if generator_key_type(k).is_some() && !names.contains(k) {
+                names.push(k.clone());
+            }
+        }
+        names
+    }
+
+    /// The parameters that name a summary row: the cell's ([`Self::cell_parameter_names`]),
+    /// then every swept solver parameter (its configuration's value, none for another solver's).
+    pub fn summary_parameter_names(&self) -> Vec<String> {
+        let mut names = self.cell_parameter_names();
         for (k, _) in &self.sweep {
             if !names.contains(k) {
                 names.push(k.clone());
@@ -595,12 +674,10 @@ impl Experiment {
         names
     }
 
-    /// The solvers whose parameters the run records, in registry order: the listed solvers and,
-    /// in a gap experiment, the oracle.
+    /// The solvers whose parameters the run records, in registry order: the solvers of every
+    /// configuration that runs.
     pub fn run_solvers(&self) -> Vec<&'static str> {
-        let listed = |name: &str| {
-            self.solvers.iter().any(|s| s == name) || (self.kind == Kind::Gap && name == ORACLE)
-        };
+        let listed = |name: &str| self.run_variants().any(|v| v.solver == name);
         self.registry
             .names()
             .into_iter()
@@ -644,11 +721,14 @@ impl Experiment {
         columns
     }
 
-    /// The cells of the sweep with their resolved settings, or the first (key, message) that
-    /// fails.
-    fn build_cells(&self, overrides: &SolverParameters) -> Result<Vec<Cell>, (String, String)> {
+    /// The cells of the sweep (its generator settings) with their resolved settings, or the
+    /// first (key, message) that fails.
+    fn build_cells(&self) -> Result<Vec<Cell>, (String, String)> {
         let mut assignments: Vec<Vec<(String, Value)>> = vec![Vec::new()];
         for (key, values) in &self.sweep {
+            if generator_key_type(key).is_none() {
+                continue; // a solver parameter: it makes configurations, not cells
+            }
             let mut next = Vec::new();
             for a in &assignments {
                 for v in values {
@@ -662,27 +742,15 @@ impl Experiment {
         let mut cells = Vec::with_capacity(assignments.len());
         for (index, values) in assignments.into_iter().enumerate() {
             let mut generator = self.generator.clone();
-            let mut cell_overrides = overrides.clone();
             for (k, v) in &values {
-                match SweepKey::parse(&self.registry, k) {
-                    Some(SweepKey::Generator(g)) => {
-                        apply_generator(g, *v, &mut generator).map_err(|e| (k.clone(), e))?
-                    }
-                    Some(SweepKey::Solver { solver, parameter }) => {
-                        if let Some(o) = cell_overrides.get_mut(solver) {
-                            o.insert(parameter.to_string(), v.to_json());
-                        }
-                    }
-                    None => return Err((k.clone(), "unknown sweep parameter".into())),
-                }
+                apply_generator(k, *v, &mut generator).map_err(|e| (k.clone(), e))?;
             }
             let seed_settings =
                 crate::seeds::paired_settings(&generator, &self.generator, &self.pair_over);
-            let mut cell = Cell {
+            let cell = Cell {
                 index,
                 values,
                 generator,
-                parameters: SolverParameters::new(),
                 seed_settings,
             };
             cell.generator.validate().map_err(|e| {
@@ -691,18 +759,6 @@ impl Experiment {
                     format!("cell {}: {e}", cell.describe()),
                 )
             })?;
-            for (solver, o) in &cell_overrides {
-                let descriptor = self
-                    .registry
-                    .get(solver)
-                    .map_err(|e| ("solvers".to_string(), e.to_string()))?;
-                let resolved = descriptor.resolve(o).map_err(|e| {
-                    let key = registry_error_parameter(&e)
-                        .map_or("solvers".to_string(), |p| format!("{solver}_{p}"));
-                    (key, format!("cell {}: {e}", cell.describe()))
-                })?;
-                cell.parameters.insert(solver.clone(), resolved);
-            }
             cells.push(cell);
         }
         Ok(cells)
@@ -845,15 +901,16 @@ uavs = [3]
     fn solver_tables_and_sweeps_reach_the_solvers_parameters() {
         let e = ok(PSO);
         assert_eq!(e.sweep[0].0, "pso_iterations", "stored by column name");
-        let cells = e.cells();
-        assert_eq!(cells.len(), 2);
-        let pso = &cells[1].parameters["pso"];
+        assert_eq!(e.cells().len(), 1, "a solver parameter makes no cells");
+        let names: Vec<&str> = e.variants.iter().map(|v| v.name.as_str()).collect();
+        assert_eq!(names, ["pso@iterations=5", "pso@iterations=10", "ptcfa"]);
+        let pso = &e.variants[1].parameters;
         assert_eq!(
             (pso["swarm_size"].as_u64(), pso["iterations"].as_u64()),
             (Some(12), Some(10))
         );
         assert!(
-            cells[1].parameters["ptcfa"].is_empty(),
+            e.variants[2].parameters.is_empty(),
             "ptcfa has no parameters"
         );
         let columns: Vec<String> = e
@@ -874,11 +931,7 @@ uavs = [3]
         // The older spelling sets the same parameter.
         for spelling in ["pso_iterations", "\"pso.iterations\""] {
             let other = ok(&PSO.replace("pso.iterations", spelling));
-            assert_eq!(
-                other.cells()[1].parameters,
-                cells[1].parameters,
-                "{spelling}"
-            );
+            assert_eq!(other.variants, e.variants, "{spelling}");
         }
     }
 
@@ -901,7 +954,7 @@ uavs = [3]
         let e = err(&PSO.replace("[solver.pso]", "[solver.oracle]"));
         assert!(e.message.contains("not among the solvers"), "{e}");
         let e = err(&PSO.replace("[5, 10]", "[5, 0]"));
-        assert_eq!(e.key, "sweep.pso_iterations", "{e}");
+        assert_eq!(e.key, "sweep.pso.iterations", "{e}");
         let e = err(&PSO.replace("pso.iterations", "ocfa.iterations"));
         assert!(
             e.message.contains("pso.iterations"),

@@ -30,6 +30,9 @@ pub(super) struct RawManifest {
     pub(super) sweep: BTreeMap<Spanned<String>, Spanned<toml::Value>>,
     #[serde(default)]
     pub(super) solver: BTreeMap<Spanned<String>, Spanned<RawSolverTable>>,
+    /// `[[variant]]` tables: `name`, `solver` and the solver's parameters.
+    #[serde(default)]
+    pub(super) variant: Vec<Spanned<RawSolverTable>>,
     #[serde(default)]
     pub(super) chart: Vec<Spanned<ChartSpec>>,
     #[serde(default)]

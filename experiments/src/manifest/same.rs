@@ -25,7 +25,35 @@ impl Experiment {
                     stored.repetitions.to_string(),
                 )
             })
-            .or_else(|| differs("solvers", debug(&self.solvers), debug(&stored.solvers)))
+            .or_else(|| {
+                let names = |e: &Experiment| {
+                    let names: Vec<&str> = e.run_variants().map(|v| v.name.as_str()).collect();
+                    names.join(", ")
+                };
+                differs("the configurations", names(self), names(stored))
+            })
+            .or_else(|| {
+                self.run_variants()
+                    .zip(stored.run_variants())
+                    .find_map(|(ours, theirs)| {
+                        differs(
+                            &format!("the solver of configuration {}", ours.name),
+                            ours.solver.to_string(),
+                            theirs.solver.to_string(),
+                        )
+                        .or_else(|| {
+                            // Both are resolved: every parameter of the solver is in each.
+                            ours.parameters.iter().find_map(|(name, value)| {
+                                let theirs = theirs.parameters.get(name);
+                                differs(
+                                    &format!("{name} of configuration {}", ours.name),
+                                    value.to_string(),
+                                    theirs.map_or("unset".into(), |v| v.to_string()),
+                                )
+                            })
+                        })
+                    })
+            })
             .or_else(|| {
                 differs(
                     "objectives",
@@ -68,13 +96,6 @@ impl Experiment {
                             settings(ours),
                             settings(theirs),
                         )
-                        .or_else(|| {
-                            differs(
-                                &format!("the solver parameters of {cell}"),
-                                debug(&ours.parameters),
-                                debug(&theirs.parameters),
-                            )
-                        })
                     })
             })
     }
@@ -108,7 +129,10 @@ mod tests {
         );
         let iterations = TEXT.replace("iterations = 20", "iterations = 30");
         let d = parse(&iterations).first_difference(&stored).unwrap();
-        assert!(d.starts_with("the solver parameters of cell 0"), "{d}");
+        assert_eq!(
+            d,
+            "iterations of configuration pso is 30 here, 20 in the stored manifest"
+        );
         let cells = TEXT.replace("uavs = [3, 4]", "uavs = [3, 5]");
         let d = parse(&cells).first_difference(&stored).unwrap();
         assert!(d.starts_with("the generator settings of cell 1"), "{d}");

@@ -1,0 +1,457 @@
+//! Solver configurations ([`Variant`]): the unit every row, summary, series, profile and
+//! comparison is of.
+//!
+//! A configuration is a name, a solver and the solver's parameters. A manifest declares them
+//! three ways, which combine:
+//! - `solvers = ["pso", …]`: one default configuration per solver, named as the solver;
+//! - `[[variant]] name = "pso-400" solver = "pso" iterations = 400`: a named one;
+//! - a swept solver parameter (`[sweep] pso.iterations = [25, 100]`): every configuration of
+//!   that solver becomes one per value, named `pso@iterations=25`, and nothing else runs again.
+//!
+//! A configuration's parameters are, from weakest to strongest: the solver's defaults, the
+//! `[solver.NAME]` table, the `[[variant]]`'s own keys, the swept values. A key a `[[variant]]`
+//! sets may not be swept too (which would win is a guess a reader should not have to make).
+
+use super::raw::{Context, RawSolverTable, SweepEntry};
+use super::sweep::{SweepKey, Value};
+use super::{ManifestError, SolverParameters};
+use toml::Spanned;
+use uav_coalitions_solvers::registry::{ParameterValues, Registry};
+
+/// A named solver configuration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Variant {
+    /// Unique within the experiment; the `variant` column of every row.
+    pub name: String,
+    /// The registry name of its solver.
+    pub solver: &'static str,
+    /// Every parameter of the solver, resolved (defaults filled in).
+    pub parameters: ParameterValues,
+    /// The swept solver parameters that made it, as (results column, value), in sweep order.
+    pub swept: Vec<(String, Value)>,
+    /// The parameters its `[[variant]]` table sets itself (they win over `[solver.NAME]`).
+    pub own_keys: Vec<String>,
+}
+
+impl Variant {
+    /// The value of a results column of its solver's parameters (`pso_iterations`), `None` for
+    /// another solver's column.
+    pub fn column(&self, column: &str) -> Option<&serde_json::Value> {
+        let parameter = column
+            .strip_prefix(self.solver)
+            .and_then(|rest| rest.strip_prefix('_'))?;
+        self.parameters.get(parameter)
+    }
+}
+
+/// A configuration as written, before the sweep expands it.
+pub(super) struct Declared {
+    pub(super) name: String,
+    pub(super) solver: &'static str,
+    /// Its own parameter keys, with where each stands.
+    own: Vec<(Spanned<String>, serde_json::Value)>,
+    span: std::ops::Range<usize>,
+}
+
+/// Characters a declared configuration's name may have; `@`, `=` and `,` are kept for the
+/// names the sweep makes, so the two never clash.
+fn is_name_char(c: char) -> bool {
+    c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.')
+}
+
+/// The configurations the manifest declares: one per listed solver, then each `[[variant]]`
+/// in file order; names unique, solvers registered.
+pub(super) fn declared(
+    cx: &Context<'_>,
+    solvers: &[Spanned<String>],
+    tables: &[Spanned<RawSolverTable>],
+    registry: &Registry,
+) -> Result<Vec<Declared>, ManifestError> {
+    let mut out: Vec<Declared> = Vec::new();
+    for s in solvers {
+        let descriptor = registry
+            .get(s.get_ref())
+            .map_err(|e| cx.error(s.span(), "solvers", e.to_string()))?;
+        if out.iter().any(|d| d.name == descriptor.name()) {
+            return Err(cx.error(
+                s.span(),
+                "solvers",
+                format!("'{}' is listed twice", s.get_ref()),
+            ));
+        }
+        out.push(Declared {
+            name: descriptor.name().to_string(),
+            solver: descriptor.name(),
+            own: Vec::new(),
+            span: s.span(),
+        });
+    }
+    for table in tables {
+        let text = |key: &str| -> Result<Spanned<String>, ManifestError> {
+            let Some((k, v)) = table.get_ref().iter().find(|(k, _)| k.get_ref() == key) else {
+                return Err(cx.error(
+                    table.span(),
+                    &format!("variant.{key}"),
+                    format!(
+                        "is missing: a [[variant]] names itself and its solver ({key} = \"…\")"
+                    ),
+                ));
+            };
+            match v.get_ref() {
+                toml::Value::String(t) => Ok(Spanned::new(k.span(), t.clone())),
+                other => Err(cx.error(
+                    v.span(),
+                    &format!("variant.{key}"),
+                    format!("expected a string, got {other}"),
+                )),
+            }
+        };
+        let name = text("name")?;
+        let solver = text("solver")?;
+        let n = name.get_ref();
+        if n.is_empty() || !n.chars().all(is_name_char) {
+            return Err(cx.error(
+                name.span(),
+                "variant.name",
+                format!("'{n}' must be non-empty letters, digits, '_', '-' or '.'"),
+            ));
+        }
+        let key = |k: &str| format!("variant.{n}.{k}");
+        let descriptor = registry
+            .get(solver.get_ref())
+            .map_err(|e| cx.error(solver.span(), &key("solver"), e.to_string()))?;
+        if registry.get(n).is_ok_and(|d| d.name() != descriptor.name()) || n == crate::runner::BOUND
+        {
+            return Err(cx.error(
+                name.span(),
+                "variant.name",
+                format!("'{n}' names another solver; choose a name of its own"),
+            ));
+        }
+        if out.iter().any(|d| d.name == *n) {
+            return Err(cx.error(
+                name.span(),
+                "variant.name",
+                format!("a configuration is named '{n}' already"),
+            ));
+        }
+        let mut own = Vec::new();
+        for (k, v) in table.get_ref() {
+            if matches!(k.get_ref().as_str(), "name" | "solver") {
+                continue;
+            }
+            if descriptor.parameter(k.get_ref()).is_none() {
+                let known: Vec<&str> = descriptor.parameters.iter().map(|p| p.name).collect();
+                return Err(cx.error(
+                    k.span(),
+                    &key(k.get_ref()),
+                    format!(
+                        "{} has no parameter '{}' (known: {})",
+                        descriptor.name(),
+                        k.get_ref(),
+                        known.join(", ")
+                    ),
+                ));
+            }
+            let json = serde_json::to_value(v.get_ref())
+                .map_err(|e| cx.error(v.span(), &key(k.get_ref()), e.to_string()))?;
+            own.push((k.clone(), json));
+        }
+        out.push(Declared {
+            name: n.clone(),
+            solver: descriptor.name(),
+            own,
+            span: table.span(),
+        });
+    }
+    Ok(out)
+}
+
+/// One swept solver parameter: its key as written, its solver and parameter, its values.
+pub(super) struct SolverSweep<'e> {
+    pub(super) entry: &'e SweepEntry,
+    pub(super) solver: &'static str,
+    pub(super) parameter: &'static str,
+    pub(super) values: Vec<Value>,
+}
+
+/// Every configuration that runs: each declared one, expanded over the swept parameters of its
+/// solver, in declaration order (within one, the first swept key varies slowest).
+pub(super) fn expand(
+    cx: &Context<'_>,
+    declared: &[Declared],
+    overrides: &SolverParameters,
+    sweeps: &[SolverSweep<'_>],
+    registry: &Registry,
+) -> Result<Vec<Variant>, ManifestError> {
+    for s in sweeps {
+        if !declared.iter().any(|d| d.solver == s.solver) {
+            return Err(cx.error(
+                s.entry.key_span.clone(),
+                &format!("sweep.{}", s.entry.key),
+                format!(
+                    "{} has no configuration in this experiment (list it in solvers or a [[variant]])",
+                    s.solver
+                ),
+            ));
+        }
+    }
+    let mut variants = Vec::new();
+    for d in declared {
+        let descriptor = registry
+            .get(d.solver)
+            .map_err(|e| cx.error(d.span.clone(), "solvers", e.to_string()))?;
+        let mut base = overrides.get(d.solver).cloned().unwrap_or_default();
+        for (k, v) in &d.own {
+            base.insert(k.get_ref().clone(), v.clone());
+        }
+        let own: Vec<&SolverSweep> = sweeps.iter().filter(|s| s.solver == d.solver).collect();
+        for s in &own {
+            if let Some((k, _)) = d.own.iter().find(|(k, _)| k.get_ref() == s.parameter) {
+                return Err(cx.error(
+                    k.span(),
+                    &format!("variant.{}.{}", d.name, s.parameter),
+                    format!(
+                        "is set here and swept as {}; set it or sweep it, not both",
+                        s.entry.key
+                    ),
+                ));
+            }
+        }
+        // The product of the swept values, the first key slowest (as the cells are).
+        let mut combinations: Vec<Vec<(usize, Value)>> = vec![Vec::new()];
+        for (i, s) in own.iter().enumerate() {
+            combinations = combinations
+                .into_iter()
+                .flat_map(|c| {
+                    s.values.iter().map(move |v| {
+                        let mut next = c.clone();
+                        next.push((i, *v));
+                        next
+                    })
+                })
+                .collect();
+        }
+        for combination in combinations {
+            let mut values = base.clone();
+            let mut swept = Vec::new();
+            let mut label = Vec::new();
+            for &(i, v) in &combination {
+                values.insert(own[i].parameter.to_string(), v.to_json());
+                swept.push((format!("{}_{}", d.solver, own[i].parameter), v));
+                label.push(format!("{}={v}", own[i].parameter));
+            }
+            let name = if label.is_empty() {
+                d.name.clone()
+            } else {
+                format!("{}@{}", d.name, label.join(","))
+            };
+            let parameters = descriptor.resolve(&values).map_err(|e| {
+                let parameter = super::checks::registry_error_parameter(&e).unwrap_or("");
+                // Point at the key that set the refused value: the variant's own, the swept
+                // one, or the configuration as a whole.
+                let (span, key) =
+                    if let Some((k, _)) = d.own.iter().find(|(k, _)| k.get_ref() == parameter) {
+                        (k.span(), format!("variant.{}.{parameter}", d.name))
+                    } else if let Some(s) = own.iter().find(|s| s.parameter == parameter) {
+                        (s.entry.key_span.clone(), format!("sweep.{}", s.entry.key))
+                    } else {
+                        (d.span.clone(), format!("variant.{}", d.name))
+                    };
+                cx.error(span, &key, format!("configuration {name}: {e}"))
+            })?;
+            variants.push(Variant {
+                name,
+                solver: d.solver,
+                parameters,
+                swept,
+                own_keys: d.own.iter().map(|(k, _)| k.get_ref().clone()).collect(),
+            });
+        }
+    }
+    Ok(variants)
+}
+
+/// The sweep's solver keys, split from its generator keys.
+pub(super) fn solver_sweeps<'e>(
+    registry: &Registry,
+    entries: &'e [SweepEntry],
+    sweep: &[(String, Vec<Value>)],
+) -> Vec<SolverSweep<'e>> {
+    entries
+        .iter()
+        .filter_map(|entry| match SweepKey::parse(registry, &entry.key)? {
+            SweepKey::Solver { solver, parameter } => {
+                let column = format!("{solver}_{parameter}");
+                let values = sweep.iter().find(|(c, _)| *c == column)?.1.clone();
+                Some(SolverSweep {
+                    entry,
+                    solver,
+                    parameter,
+                    values,
+                })
+            }
+            SweepKey::Generator(_) => None,
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::manifest::{parse, Experiment, ManifestError};
+    use std::sync::Arc;
+    use uav_coalitions_solvers::Registry;
+
+    const BASE: &str = r#"
+name = "v"
+repetitions = 2
+solvers = ["ptcfa", "pso"]
+
+[solver.pso]
+swarm_size = 12
+
+[[variant]]
+name = "pso-400"
+solver = "pso"
+iterations = 400
+
+[sweep]
+uavs = [3, 4]
+"#;
+
+    fn parsed(text: &str) -> Result<Experiment, ManifestError> {
+        parse("v.toml", text, &Arc::new(Registry::builtin()))
+    }
+
+    fn names(e: &Experiment) -> Vec<&str> {
+        e.variants.iter().map(|v| v.name.as_str()).collect()
+    }
+
+    #[test]
+    fn declared_configurations_layer_their_parameters() {
+        let e = parsed(BASE).unwrap();
+        assert_eq!(names(&e), ["ptcfa", "pso", "pso-400"]);
+        assert_eq!(e.solvers, ["ptcfa", "pso"], "each solver once");
+        let own = &e.variants[2];
+        assert_eq!(own.solver, "pso");
+        assert_eq!(own.parameters["iterations"], 400, "its own key");
+        assert_eq!(own.parameters["swarm_size"], 12, "the [solver.pso] table");
+        assert_eq!(own.own_keys, ["iterations"]);
+        assert_ne!(e.variants[1].parameters["iterations"], 400, "the default");
+        assert_eq!(own.column("pso_iterations"), Some(&400.into()));
+        assert_eq!(own.column("alns_iterations"), None);
+        // Only variants, no shorthand list.
+        let e = parsed(&BASE.replace("solvers = [\"ptcfa\", \"pso\"]\n", "")).unwrap();
+        assert_eq!(names(&e), ["pso-400"]);
+    }
+
+    #[test]
+    fn a_swept_parameter_expands_every_configuration_of_its_solver_only() {
+        let text = BASE.replace("uavs = [3, 4]", "uavs = [3, 4]\npso.inertia = [0.5, 0.6]");
+        let e = parsed(&text).unwrap();
+        assert_eq!(
+            names(&e),
+            [
+                "ptcfa",
+                "pso@inertia=0.5",
+                "pso@inertia=0.6",
+                "pso-400@inertia=0.5",
+                "pso-400@inertia=0.6"
+            ]
+        );
+        assert_eq!(e.cells().len(), 2, "the uavs only");
+        let v = &e.variants[4];
+        assert_eq!(
+            v.swept,
+            [("pso_inertia".to_string(), super::Value::Float(0.6))]
+        );
+        assert_eq!(
+            (
+                v.parameters["iterations"].as_u64(),
+                v.parameters["inertia"].as_f64()
+            ),
+            (Some(400), Some(0.6))
+        );
+        // Two swept keys: the product, the first key (sorted) slowest.
+        let two = text.replace(
+            "pso.inertia = [0.5, 0.6]",
+            "pso.inertia = [0.5, 0.6]\npso.social = [1, 2]",
+        );
+        let e = parsed(&two).unwrap();
+        assert_eq!(e.variants.len(), 1 + 2 * 4);
+        assert_eq!(e.variants[2].name, "pso@inertia=0.5,social=2");
+    }
+
+    #[test]
+    fn bad_configurations_name_their_key_and_line() {
+        let err = |text: &str| parsed(text).unwrap_err();
+        let e = err(&BASE.replace("name = \"pso-400\"\n", ""));
+        assert_eq!(e.key, "variant.name", "{e}");
+        let e = err(&BASE.replace("solver = \"pso\"\niterations", "iterations"));
+        assert_eq!(e.key, "variant.solver", "{e}");
+        let e = err(&BASE.replace("\"pso-400\"", "\"pso 400\""));
+        assert_eq!((e.key.as_str(), e.line), ("variant.name", 10), "{e}");
+        let e = err(&BASE.replace("\"pso-400\"", "\"pso@400\""));
+        assert_eq!(e.key, "variant.name", "{e}");
+        let e = err(&BASE.replace("\"pso-400\"", "\"pso\""));
+        assert!(e.message.contains("named 'pso' already"), "{e}");
+        let e = err(&BASE.replace("\"pso-400\"", "\"ocfa\""));
+        assert!(e.message.contains("another solver"), "{e}");
+        let e = err(&BASE.replace("\"pso-400\"", "\"bound\""));
+        assert!(e.message.contains("another solver"), "{e}");
+        let e = err(&BASE.replace("solver = \"pso\"\n", "solver = \"psoo\"\n"));
+        assert_eq!(e.key, "variant.pso-400.solver", "{e}");
+        assert!(e.message.contains("pso"), "a near miss is named: {e}");
+        let e = err(&BASE.replace("iterations = 400", "iteration = 400"));
+        assert_eq!(
+            (e.key.as_str(), e.line),
+            ("variant.pso-400.iteration", 12),
+            "{e}"
+        );
+        let e = err(&BASE.replace("iterations = 400", "iterations = 0"));
+        assert_eq!(
+            (e.key.as_str(), e.line),
+            ("variant.pso-400.iterations", 12),
+            "{e}"
+        );
+        let e = err(&BASE.replace("iterations = 400", "iterations = \"many\""));
+        assert_eq!(e.key, "variant.pso-400.iterations", "{e}");
+        let e = err(&BASE.replace("uavs = [3, 4]", "pso.iterations = [5, 10]"));
+        assert_eq!(e.key, "variant.pso-400.iterations", "set and swept: {e}");
+        assert!(e.message.contains("not both"), "{e}");
+        let e = err(&BASE.replace("uavs = [3, 4]", "pso.inertia = [0.5, -1.0]"));
+        assert_eq!(e.key, "sweep.pso.inertia", "{e}");
+        let e = err(&BASE.replace("uavs = [3, 4]", "alns.iterations = [5]"));
+        assert_eq!(e.key, "sweep.alns.iterations", "{e}");
+        let e = err(&BASE.replace(
+            "solvers = [\"ptcfa\", \"pso\"]",
+            "solvers = [\"ptcfa\", \"ptcfa\"]",
+        ));
+        assert!(e.message.contains("twice"), "{e}");
+        let e = err(&BASE.replace("name = \"pso-400\"", "name = 400"));
+        assert_eq!(e.key, "variant.name", "{e}");
+    }
+
+    #[test]
+    fn a_gap_adds_its_reference_oracle_unless_one_is_named_so() {
+        let gap = "name = \"g\"\nkind = \"gap\"\nrepetitions = 1\nsolvers = [\"ptcfa\"]\n\
+                   [[variant]]\nname = \"oracle-plain\"\nsolver = \"oracle\"\nprune = false\n\
+                   [sweep]\nuavs = [3]\nlocations = [3]\n";
+        let e = parsed(gap).unwrap();
+        assert_eq!(names(&e), ["ptcfa", "oracle-plain"]);
+        let reference = e.gap_oracle.as_ref().expect("the reference oracle");
+        assert_eq!(
+            (reference.name.as_str(), reference.solver),
+            ("oracle", "oracle")
+        );
+        let units: Vec<String> = crate::runner::units(&e, e.cells())
+            .into_iter()
+            .map(|u| u.variant)
+            .collect();
+        assert_eq!(units, ["ptcfa", "oracle-plain", "oracle", "bound"]);
+        let listed = gap.replace("solvers = [\"ptcfa\"]", "solvers = [\"ptcfa\", \"oracle\"]");
+        let e = parsed(&listed).unwrap();
+        assert!(e.gap_oracle.is_none(), "the listed oracle is the reference");
+        assert_eq!(crate::runner::units(&e, e.cells()).len(), 4);
+    }
+}
