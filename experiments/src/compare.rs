@@ -4,7 +4,9 @@
 //! rank-biserial correlation.
 //!
 //! A pair is one instance (cell, repetition, instance seed) and one objective: the baseline's
-//! and the configuration's values of the metric, both from complete missions. Lower is better for
+//! and the configuration's values of the metric, both from complete missions. A configuration
+//! run with several solver seeds enters with its mean over them ([`instance_means`]), so an
+//! instance counts once whatever `solver_seeds` is. Lower is better for
 //! every metric, so a *win* is a smaller value than the baseline's. An instance where either
 //! side did not complete (refused, incomplete, no instance) is left out, and the table says how
 //! many and why. The Holm family is the per-cell rows of one table; the all-cells rows are a
@@ -25,6 +27,8 @@ pub struct Observation {
     pub seed: u64,
     /// The configuration's name.
     pub variant: String,
+    /// Which of its solver seeds (see [`instance_means`]).
+    pub solver_rep: usize,
     pub objective: String,
     pub status: String,
     pub value: Option<f64>,
@@ -38,6 +42,7 @@ impl Observation {
             rep: row.rep,
             seed: row.seed,
             variant: row.variant.clone(),
+            solver_rep: row.solver_rep,
             objective: row.objective.clone(),
             status: row.status.clone(),
             value: row.metric(metric).filter(|_| row.is_complete()),
@@ -181,6 +186,47 @@ fn pair_row(
     }
 }
 
+/// One observation per (instance, configuration, objective): with several solver seeds, the
+/// mean of the seeds' values in seed order, and no value (with the first failing seed's
+/// status) when any seed did not complete — a configuration is paired on an instance only
+/// where every one of its runs there completed. With one seed each, the observations as they
+/// are. Order: first appearance.
+pub fn instance_means(observations: &[Observation]) -> Vec<Observation> {
+    type Key<'o> = (usize, usize, u64, &'o str, &'o str);
+    let mut index: std::collections::HashMap<Key<'_>, usize> = Default::default();
+    let mut groups: Vec<Vec<&Observation>> = Vec::new();
+    for o in observations {
+        let key = (
+            o.cell,
+            o.rep,
+            o.seed,
+            o.variant.as_str(),
+            o.objective.as_str(),
+        );
+        let i = *index.entry(key).or_insert_with(|| {
+            groups.push(Vec::new());
+            groups.len() - 1
+        });
+        groups[i].push(o);
+    }
+    groups
+        .into_iter()
+        .map(|mut group| {
+            group.sort_by_key(|o| o.solver_rep);
+            let failed = group.iter().find(|o| o.value.is_none());
+            let values: Vec<f64> = group.iter().filter_map(|o| o.value).collect();
+            Observation {
+                solver_rep: 0,
+                status: failed.unwrap_or(&group[0]).status.clone(),
+                value: failed
+                    .is_none()
+                    .then(|| values.iter().sum::<f64>() / values.len() as f64),
+                ..group[0].clone()
+            }
+        })
+        .collect()
+}
+
 /// The configurations of the observations in order of first appearance (unit order), the bound
 /// aside.
 pub fn variants_of(observations: &[Observation]) -> Vec<String> {
@@ -207,6 +253,7 @@ pub fn compare(
     if observations.is_empty() {
         return Err(CompareError::NoRows);
     }
+    let observations = &instance_means(observations);
     let objectives: Vec<&str> = experiment.objectives.iter().map(|o| o.as_str()).collect();
     let objective = spec
         .objective
@@ -425,6 +472,7 @@ mod tests {
             rep,
             seed: (cell * 10 + rep) as u64,
             variant: variant.into(),
+            solver_rep: 0,
             objective: "mission-time".into(),
             status: if value.is_some() {
                 "heuristic"
@@ -475,6 +523,34 @@ mod tests {
         assert_eq!(all.method, Method::Permutation);
         assert!((all.p_value - 2.0 / 128.0).abs() < 1e-12);
         assert!((all.median_ratio - 99.0 / 101.0).abs() < 0.02);
+    }
+
+    #[test]
+    fn solver_seeds_enter_as_their_mean_and_an_instance_counts_once() {
+        let seeded = |rep: usize, solver_rep: usize, value: Option<f64>| Observation {
+            solver_rep,
+            ..obs(0, rep, "pso", value)
+        };
+        let o = vec![
+            obs(0, 0, "ptcfa", Some(100.0)),
+            seeded(0, 1, Some(90.0)),
+            seeded(0, 0, Some(80.0)),
+            seeded(0, 2, Some(70.0)),
+            obs(0, 1, "ptcfa", Some(100.0)),
+            seeded(1, 0, Some(80.0)),
+            seeded(1, 1, None),
+        ];
+        let means = instance_means(&o);
+        assert_eq!(means.len(), 4);
+        assert_eq!(means[1].value, Some(80.0), "(80 + 90 + 70) / 3");
+        assert_eq!(
+            (means[3].value, means[3].status.as_str()),
+            (None, "incomplete")
+        );
+        let c = compare(&experiment(), &o, &CompareSpec::default()).unwrap();
+        let all = c.rows.iter().find(|r| r.cell.is_none()).unwrap();
+        assert_eq!((all.n, all.left_out, all.wins), (1, 1, 1));
+        assert_eq!(all.left_out_reasons, "pso incomplete ×1");
     }
 
     #[test]

@@ -89,6 +89,13 @@ pub fn results_frame(experiment: &Experiment, rows: &[ResultRow]) -> PolarsResul
         ),
         s("solver", &|r| r.solver.clone()),
         s("variant", &|r| r.variant.clone()),
+        u("solver_rep", &|r| r.solver_rep as u64),
+        Column::new(
+            "solver_seed".into(),
+            rows.iter()
+                .map(|r| r.solver_seed.unwrap_or(r.seed))
+                .collect::<Vec<u64>>(),
+        ),
         s("objective", &|r| r.objective.clone()),
         u("uavs", &|r| r.uavs as u64),
         u("locations", &|r| r.locations as u64),
@@ -154,8 +161,12 @@ pub struct SummaryRow {
     pub not_proven: usize,
     /// Every row's status with its count (`optimal 98, budget-exceeded 2`).
     pub statuses: String,
-    /// Per metric: (mean, std, ci95), over the averaged rows.
+    /// Per metric: (mean, std, ci95), over the averaged rows (every instance × solver seed).
     pub metrics: Vec<(String, (f64, f64, f64))>,
+    /// The spread due to the solver's seeds: over the instances with two complete seeds or
+    /// more, the mean of the mission time's sample standard deviation across seeds (NaN
+    /// without such an instance: one solver seed, or an unseeded solver).
+    pub seed_std: f64,
 }
 
 impl SummaryRow {
@@ -217,6 +228,7 @@ pub fn summarise(experiment: &Experiment, rows: &[ResultRow]) -> Vec<SummaryRow>
                 .collect::<Vec<_>>()
                 .join(", ");
             SummaryRow {
+                seed_std: seed_spread(&complete),
                 cell,
                 parameters: parameters
                     .iter()
@@ -241,6 +253,26 @@ pub fn summarise(experiment: &Experiment, rows: &[ResultRow]) -> Vec<SummaryRow>
         })
         .collect()
 }
+
+/// The mean over instances of the mission time's standard deviation across solver seeds (see
+/// [`SummaryRow::seed_std`]); `rows` are one group's complete rows.
+fn seed_spread(rows: &[&&ResultRow]) -> f64 {
+    let mut by_instance: std::collections::BTreeMap<usize, Vec<f64>> = Default::default();
+    for r in rows {
+        if let Some(t) = r.mission_time {
+            by_instance.entry(r.rep).or_default().push(t);
+        }
+    }
+    let spreads: Vec<f64> = by_instance
+        .values()
+        .filter(|v| v.len() >= 2)
+        .map(|v| mean_std_ci(v).1)
+        .collect();
+    mean_std_ci(&spreads).0
+}
+
+/// The summary column of [`SummaryRow::seed_std`], written when a run has several solver seeds.
+pub const SEED_STD_COLUMN: &str = "mission_time_seed_std";
 
 /// The summary as a polars frame; each parameter column has its declared type (integer counts
 /// stay integers, as in the results table).
@@ -317,6 +349,15 @@ pub fn summary_frame(experiment: &Experiment, summary: &[SummaryRow]) -> PolarsR
             .map(|s| s.statuses.clone())
             .collect::<Vec<String>>(),
     ));
+    if experiment.solver_seeds > 1 {
+        columns.push(Column::new(
+            SEED_STD_COLUMN.into(),
+            summary
+                .iter()
+                .map(|s| s.seed_std.is_finite().then_some(s.seed_std))
+                .collect::<Vec<Option<f64>>>(),
+        ));
+    }
     for (m, metric) in METRICS.iter().enumerate() {
         for (suffix, pick) in [("mean", 0usize), ("std", 1), ("ci95", 2)] {
             let values: Vec<Option<f64>> = summary
@@ -373,6 +414,11 @@ pub fn read_summary(experiment: &Experiment, path: &Path) -> anyhow::Result<Vec<
     } else {
         vec![None; table.height()]
     };
+    let seed_std = if table.has(SEED_STD_COLUMN) {
+        numbers(SEED_STD_COLUMN)?
+    } else {
+        vec![f64::NAN; table.height()]
+    };
     let (solver, objective) = (texts("solver")?, texts("objective")?);
     // Folders written before configurations existed have one per solver, named as it.
     let variant = if table.has("variant") {
@@ -382,6 +428,7 @@ pub fn read_summary(experiment: &Experiment, path: &Path) -> anyhow::Result<Vec<
     };
     Ok((0..table.height())
         .map(|i| SummaryRow {
+            seed_std: seed_std[i],
             cell: cell[i],
             parameters: names
                 .iter()

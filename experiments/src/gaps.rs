@@ -97,14 +97,33 @@ pub fn gap_statistics(objective: Objective, rows: &[ResultRow]) -> Vec<CellGaps>
     let mut gaps: BTreeMap<(usize, String), CellGaps> = BTreeMap::new();
     for ((cell, _), instance) in rows_by_instance(rows) {
         let refs = InstanceReferences::of(objective, &instance);
-        let mut values: Vec<(String, usize, usize, f64)> = instance
+        // One value per configuration: the mean over its complete solver seeds (seed order).
+        let mut values: Vec<(String, usize, usize, f64)> = Vec::new();
+        let mut seeds: Vec<usize> = Vec::new();
+        let mut runs: Vec<&&ResultRow> = instance
             .iter()
             .filter(|r| r.variant != BOUND && r.variant != ORACLE)
             .filter(|r| r.objective == objective.as_str() && r.is_complete())
-            .filter_map(|r| {
-                objective_value(objective, r).map(|v| (r.variant.clone(), r.uavs, r.locations, v))
-            })
             .collect();
+        runs.sort_by_key(|r| r.solver_rep); // stable: configurations keep their order
+        for r in runs {
+            let Some(v) = objective_value(objective, r) else {
+                continue;
+            };
+            match values.iter().position(|(name, ..)| *name == r.variant) {
+                Some(i) => {
+                    values[i].3 += v;
+                    seeds[i] += 1;
+                }
+                None => {
+                    values.push((r.variant.clone(), r.uavs, r.locations, v));
+                    seeds.push(1);
+                }
+            }
+        }
+        for (value, n) in values.iter_mut().zip(&seeds) {
+            value.3 /= *n as f64;
+        }
         if let (Some(best), Some(first)) = (refs.best_known, instance.first()) {
             values.push((BEST_KNOWN.into(), first.uavs, first.locations, best));
         }

@@ -45,6 +45,8 @@ fn curves(
     objective: &str,
     score: impl Fn(f64, &BTreeMap<&str, &Observation>, f64) -> f64,
 ) -> Curves {
+    // One value per instance and configuration: the mean over its solver seeds.
+    let observations = &crate::compare::instance_means(observations);
     let solvers = variants_of(observations);
     let mut values: Vec<Vec<f64>> = vec![Vec::new(); solvers.len()];
     let mut count = 0;
@@ -328,6 +330,7 @@ mod tests {
             rep,
             seed: rep as u64,
             variant: solver.into(),
+            solver_rep: 0,
             objective: "mission-time".into(),
             status: status.into(),
             value,

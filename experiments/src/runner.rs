@@ -31,6 +31,14 @@ pub struct ResultRow {
     /// written before configurations existed have none: read as the solver's name.
     #[serde(default)]
     pub variant: String,
+    /// Which of the configuration's solver seeds ran (0 to `solver_seeds` − 1; always 0 for an
+    /// unseeded solver).
+    #[serde(default)]
+    pub solver_rep: usize,
+    /// The seed of the solve's own draws ([`crate::seeds::solver_seed`]); journals written
+    /// before solver seeds existed have none: read as the instance seed, which it was.
+    #[serde(default)]
+    pub solver_seed: Option<u64>,
     pub objective: String,
     pub uavs: usize,
     pub locations: usize,
@@ -124,6 +132,8 @@ impl ResultRow {
             seed,
             solver: unit.solver.clone(),
             variant: unit.variant.clone(),
+            solver_rep: unit.solver_rep,
+            solver_seed: Some(crate::seeds::solver_seed(seed, unit.solver_rep)),
             objective: unit.objective.as_str().into(),
             uavs: g.uavs,
             locations: g.locations,
@@ -204,6 +214,8 @@ pub struct Unit {
     /// The configuration's name ([`BOUND`] for a gap's bound).
     pub variant: String,
     pub solver: String,
+    /// Which solver seed ([`crate::seeds::solver_seed`]).
+    pub solver_rep: usize,
     pub objective: Objective,
 }
 
@@ -259,31 +271,34 @@ pub fn status_counts<'a>(rows: impl IntoIterator<Item = &'a ResultRow>) -> Vec<S
 pub const BOUND: &str = "bound";
 
 /// Every unit of an experiment, in order: cell, repetition, configuration (a gap's bound
-/// last), objective.
+/// last), solver seed, objective.
 pub fn units(experiment: &Experiment, cells: &[Cell]) -> Vec<Unit> {
     let mut units = Vec::new();
     for cell in cells {
         for rep in 0..experiment.repetitions {
-            let mut push = |variant: &str, solver: &str, objective: Objective| {
+            let mut push = |variant: &str, solver: &str, solver_rep: usize, objective| {
                 units.push(Unit {
                     index: units.len(),
                     cell: cell.index,
                     rep,
                     variant: variant.to_string(),
                     solver: solver.to_string(),
+                    solver_rep,
                     objective,
                 })
             };
             for variant in experiment.cell_variants(cell) {
-                for &objective in &experiment.objectives {
-                    push(&variant.name, variant.solver, objective);
+                for solver_rep in 0..experiment.seeds_of(variant) {
+                    for &objective in &experiment.objectives {
+                        push(&variant.name, variant.solver, solver_rep, objective);
+                    }
                 }
             }
             // The LP bound is on mission time only.
             if experiment.kind == Kind::Gap
                 && experiment.objectives.contains(&Objective::MissionTime)
             {
-                push(BOUND, BOUND, Objective::MissionTime);
+                push(BOUND, BOUND, 0, Objective::MissionTime);
             }
         }
     }
@@ -325,9 +340,11 @@ fn run_unit(
     let parameters = experiment
         .variant(&unit.variant)
         .map_or(&no_parameters, |v: &Variant| &v.parameters);
-    // The same instance, solver, parameters and objective give the same measurement.
+    let solver_seed = crate::seeds::solver_seed(seed, unit.solver_rep);
+    // The same instance, solver, parameters, solver seed and objective give the same
+    // measurement.
     let key = format!(
-        "{}|{seed}|{}|{}|{}",
+        "{}|{seed}|{}|{}|{solver_seed}|{}",
         serde_json::to_string(&cell.generator)?,
         unit.solver,
         serde_json::to_string(parameters)?,
@@ -362,9 +379,9 @@ fn run_unit(
         row.compute_ms = Some(bound.compute_ms);
     } else {
         let solver = experiment.registry.get(&unit.solver)?.build(parameters)?;
-        // The instance seed drives the solver's own draws: they follow the instance, never
-        // the list of solvers, the thread count or the shard.
-        let mut context = SolveContext::new(unit.objective).with_seed(seed);
+        // The solver seed (the instance seed for the first) drives the solver's own draws:
+        // they follow the instance, never the list of solvers, the thread count or the shard.
+        let mut context = SolveContext::new(unit.objective).with_seed(solver_seed);
         context.interrupt = options.interrupt;
         match solver.solve(&scenario, &context) {
             // A solve cut short by the interrupt is no measurement: it is neither journaled
@@ -432,6 +449,7 @@ fn read_journal(path: &Path) -> anyhow::Result<Journal> {
                 if row.variant.is_empty() {
                     row.variant = row.solver.clone();
                 }
+                row.solver_seed.get_or_insert(row.seed);
                 journal.rows.push(row);
             }
             // A run killed mid-write leaves a torn last line: resume drops it.
@@ -531,11 +549,12 @@ pub fn execute_units(
                             return e;
                         }
                         e.context(format!(
-                            "unit {} (cell {}, repetition {}, configuration {}, objective {})",
+                            "unit {} (cell {}, repetition {}, configuration {}, solver seed {}, objective {})",
                             unit.index,
                             cells[unit.cell].describe(),
                             unit.rep,
                             unit.variant,
+                            unit.solver_rep,
                             unit.objective
                         ))
                     },

@@ -19,6 +19,14 @@
 //! ([`PAIRABLE`]). The cell whose paired settings are the manifest's own keeps its version-1
 //! seeds. A manifest without `pair_over` is version 1, and its seeds are exactly as before.
 //!
+//! **Solver seeds** (both versions): a solve's own draws come from its solver seed. Solver seed
+//! 0 of an instance is the instance seed itself (as every run had before `solver_seeds`
+//! existed); solver seed `k ≥ 1` is `derive_seed(instance_seed, [fnv1a64("solver-seed"), k])`
+//! ([`solver_seed`]). A manifest's `solver_seeds = K` runs each seeded configuration with
+//! seeds 0 to K − 1 on every instance; unseeded ones (PTCFA, OCFA, the oracle) run once. So
+//! `solver_seeds = 1`, the default, gives exactly the seeds of before, and raising K only adds
+//! runs.
+//!
 //! ```
 //! use uav_coalitions::GeneratorSettings;
 //! use uav_coalitions_lab::seeds::{instance_seed, SEED_CONTRACT};
@@ -122,9 +130,42 @@ pub fn instance_seed(master: u64, settings: &GeneratorSettings, rep: usize) -> u
     uav_coalitions::derive_seed(master, &[fnv1a64(key.as_bytes()), rep as u64])
 }
 
+/// The tag that keeps solver seeds apart from every other derivation of an instance seed.
+const SOLVER_SEED_DOMAIN: &[u8] = b"solver-seed";
+
+/// Most solver seeds a manifest may ask for per instance (`solver_seeds`).
+pub const MAX_SOLVER_SEEDS: usize = 1000;
+
+/// Solver seed `k` of the instance with `instance_seed`: the instance seed itself for `k = 0`,
+/// a derived one beyond (see the module docs).
+pub fn solver_seed(instance_seed: u64, k: usize) -> u64 {
+    if k == 0 {
+        return instance_seed;
+    }
+    uav_coalitions::derive_seed(instance_seed, &[fnv1a64(SOLVER_SEED_DOMAIN), k as u64])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn solver_seed_0_is_the_instance_seed_and_the_others_are_pinned() {
+        let instance = 15_769_713_210_398_517_220;
+        assert_eq!(solver_seed(instance, 0), instance);
+        let seeds: Vec<u64> = (1..4).map(|k| solver_seed(instance, k)).collect();
+        // Computed once by a separate copy of the derivation (splitmix64 steps, FNV-1a tag).
+        assert_eq!(
+            seeds,
+            [
+                3_709_708_676_976_706_617,
+                14_965_530_941_791_809_878,
+                14_967_975_361_344_481_406
+            ]
+        );
+        assert!(!seeds.contains(&instance));
+        assert_ne!(solver_seed(instance + 1, 1), seeds[0]);
+    }
 
     #[test]
     fn a_manifest_pairs_its_cells_along_the_settings_it_names() {

@@ -372,8 +372,9 @@ fn a_failing_unit_stops_the_run_naming_it_and_keeps_the_finished_rows() {
     let e = uav_coalitions_lab::execute(&experiment, &out, &options, None).unwrap_err();
     let message = format!("{e:#}");
     assert!(
-        message.contains("unit 30 (cell uavs=6, repetition 0, configuration fails-on-large")
-            && message.contains("the backend gave up"),
+        message.contains(
+            "unit 30 (cell uavs=6, repetition 0, configuration fails-on-large, solver seed 0"
+        ) && message.contains("the backend gave up"),
         "{message}"
     );
     // The first cell's rows were journaled before the failure, and no later unit ran.
@@ -821,4 +822,74 @@ fn a_swept_solver_parameter_makes_configurations_that_compare_never_pools() {
     let o = uavc(&["compare", out.to_str().unwrap(), "--baseline", "pso"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("pso@iterations=10"), "{}", stderr(&o));
+}
+
+/// `solver_seeds = K` runs each seeded configuration K times per instance: its first seed is
+/// the instance seed (the rows of a one-seed run, unchanged), unseeded configurations run once,
+/// and `compare` pairs each instance once (the mean over the seeds).
+#[test]
+fn solver_seeds_add_runs_and_keep_the_first_seed_as_it_was() {
+    let dir = tempfile::tempdir().unwrap();
+    let one = "name = \"seeds\"\nrepetitions = 3\nseed = 8\nsolvers = [\"ptcfa\", \"pso\"]\n\
+               [generator]\nuavs = 3\nlocations = 4\n[solver.pso]\niterations = 10\n";
+    let (out_one, _) = support::run_manifest(dir.path(), one);
+    let three_dir = tempfile::tempdir().unwrap();
+    let three = one.replace("repetitions = 3", "repetitions = 3\nsolver_seeds = 3");
+    let (out_three, _) = support::run_manifest(three_dir.path(), &three);
+    let read = |out: &Path| -> Vec<std::collections::HashMap<String, String>> {
+        let text = std::fs::read_to_string(out.join("results.csv")).unwrap();
+        let mut lines = text.lines();
+        let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+        lines
+            .map(|l| {
+                header
+                    .iter()
+                    .cloned()
+                    .zip(l.split(',').map(String::from))
+                    .collect()
+            })
+            .collect()
+    };
+    let (a, b) = (read(&out_one), read(&out_three));
+    assert_eq!((a.len(), b.len()), (3 * 2, 3 * (1 + 3)));
+    let measured = |r: &std::collections::HashMap<String, String>| {
+        let keep = [
+            "variant",
+            "seed",
+            "status",
+            "mission_time",
+            "coalition_time",
+            "total_distance",
+        ];
+        keep.map(|k| r[k].clone())
+    };
+    let first_seed: Vec<_> = b
+        .iter()
+        .filter(|r| r["solver_rep"] == "0")
+        .map(measured)
+        .collect();
+    assert_eq!(first_seed, a.iter().map(measured).collect::<Vec<_>>());
+    for r in &b {
+        if r["solver"] == "ptcfa" {
+            assert_eq!(r["solver_rep"], "0", "unseeded: once");
+        }
+        if r["solver_rep"] == "0" {
+            assert_eq!(r["solver_seed"], r["seed"]);
+        } else {
+            assert_ne!(r["solver_seed"], r["seed"]);
+        }
+    }
+    let summary = std::fs::read_to_string(out_three.join("summary.csv")).unwrap();
+    assert!(summary
+        .lines()
+        .next()
+        .unwrap()
+        .contains("mission_time_seed_std"));
+    let o = uavc(&["compare", out_three.to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rows: Vec<serde_json::Value> = serde_json::from_slice(&o.stdout).unwrap();
+    for r in rows.iter().filter(|r| r["cell"].is_null()) {
+        let counted = r["n"].as_u64().unwrap() + r["left_out"].as_u64().unwrap();
+        assert_eq!(counted, 3, "each instance once: {r}");
+    }
 }

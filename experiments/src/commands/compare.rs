@@ -59,6 +59,12 @@ impl ResultsTable {
         } else {
             table.required("solver", text, "a solver name")?
         };
+        // Folders written before solver seeds existed ran one each.
+        let solver_rep = if table.has("solver_rep") {
+            table.required("solver_rep", count, "a count")?
+        } else {
+            vec![0; table.height()]
+        };
         let objective = table.required(
             "objective",
             |t| t.parse::<Objective>().ok().map(|_| t.to_string()),
@@ -84,6 +90,7 @@ impl ResultsTable {
                     rep: rep[i] as usize,
                     seed: seed[i],
                     variant: variant[i].clone(),
+                    solver_rep: solver_rep[i] as usize,
                     objective: objective[i].clone(),
                     status: status[i].clone(),
                     value: value[i].filter(|_| complete),

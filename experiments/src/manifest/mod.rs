@@ -207,6 +207,9 @@ pub struct Experiment {
     /// Generator settings along which the instances are held fixed (`pair_over`; seed
     /// contract version 2, see [`crate::seeds`]).
     pub pair_over: Vec<String>,
+    /// Solver seeds per instance for each seeded configuration (`solver_seeds`, default 1;
+    /// see [`crate::seeds::solver_seed`]).
+    pub solver_seeds: usize,
     /// Every cell of the sweep, checked at parse time.
     cells: Vec<Cell>,
 }
@@ -410,6 +413,7 @@ pub fn parse(
             parameters,
             swept: Vec::new(),
             own_keys: Vec::new(),
+            seeded: false,
         })
     } else {
         None
@@ -447,6 +451,22 @@ pub fn parse(
         source: text.to_string(),
         repetitions_override: None,
         pair_over: paired(&cx, &raw.pair_over)?,
+        solver_seeds: match &raw.solver_seeds {
+            None => 1,
+            Some(k) => {
+                let max = crate::seeds::MAX_SOLVER_SEEDS;
+                match usize::try_from(*k.get_ref()) {
+                    Ok(n) if (1..=max).contains(&n) => n,
+                    _ => {
+                        return Err(cx.error(
+                            k.span(),
+                            "solver_seeds",
+                            format!("must be 1 to {max}, got {}", k.get_ref()),
+                        ))
+                    }
+                }
+            }
+        },
         cells: Vec::new(),
     };
     units_within_limit(
@@ -512,6 +532,14 @@ pub fn parse(
                 "a trace experiment draws one mission: its sweep must have one cell, not {}",
                 experiment.cells.len()
             ),
+        ));
+    }
+    if matches!(kind, Kind::Trace | Kind::Energy) && experiment.solver_seeds != 1 {
+        let span = raw.solver_seeds.as_ref().map_or(0..0, |k| k.span());
+        return Err(cx.error(
+            span,
+            "solver_seeds",
+            "a trace or energy experiment runs each solver once: solver_seeds must be 1",
         ));
     }
     if kind == Kind::Trace && reps != 1 {
@@ -615,11 +643,22 @@ impl Experiment {
 
     /// Units run per repetition of a cell: every configuration (the gap's oracle included)
     /// with every objective, and a gap's bound unit.
-    fn units_per_repetition(&self) -> usize {
+    pub(crate) fn units_per_repetition(&self) -> usize {
         let bound = usize::from(
             self.kind == Kind::Gap && self.objectives.contains(&Objective::MissionTime),
         );
-        self.run_variants().count().max(1) * self.objectives.len() + bound
+        let runs: usize = self.run_variants().map(|v| self.seeds_of(v)).sum();
+        runs.max(1) * self.objectives.len() + bound
+    }
+
+    /// How many solver seeds `variant` runs with on each instance: [`Self::solver_seeds`] if
+    /// it is seeded, else one.
+    pub fn seeds_of(&self, variant: &Variant) -> usize {
+        if variant.seeded {
+            self.solver_seeds
+        } else {
+            1
+        }
     }
 
     /// Every configuration that runs: the declared ones, then a gap's added oracle.

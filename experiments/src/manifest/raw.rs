@@ -43,6 +43,8 @@ pub(super) struct RawManifest {
     pub(super) compare: Option<Spanned<RawCompare>>,
     #[serde(default)]
     pub(super) pair_over: Option<Spanned<Vec<Spanned<String>>>>,
+    #[serde(default)]
+    pub(super) solver_seeds: Option<Spanned<i64>>,
 }
 
 /// The `[compare]` table: a paired comparison written beside the results.

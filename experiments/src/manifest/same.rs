@@ -63,6 +63,13 @@ impl Experiment {
             })
             .or_else(|| {
                 differs(
+                    "solver_seeds",
+                    self.solver_seeds.to_string(),
+                    stored.solver_seeds.to_string(),
+                )
+            })
+            .or_else(|| {
+                differs(
                     "pair_over",
                     debug(&self.pair_over),
                     debug(&stored.pair_over),

@@ -31,6 +31,8 @@ pub struct Variant {
     pub swept: Vec<(String, Value)>,
     /// The parameters its `[[variant]]` table sets itself (they win over `[solver.NAME]`).
     pub own_keys: Vec<String>,
+    /// Its solver draws random numbers from the solve's seed: it runs once per solver seed.
+    pub seeded: bool,
 }
 
 impl Variant {
@@ -266,6 +268,7 @@ pub(super) fn expand(
                 parameters,
                 swept,
                 own_keys: d.own.iter().map(|(k, _)| k.get_ref().clone()).collect(),
+                seeded: descriptor.info.seeded,
             });
         }
     }
@@ -433,6 +436,39 @@ uavs = [3, 4]
     }
 
     #[test]
+    fn solver_seeds_multiply_the_seeded_configurations_only() {
+        let text = BASE.replace("repetitions = 2", "repetitions = 2\nsolver_seeds = 3");
+        let e = parsed(&text).unwrap();
+        assert_eq!(e.solver_seeds, 3);
+        let units = crate::runner::units(&e, e.cells());
+        // Per instance: ptcfa once, pso and pso-400 three times each.
+        assert_eq!(units.len(), 2 * 2 * (1 + 3 + 3));
+        assert_eq!(units.len(), 2 * 2 * e.units_per_repetition());
+        let first: Vec<(String, usize)> = units[..7]
+            .iter()
+            .map(|u| (u.variant.clone(), u.solver_rep))
+            .collect();
+        assert_eq!(first[0], ("ptcfa".to_string(), 0));
+        assert_eq!(first[3], ("pso".to_string(), 2));
+        assert_eq!(first[6], ("pso-400".to_string(), 2));
+        let err = |k: &str| {
+            parsed(&BASE.replace(
+                "repetitions = 2",
+                &format!("repetitions = 2\nsolver_seeds = {k}"),
+            ))
+            .unwrap_err()
+        };
+        for bad in ["0", "-1", "1001"] {
+            let e = err(bad);
+            assert_eq!((e.key.as_str(), e.line), ("solver_seeds", 4), "{e}");
+        }
+        assert_eq!(err("\"three\"").key, "solver_seeds");
+        let trace = "name = \"t\"\nkind = \"trace\"\nrepetitions = 1\nsolver_seeds = 2\n\
+                     solvers = [\"pso\"]\n";
+        assert_eq!(parsed(trace).unwrap_err().key, "solver_seeds");
+    }
+
+    #[test]
     fn a_gap_adds_its_reference_oracle_unless_one_is_named_so() {
         let gap = "name = \"g\"\nkind = \"gap\"\nrepetitions = 1\nsolvers = [\"ptcfa\"]\n\
                    [[variant]]\nname = \"oracle-plain\"\nsolver = \"oracle\"\nprune = false\n\
@@ -453,5 +489,6 @@ uavs = [3, 4]
         let e = parsed(&listed).unwrap();
         assert!(e.gap_oracle.is_none(), "the listed oracle is the reference");
         assert_eq!(crate::runner::units(&e, e.cells()).len(), 4);
+        assert_eq!(e.units_per_repetition(), 4, "the bound unit counted");
     }
 }
