@@ -47,6 +47,7 @@ pub mod charts;
 pub mod cli;
 pub mod commands;
 pub mod compare;
+pub mod convergence;
 pub mod drawing;
 pub mod figure;
 pub mod frames;

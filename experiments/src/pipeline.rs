@@ -46,8 +46,11 @@ pub fn finish(experiment: &Experiment, rows: &[ResultRow], dir: &Path) -> anyhow
     }
     if experiment.kind == Kind::Gap {
         gap_table(experiment, rows, dir)?;
-        draw_certified_gap_chart(experiment, rows, dir, &output)?;
     }
+    if experiment.traces {
+        write_traces(rows, dir)?;
+    }
+    draw_rows_charts(experiment, rows, dir, &output)?;
     if let Some(spec) = &experiment.compare {
         let observe = |metric: &str| -> Vec<Observation> {
             rows.iter()
@@ -113,7 +116,53 @@ pub fn chart_names(experiment: &Experiment) -> Vec<(String, ChartSource)> {
     if experiment.kind == Kind::Gap {
         names.push((certified_gap_stem(experiment), ChartSource::Rows));
     }
+    if experiment.traces {
+        names.push((convergence_stem(experiment), ChartSource::Rows));
+    }
     names
+}
+
+fn convergence_stem(experiment: &Experiment) -> String {
+    format!("{}_convergence", experiment.name)
+}
+
+/// Write every traced improvement as `traces.parquet` and `traces.csv`.
+pub fn write_traces(rows: &[ResultRow], dir: &Path) -> anyhow::Result<()> {
+    let mut frame = crate::convergence::traces_frame(rows)?;
+    crate::frames::write_parquet(&dir.join("traces.parquet"), &mut frame)?;
+    crate::frames::write_csv(&dir.join("traces.csv"), &mut frame)
+}
+
+/// Draw the charts drawn from the rows themselves: a gap experiment's certified gaps and the
+/// convergence of a run with `traces = true`.
+pub fn draw_rows_charts(
+    experiment: &Experiment,
+    rows: &[ResultRow],
+    dir: &Path,
+    output: &ChartOutput,
+) -> anyhow::Result<()> {
+    if experiment.kind == Kind::Gap {
+        draw_certified_gap_chart(experiment, rows, dir, output)?;
+    }
+    if experiment.traces {
+        draw_convergence_chart(experiment, rows, dir, output)?;
+    }
+    Ok(())
+}
+
+/// Draw the convergence chart of a run with `traces = true` (its first objective).
+fn draw_convergence_chart(
+    experiment: &Experiment,
+    rows: &[ResultRow],
+    dir: &Path,
+    output: &ChartOutput,
+) -> anyhow::Result<()> {
+    let stem = convergence_stem(experiment);
+    if !output.wants(&stem) {
+        return Ok(());
+    }
+    let objective = experiment.objectives[0];
+    crate::convergence::draw_convergence(rows, objective, dir, &stem, &output.formats)
 }
 
 /// A metric in words, with the objective the rows were solved for when it is another.
@@ -161,7 +210,7 @@ pub fn draw_summary_charts(
 }
 
 /// Draw the step chart of a gap experiment's certified gaps (if any instance has a bound).
-pub fn draw_certified_gap_chart(
+fn draw_certified_gap_chart(
     experiment: &Experiment,
     rows: &[ResultRow],
     dir: &Path,

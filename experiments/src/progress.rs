@@ -2,8 +2,10 @@
 //! solve`): nothing for the first [`QUIET_FOR`], then the incumbent, the bound where known and
 //! the time on stderr, as a line redrawn in place on a terminal and as a line every
 //! [`LINE_EVERY`] elsewhere (a batch job's log). It also keeps every improvement, for
-//! `--trace`.
+//! `--trace`. A run with `traces = true` keeps each unit's improvements through
+//! [`recording`] instead.
 
+use std::cell::RefCell;
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 use uav_coalitions::{Progress, ProgressSink};
@@ -16,7 +18,7 @@ pub const LINE_EVERY: Duration = Duration::from_secs(5);
 const REDRAW_EVERY: Duration = Duration::from_millis(200);
 
 /// One improvement of the incumbent, as `--trace` writes it.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TracePoint {
     pub seconds: f64,
     pub evaluations: u64,
@@ -115,6 +117,46 @@ impl ProgressSink for SolveProgress {
     }
 }
 
+thread_local! {
+    /// The improvements of the solve running on this thread, while [`recording`].
+    static RECORDED: RefCell<Option<Vec<TracePoint>>> = const { RefCell::new(None) };
+}
+
+/// The sink of the runner's solves: it keeps each improvement of the solve running on the
+/// calling thread. A solve reports from the thread that called it (no built-in solver spreads
+/// one solve over threads), so the units running at once on a pool keep their traces apart.
+pub struct TraceRecorder;
+
+/// The one [`TraceRecorder`], to hand to a `SolveContext`.
+pub static TRACE_RECORDER: TraceRecorder = TraceRecorder;
+
+impl ProgressSink for TraceRecorder {
+    fn update(&self, update: &Progress) {
+        let Some(best) = update.best.filter(|_| update.improved) else {
+            return;
+        };
+        RECORDED.with(|recorded| {
+            if let Some(trace) = recorded.borrow_mut().as_mut() {
+                trace.push(TracePoint {
+                    seconds: update.elapsed.as_secs_f64(),
+                    evaluations: update.evaluations,
+                    best,
+                    bound: update.bound,
+                });
+            }
+        });
+    }
+}
+
+/// Run `solve` with this thread's improvements recorded; its result and the improvements, in
+/// order.
+pub fn recording<T>(solve: impl FnOnce() -> T) -> (T, Vec<TracePoint>) {
+    RECORDED.with(|recorded| *recorded.borrow_mut() = Some(Vec::new()));
+    let result = solve();
+    let trace = RECORDED.with(|recorded| recorded.borrow_mut().take().unwrap_or_default());
+    (result, trace)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -141,5 +183,37 @@ mod tests {
             sink.line(&at(3.0, Some(40.0), false)),
             "alns: best 40.00, 300 evaluations, 3.0 s"
         );
+    }
+
+    #[test]
+    fn the_recorder_keeps_each_threads_improvements_apart() {
+        let at = |s: f64, best: f64| Progress {
+            elapsed: Duration::from_secs_f64(s),
+            evaluations: 1,
+            best: Some(best),
+            bound: None,
+            improved: true,
+        };
+        // Outside `recording` nothing is kept.
+        TRACE_RECORDER.update(&at(0.1, 9.0));
+        let (sum, trace) = recording(|| {
+            TRACE_RECORDER.update(&at(0.2, 50.0));
+            TRACE_RECORDER.update(&Progress {
+                improved: false,
+                ..at(0.3, 50.0)
+            });
+            let other = std::thread::scope(|scope| {
+                scope
+                    .spawn(|| recording(|| TRACE_RECORDER.update(&at(0.1, 1.0))))
+                    .join()
+                    .unwrap()
+            });
+            assert_eq!(other.1.len(), 1, "the other thread's own");
+            TRACE_RECORDER.update(&at(0.4, 40.0));
+            2 + 2
+        });
+        assert_eq!(sum, 4);
+        let bests: Vec<f64> = trace.iter().map(|p| p.best).collect();
+        assert_eq!(bests, [50.0, 40.0]);
     }
 }

@@ -7,6 +7,7 @@
 //! interruptions or sharding (compute-time columns aside).
 
 use crate::manifest::{Cell, Experiment, Kind, Variant};
+use crate::progress::{recording, TracePoint, TRACE_RECORDER};
 use crate::record::{RunRecord, RUN_RECORD};
 use anyhow::Context;
 use serde::{Deserialize, Serialize};
@@ -70,6 +71,10 @@ pub struct ResultRow {
     #[serde(default)]
     pub unserved_cause: String,
     pub version: String,
+    /// Each improvement of the incumbent during the solve, in a run with `traces = true`
+    /// (journaled with the row; not a column of the results table).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub trace: Vec<TracePoint>,
 }
 
 impl ResultRow {
@@ -159,6 +164,7 @@ impl ResultRow {
             unserved: 0,
             unserved_cause: String::new(),
             version: uav_coalitions::VERSION.into(),
+            trace: Vec::new(),
         }
     }
 
@@ -197,6 +203,7 @@ impl ResultRow {
         self.compute_ms = other.compute_ms;
         self.unserved = other.unserved;
         self.unserved_cause = other.unserved_cause.clone();
+        self.trace = other.trace.clone();
     }
 
     /// Whether the mission served every location (its metrics describe a whole mission).
@@ -344,11 +351,12 @@ fn run_unit(
     // The same instance, solver, parameters, solver seed and objective give the same
     // measurement.
     let key = format!(
-        "{}|{seed}|{}|{}|{solver_seed}|{}",
+        "{}|{seed}|{}|{}|{solver_seed}|{}|{}",
         serde_json::to_string(&cell.generator)?,
         unit.solver,
         serde_json::to_string(parameters)?,
-        unit.objective
+        unit.objective,
+        experiment.traces
     );
     if let Some(shared) = shared {
         if let Some(done) = shared.memo.lock().expect("memo lock").get(&key) {
@@ -383,7 +391,12 @@ fn run_unit(
         // they follow the instance, never the list of solvers, the thread count or the shard.
         let mut context = SolveContext::new(unit.objective).with_seed(solver_seed);
         context.interrupt = options.interrupt;
-        match solver.solve(&scenario, &context) {
+        if experiment.traces {
+            context = context.with_progress(&TRACE_RECORDER);
+        }
+        let (solved, trace) = recording(|| solver.solve(&scenario, &context));
+        row.trace = trace;
+        match solved {
             // A solve cut short by the interrupt is no measurement: it is neither journaled
             // nor shared, and runs again on resume.
             Ok(_) if interrupted(options) => {

@@ -893,3 +893,75 @@ fn solver_seeds_add_runs_and_keep_the_first_seed_as_it_was() {
         assert_eq!(counted, 3, "each instance once: {r}");
     }
 }
+
+/// `traces = true` keeps every solve's improvements: `traces.parquet` and `traces.csv` beside
+/// the results, the convergence chart, and `uavc plot` redraws it from the journal. A trace
+/// only ever improves, and its last incumbent is the mission the solver reported.
+#[test]
+fn a_traced_run_writes_every_improvement_and_its_convergence_chart() {
+    let dir = tempfile::tempdir().unwrap();
+    let text =
+        "name = \"conv\"\nrepetitions = 3\nseed = 5\nsolvers = [\"ptcfa\", \"pso\", \"alns\"]\n\
+                traces = true\n[generator]\nuavs = 4\nlocations = 5\n\
+                [solver.pso]\niterations = 20\n[solver.alns]\nformations = 5000\n";
+    let (out, _) = support::run_manifest(dir.path(), text);
+    for file in [
+        "traces.parquet",
+        "traces.csv",
+        "conv_convergence.png",
+        "conv_convergence.pdf",
+    ] {
+        assert!(out.join(file).exists(), "missing {file}");
+    }
+    let read = |name: &str| -> Vec<std::collections::HashMap<String, String>> {
+        let text = std::fs::read_to_string(out.join(name)).unwrap();
+        let mut lines = text.lines();
+        let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+        lines
+            .map(|l| {
+                header
+                    .iter()
+                    .cloned()
+                    .zip(l.split(',').map(String::from))
+                    .collect()
+            })
+            .collect()
+    };
+    let (traces, results) = (read("traces.csv"), read("results.csv"));
+    let mut last: std::collections::BTreeMap<String, (f64, f64)> = Default::default();
+    for t in &traces {
+        let (seconds, best): (f64, f64) =
+            (t["seconds"].parse().unwrap(), t["best"].parse().unwrap());
+        if let Some(&(s, b)) = last.get(&t["unit"]) {
+            assert!(seconds >= s && best < b, "an improvement: {t:?}");
+        }
+        last.insert(t["unit"].clone(), (seconds, best));
+    }
+    let traced: std::collections::BTreeSet<&str> = results
+        .iter()
+        .filter(|r| last.contains_key(&r["unit"]))
+        .map(|r| r["variant"].as_str())
+        .collect();
+    assert_eq!(traced.into_iter().collect::<Vec<_>>(), ["alns", "pso"]);
+    for r in results.iter().filter(|r| last.contains_key(&r["unit"])) {
+        let reported: f64 = r["mission_time"].parse().unwrap();
+        assert_eq!(
+            last[&r["unit"]].1, reported,
+            "the last incumbent is the mission: {r:?}"
+        );
+    }
+    std::fs::remove_file(out.join("conv_convergence.png")).unwrap();
+    let o = uavc(&["plot", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        out.join("conv_convergence.png").exists(),
+        "redrawn from the journal"
+    );
+    // Only sweeps and gaps solve units.
+    let trace_kind =
+        "name = \"t\"\nkind = \"trace\"\nrepetitions = 1\ntraces = true\nsolvers = [\"pso\"]\n";
+    let m = write_manifest(dir.path(), trace_kind);
+    let o = uavc(&["run", &m, "--out", dir.path().join("t").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("'traces'"), "{}", stderr(&o));
+}

@@ -9,8 +9,8 @@ use crate::figure::Format;
 use crate::frames::read_summary;
 use crate::manifest::override_charts;
 use crate::pipeline::{
-    chart_names, draw_certified_gap_chart, draw_comparison_charts, draw_summary_charts,
-    ChartOutput, ChartSource,
+    chart_names, draw_comparison_charts, draw_rows_charts, draw_summary_charts, ChartOutput,
+    ChartSource,
 };
 use crate::runner::read_rows;
 use clap::Args;
@@ -121,7 +121,7 @@ pub fn run(args: PlotArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
         let observe = |metric: &str| table.observations(metric).unwrap_or_default();
         draw_comparison_charts(&experiment, spec, &observe, &out, &output)?;
     }
-    // The certified gaps come from the journal; a folder without one cannot draw them.
+    // The certified gaps and the convergence come from the journal; a folder without one cannot draw them.
     let rows = if needs(ChartSource::Rows) {
         read_rows(&args.dir)?
     } else {
@@ -137,7 +137,7 @@ pub fn run(args: PlotArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
         Vec::new()
     };
     if !rows.is_empty() {
-        draw_certified_gap_chart(&experiment, &rows, &out, &output)?;
+        draw_rows_charts(&experiment, &rows, &out, &output)?;
     }
     let extensions: Vec<&str> = output.formats.iter().map(|f| f.extension()).collect();
     for (name, _) in drawn.iter().filter(|(n, _)| !skipped.contains(n)) {

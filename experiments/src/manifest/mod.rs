@@ -210,6 +210,9 @@ pub struct Experiment {
     /// Solver seeds per instance for each seeded configuration (`solver_seeds`, default 1;
     /// see [`crate::seeds::solver_seed`]).
     pub solver_seeds: usize,
+    /// Keep every solve's incumbent trace (`traces = true`): `traces.parquet` and a
+    /// convergence chart beside the results.
+    pub traces: bool,
     /// Every cell of the sweep, checked at parse time.
     cells: Vec<Cell>,
 }
@@ -467,6 +470,7 @@ pub fn parse(
                 }
             }
         },
+        traces: raw.traces,
         cells: Vec::new(),
     };
     units_within_limit(
@@ -532,6 +536,13 @@ pub fn parse(
                 "a trace experiment draws one mission: its sweep must have one cell, not {}",
                 experiment.cells.len()
             ),
+        ));
+    }
+    if matches!(kind, Kind::Trace | Kind::Energy) && experiment.traces {
+        return Err(cx.error(
+            0..0,
+            "traces",
+            "only a sweep or gap experiment keeps incumbent traces",
         ));
     }
     if matches!(kind, Kind::Trace | Kind::Energy) && experiment.solver_seeds != 1 {

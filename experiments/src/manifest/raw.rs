@@ -45,6 +45,8 @@ pub(super) struct RawManifest {
     pub(super) pair_over: Option<Spanned<Vec<Spanned<String>>>>,
     #[serde(default)]
     pub(super) solver_seeds: Option<Spanned<i64>>,
+    #[serde(default)]
+    pub(super) traces: bool,
 }
 
 /// The `[compare]` table: a paired comparison written beside the results.

@@ -61,6 +61,7 @@ impl Experiment {
                     debug(&stored.objectives),
                 )
             })
+            .or_else(|| differs("traces", self.traces.to_string(), stored.traces.to_string()))
             .or_else(|| {
                 differs(
                     "solver_seeds",
