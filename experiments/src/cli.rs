@@ -45,7 +45,7 @@ enum Command {
     Merge(commands::merge::MergeArgs),
     /// Regenerate every artefact of the paper from the embedded manifests.
     Paper(commands::paper::PaperArgs),
-    /// Paired comparison of the solvers of a results folder: tests, effect sizes, profiles.
+    /// Paired comparison of the configurations of a results folder: tests, effect sizes, profiles.
     Compare(commands::compare::CompareArgs),
     /// Print the JSON Schema of the scenario file (docs/scenario.md describes the format).
     Schema,

@@ -388,10 +388,33 @@ pub fn read_summary(experiment: &Experiment, path: &Path) -> anyhow::Result<Vec<
     };
     let texts = |name: &str| table.required(name, |t| Some(t.to_string()), "a name");
     let counts = |name: &str| table.required(name, |t| t.parse::<usize>().ok(), "a count");
+    crate::runner::check_layout(experiment, !table.has("variant"), path)?;
     let names = experiment.summary_parameter_names();
+    // A flag column (a swept `feasibility_filter`, `alns.route_moves`) is read as 1 or 0.
+    let flags = |name: &str| -> anyhow::Result<Vec<f64>> {
+        let mut values = Vec::new();
+        for (row, t) in table.texts(name)?.into_iter().enumerate() {
+            values.push(match t.as_deref() {
+                Some("true") => 1.0,
+                Some("false") => 0.0,
+                None => f64::NAN,
+                Some(other) => {
+                    return crate::error::bad_input(format!(
+                        "{}: line {}, column '{name}': '{other}' is not true or false",
+                        path.display(),
+                        row + 2
+                    ))
+                }
+            });
+        }
+        Ok(values)
+    };
     let parameters: Vec<Vec<f64>> = names
         .iter()
-        .map(|n| numbers(n))
+        .map(|n| match experiment.column_type(n) {
+            ColumnType::Flag => flags(n),
+            _ => numbers(n),
+        })
         .collect::<anyhow::Result<_>>()?;
     let mut metrics: Vec<[Vec<f64>; 3]> = Vec::new();
     for m in METRICS {

@@ -98,7 +98,7 @@ pub fn table1(summary: &[SummaryRow], dir: &Path) -> anyhow::Result<()> {
             .find(|s| {
                 s.parameter("locations") == Some(locations)
                     && s.parameter("uavs") == Some(uavs)
-                    && s.solver == solver
+                    && s.variant == solver
                     && s.objective == objective
             })
             .and_then(|s| s.metric("compute_ms"))
@@ -326,6 +326,9 @@ pub fn trace(experiment: &Experiment, dir: &Path) -> anyhow::Result<()> {
             fmt(report.compute_ms, 3),
             report.status.to_string(),
         ]);
+        // The picture is titled by the configuration, which tells two of one solver apart.
+        let mut report = report;
+        report.solver = name.clone();
         reports.push(report);
         let p = if name == "ptcfa" {
             Some(&paper.ptcfa)

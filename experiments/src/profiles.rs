@@ -290,7 +290,9 @@ fn curve_labels(curves: &Curves) -> Vec<String> {
         .map(|(j, (solver, values))| {
             let label = crate::charts::variant_label(solver);
             match curves.solvers[..j].iter().find(|(_, v)| v == values) {
-                Some((earlier, _)) => format!("{label} (= {})", earlier.to_uppercase()),
+                Some((earlier, _)) => {
+                    format!("{label} (= {})", crate::charts::variant_label(earlier))
+                }
                 None => label,
             }
         })

@@ -244,24 +244,28 @@ pub const ROW_STATUSES: [&str; 10] = [
 /// How the rows of one (configuration, objective) ended: each status with its count.
 pub type StatusCounts = (String, String, Vec<(String, usize)>);
 
-/// How the rows ended, per (configuration, objective): each status with its count, statuses
-/// in [`ROW_STATUSES`] order.
+/// How the rows ended, per (configuration, objective) in order of first appearance (unit
+/// order: as declared): each status with its count, statuses in [`ROW_STATUSES`] order.
 pub fn status_counts<'a>(rows: impl IntoIterator<Item = &'a ResultRow>) -> Vec<StatusCounts> {
-    let mut counts: BTreeMap<(String, String), BTreeMap<usize, usize>> = BTreeMap::new();
+    let mut index: HashMap<(String, String), usize> = HashMap::new();
+    let mut keys: Vec<(String, String)> = Vec::new();
+    let mut counts: Vec<BTreeMap<usize, usize>> = Vec::new();
     for r in rows {
         let rank = ROW_STATUSES
             .iter()
             .position(|s| *s == r.status)
             .unwrap_or(ROW_STATUSES.len());
-        *counts
-            .entry((r.variant.clone(), r.objective.clone()))
-            .or_default()
-            .entry(rank)
-            .or_default() += 1;
+        let key = (r.variant.clone(), r.objective.clone());
+        let at = *index.entry(key.clone()).or_insert_with(|| {
+            keys.push(key);
+            counts.push(BTreeMap::new());
+            keys.len() - 1
+        });
+        *counts[at].entry(rank).or_default() += 1;
     }
-    counts
-        .into_iter()
-        .map(|((solver, objective), by_status)| {
+    keys.into_iter()
+        .zip(counts)
+        .map(|((variant, objective), by_status)| {
             let statuses = by_status
                 .into_iter()
                 .map(|(rank, n)| {
@@ -269,7 +273,7 @@ pub fn status_counts<'a>(rows: impl IntoIterator<Item = &'a ResultRow>) -> Vec<S
                     (name.to_string(), n)
                 })
                 .collect();
-            (solver, objective, statuses)
+            (variant, objective, statuses)
         })
         .collect()
 }
@@ -430,12 +434,27 @@ pub fn read_rows(dir: &Path) -> anyhow::Result<Vec<ResultRow>> {
 struct Journal {
     rows: Vec<ResultRow>,
     torn_after: Option<u64>,
+    /// Some row has no configuration: it was written before configurations existed.
+    before_configurations: bool,
+}
+
+/// Rows written before configurations existed cannot be read as an experiment that sweeps a
+/// solver parameter: that sweep made cells then, configurations now, and the units differ.
+pub fn check_layout(experiment: &Experiment, older: bool, path: &Path) -> anyhow::Result<()> {
+    if older && experiment.sweeps_solver_parameters() {
+        return crate::error::bad_input(format!(
+            "{}: written before solver configurations existed, when a swept solver parameter made cells; its units are not this manifest's: run it again into a new folder",
+            path.display()
+        ));
+    }
+    Ok(())
 }
 
 fn read_journal(path: &Path) -> anyhow::Result<Journal> {
     let mut journal = Journal {
         rows: Vec::new(),
         torn_after: None,
+        before_configurations: false,
     };
     if !path.exists() {
         return Ok(journal);
@@ -460,6 +479,7 @@ fn read_journal(path: &Path) -> anyhow::Result<Journal> {
             Ok(mut row) => {
                 good_bytes += line.len() as u64 + 1;
                 if row.variant.is_empty() {
+                    journal.before_configurations = true;
                     row.variant = row.solver.clone();
                 }
                 row.solver_seed.get_or_insert(row.seed);
@@ -629,6 +649,7 @@ pub fn run_units(
         .filter(|u| options.shard.is_none_or(|(i, n)| u.index % n == i))
         .collect();
     let journal = read_journal(&rows_path)?;
+    check_layout(experiment, journal.before_configurations, &rows_path)?;
     if let Some(whole) = journal.torn_after {
         // This run owns the folder: drop the torn line so its unit runs again.
         let f = std::fs::OpenOptions::new().write(true).open(&rows_path)?;
@@ -743,7 +764,10 @@ pub fn merge_rows(
             }
             Some(first) => first.check_against(found.as_ref(), dir)?,
         }
-        for r in read_rows(dir)? {
+        let path = dir.join("rows.jsonl");
+        let journal = read_journal(&path)?;
+        check_layout(experiment, journal.before_configurations, &path)?;
+        for r in journal.rows {
             rows.insert(r.unit, r);
         }
     }

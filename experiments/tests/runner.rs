@@ -721,7 +721,10 @@ fn run_set_overrides_a_parameter_and_the_folder_records_it() {
     // A parameter the manifest sweeps, and a solver it does not run, are refused.
     let swept = write_manifest(
         dir.path(),
-        &text.replace("[sweep]", "[sweep]\npso.iterations = [5, 10]"),
+        &text
+            .replace("iterations = 15\n", "")
+            .replace("series = \"solver\"", "series = \"variant\"")
+            .replace("[sweep]", "[sweep]\npso.iterations = [5, 10]"),
     );
     let o = uavc(&[
         "run",
@@ -964,4 +967,80 @@ fn a_traced_run_writes_every_improvement_and_its_convergence_chart() {
     let o = uavc(&["run", &m, "--out", dir.path().join("t").to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("'traces'"), "{}", stderr(&o));
+}
+
+/// A folder written before configurations existed, when a swept solver parameter made cells,
+/// is refused rather than misread (its units are not this manifest's); a swept flag redraws;
+/// the older `--pso-*` flags reach the configurations as `--set` does.
+#[test]
+fn older_layouts_are_refused_and_flags_and_aliases_are_read() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = "name = \"old\"\nrepetitions = 2\nseed = 3\nsolvers = [\"ptcfa\", \"pso\", \"alns\"]\n\
+                [generator]\nlocations = 4\n[solver.alns]\nformations = 2000\n\
+                [sweep]\nuavs = [3]\npso.iterations = [5, 10]\nalns.route_moves = [true, false]\n\
+                [[chart]]\nname = \"old_mt\"\nx = \"uavs\"\ny = \"mission_time\"\nseries = \"variant\"\n";
+    let (out, _) = support::run_manifest(dir.path(), text);
+    // A swept flag (alns.route_moves) is read back from summary.csv.
+    let o = uavc(&["plot", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // Without its variant column (as older builds wrote it), the folder is refused.
+    let results = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let header: Vec<&str> = results.lines().next().unwrap().split(',').collect();
+    let at = header.iter().position(|h| *h == "variant").unwrap();
+    let older: Vec<String> = results
+        .lines()
+        .map(|l| {
+            let mut fields: Vec<&str> = l.split(',').collect();
+            fields.remove(at);
+            fields.join(",")
+        })
+        .collect();
+    std::fs::write(out.join("results.csv"), older.join("\n") + "\n").unwrap();
+    let o = uavc(&["compare", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("before solver configurations"),
+        "{}",
+        stderr(&o)
+    );
+    let journal = std::fs::read_to_string(out.join("rows.jsonl")).unwrap();
+    let older: Vec<String> = journal
+        .lines()
+        .map(|l| {
+            let mut row: serde_json::Value = serde_json::from_str(l).unwrap();
+            row.as_object_mut().unwrap().remove("variant");
+            row.to_string()
+        })
+        .collect();
+    std::fs::write(out.join("rows.jsonl"), older.join("\n") + "\n").unwrap();
+    let m = write_manifest(dir.path(), text);
+    let o = uavc(&["run", &m, "--out", out.to_str().unwrap(), "--resume"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("before solver configurations"),
+        "{}",
+        stderr(&o)
+    );
+    // An alias is a --set: recorded in the stored manifest, and applied.
+    let plain = "name = \"alias\"\nrepetitions = 1\nsolvers = [\"pso\"]\n[generator]\nuavs = 3\nlocations = 4\n";
+    let m = write_manifest(dir.path(), plain);
+    let alias_out = dir.path().join("alias");
+    let o = uavc(&[
+        "run",
+        &m,
+        "--out",
+        alias_out.to_str().unwrap(),
+        "--pso-iterations",
+        "7",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let stored = std::fs::read_to_string(alias_out.join("manifest.toml")).unwrap();
+    assert!(stored.contains("--set pso.iterations=7"), "{stored}");
+    let results = std::fs::read_to_string(alias_out.join("results.csv")).unwrap();
+    let header: Vec<&str> = results.lines().next().unwrap().split(',').collect();
+    let at = header.iter().position(|h| *h == "pso_iterations").unwrap();
+    assert_eq!(
+        results.lines().nth(1).unwrap().split(',').nth(at),
+        Some("7")
+    );
 }

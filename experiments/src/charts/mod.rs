@@ -94,7 +94,13 @@ pub fn variant_label(name: &str) -> String {
     }
 }
 
+/// The series key of a configuration without the series' parameter: this, then its name.
+const NO_VALUE: &str = "\u{0}";
+
 fn series_label(key: &str, value: &str) -> String {
+    if let Some(variant) = value.strip_prefix(NO_VALUE) {
+        return variant_label(variant);
+    }
     match key {
         "solver" | "objective" => value.to_uppercase(),
         "variant" => variant_label(value),
@@ -160,15 +166,29 @@ fn panels(spec: &ChartSpec, summary: &[SummaryRow], objective: &str) -> Vec<Pane
         .as_deref()
         .map(|p| p.split(',').map(str::trim).collect())
         .unwrap_or_default();
+    // A configuration without a panel's parameter (PTCFA in panels of PSO's iterations) has
+    // no value there (NaN): it belongs to every panel.
     let panel_of = |r: &SummaryRow| -> Vec<Option<f64>> {
-        panel_keys.iter().map(|p| r.parameter(p)).collect()
+        panel_keys
+            .iter()
+            .map(|p| r.parameter(p).filter(|v| !v.is_nan()))
+            .collect()
+    };
+    let in_panel_of = |r: &SummaryRow, panel: &[Option<f64>]| {
+        panel_of(r)
+            .iter()
+            .zip(panel)
+            .all(|(own, p)| own.is_none() || own == p)
     };
     let mut panel_values: Vec<Vec<Option<f64>>> = Vec::new();
     for r in &rows {
         let v = panel_of(r);
-        if !panel_values.contains(&v) {
+        if v.iter().all(Option::is_some) && !panel_values.contains(&v) {
             panel_values.push(v);
         }
+    }
+    if panel_values.is_empty() {
+        panel_values.push(vec![None; panel_keys.len()]);
     }
     panel_values.sort_by(|a, b| {
         let key = |v: &Vec<Option<f64>>| v.iter().map(|x| x.unwrap_or(0.0)).collect::<Vec<_>>();
@@ -183,13 +203,17 @@ fn panels(spec: &ChartSpec, summary: &[SummaryRow], objective: &str) -> Vec<Pane
         .iter()
         .enumerate()
         .map(|(i, pv)| {
-            let in_panel: Vec<&&SummaryRow> = rows.iter().filter(|r| panel_of(r) == *pv).collect();
+            let in_panel: Vec<&&SummaryRow> = rows.iter().filter(|r| in_panel_of(r, pv)).collect();
             let mut keys: Vec<String> = Vec::new();
             let series_key = |r: &SummaryRow| match spec.series.as_str() {
                 "variant" => line_of(r, &spec.x, &panel_keys),
                 "solver" => r.solver.clone(),
                 "objective" => r.objective.clone(),
-                p => format_value(r.parameter(p).unwrap_or(f64::NAN)),
+                // A configuration without the series' parameter is a line of its own.
+                p => match r.parameter(p).filter(|v| !v.is_nan()) {
+                    Some(v) => format_value(v),
+                    None => format!("{NO_VALUE}{}", r.variant),
+                },
             };
             for r in &in_panel {
                 let k = series_key(r);
@@ -209,8 +233,9 @@ fn panels(spec: &ChartSpec, summary: &[SummaryRow], objective: &str) -> Vec<Pane
                             } else {
                                 r.parameter(&spec.x)?
                             };
-                            // A log axis is drawn as log10 of x (see `draw_panel`).
-                            let x = if spec.log_x {
+                            // A log axis is drawn as log10 of x (see `draw_panel`); a missing
+                            // x (NaN) stays missing, for the reference levels.
+                            let x = if spec.log_x && !x.is_nan() {
                                 (x > 0.0).then(|| x.log10())?
                             } else {
                                 x
@@ -333,6 +358,70 @@ pub fn draw_chart(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn row(variant: &str, uavs: f64, iterations: f64, mission_time: f64) -> SummaryRow {
+        SummaryRow {
+            cell: uavs as usize,
+            parameters: vec![("uavs".into(), uavs), ("pso_iterations".into(), iterations)],
+            solver: variant.split('@').next().unwrap().into(),
+            variant: variant.into(),
+            objective: "mission-time".into(),
+            n: 2,
+            incomplete: 0,
+            not_proven: 0,
+            statuses: String::new(),
+            metrics: vec![("mission_time".into(), (mission_time, 1.0, 2.0))],
+            seed_std: f64::NAN,
+        }
+    }
+
+    fn spec(extra: &str) -> ChartSpec {
+        toml::from_str(&format!("name = \"c\"\ny = \"mission_time\"\n{extra}")).unwrap()
+    }
+
+    #[test]
+    fn a_configuration_without_the_parameter_is_a_reference_in_every_panel() {
+        let summary = vec![
+            row("ptcfa", 3.0, f64::NAN, 50.0),
+            row("pso@iterations=10", 3.0, 10.0, 60.0),
+            row("pso@iterations=100", 3.0, 100.0, 40.0),
+            row("ptcfa", 4.0, f64::NAN, 30.0),
+            row("pso@iterations=10", 4.0, 10.0, 35.0),
+            row("pso@iterations=100", 4.0, 100.0, 20.0),
+        ];
+        for log_x in [false, true] {
+            let s = spec(&format!(
+                "x = \"pso_iterations\"\nseries = \"variant\"\npanel = \"uavs\"\nlog_x = {log_x}"
+            ));
+            let p = panels(&s, &summary, "mission-time");
+            assert_eq!(p.len(), 2);
+            let labels: Vec<&str> = p[0].series.iter().map(|s| s.label.as_str()).collect();
+            assert_eq!(labels, ["PTCFA (reference)", "PSO"]);
+            let (low, high) = if log_x { (1.0, 2.0) } else { (10.0, 100.0) };
+            assert_eq!(p[1].series[0].points, [(low, 30.0, 2.0), (high, 30.0, 2.0)]);
+            assert_eq!(p[1].series[1].points.len(), 2);
+        }
+        // Panels over the solver parameter: PTCFA is in both, not a panel of its own.
+        let s = spec("x = \"uavs\"\nseries = \"variant\"\npanel = \"pso_iterations\"");
+        let p = panels(&s, &summary, "mission-time");
+        assert_eq!(p.len(), 2);
+        for panel in &p {
+            let labels: Vec<&str> = panel.series.iter().map(|s| s.label.as_str()).collect();
+            assert_eq!(labels[0], "PTCFA", "{}", panel.title);
+            assert_eq!(panel.series.len(), 2);
+        }
+        // Series over the solver parameter: PTCFA is its own line, named as itself.
+        let s = spec("x = \"uavs\"\nseries = \"pso_iterations\"");
+        let labels: Vec<String> = panels(&s, &summary, "mission-time")[0]
+            .series
+            .iter()
+            .map(|s| s.label.clone())
+            .collect();
+        assert_eq!(
+            labels,
+            ["PTCFA", "pso_iterations = 10", "pso_iterations = 100"]
+        );
+    }
 
     #[test]
     fn only_a_log_axis_says_log_scale() {

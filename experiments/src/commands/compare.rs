@@ -111,6 +111,7 @@ pub fn run(args: CompareArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
         ));
     }
     let table = ResultsTable::read(&results)?;
+    crate::runner::check_layout(&experiment, !table.0.has("variant"), &results)?;
     let spec = CompareSpec {
         metric: args.metric.clone(),
         baseline: args.baseline.clone(),

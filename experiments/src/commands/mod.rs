@@ -143,7 +143,7 @@ pub fn load_manifest_with(
     registry: &Arc<Registry>,
 ) -> anyhow::Result<Experiment> {
     let mut text = read_input(path)?;
-    if !parameters.set.is_empty() {
+    if !parameters.assignments()?.is_empty() {
         text = with_overrides(path, &text, parameters, registry)?;
     }
     let mut experiment = parse(&path.display().to_string(), &text, registry)
@@ -167,7 +167,8 @@ fn with_overrides(
     // The manifest must parse as it is first, so that its own errors name its own lines.
     let experiment =
         parse(&path.display().to_string(), text, registry).or_else(|e| bad_input(e.to_string()))?;
-    let solvers: Vec<&str> = experiment.solvers.iter().map(String::as_str).collect();
+    // Every solver that runs, a gap's added oracle included.
+    let solvers = experiment.run_solvers();
     let overrides = parameters.overrides(registry, &solvers)?;
     let mut table: toml::Table = text
         .parse()
@@ -220,11 +221,7 @@ fn with_overrides(
             own.insert(parameter.clone(), value);
         }
     }
-    let mut flags: Vec<String> = parameters
-        .set
-        .iter()
-        .map(|s| format!("--set {s}"))
-        .collect();
+    let mut flags = parameters.set_flags()?;
     flags.sort();
     Ok(format!(
         "# {} with {}\n{}",
@@ -343,6 +340,21 @@ impl SolverArgs {
             ));
         }
         Ok(list)
+    }
+
+    /// Every assignment as the `--set` flag it amounts to (an alias as its `--set`), in order.
+    pub fn set_flags(&self) -> anyhow::Result<Vec<String>> {
+        Ok(self
+            .assignments()?
+            .into_iter()
+            .map(|(_, solver, parameter, value)| {
+                let value = match value {
+                    serde_json::Value::String(t) => t,
+                    other => other.to_string(),
+                };
+                format!("--set {solver}.{parameter}={value}")
+            })
+            .collect())
     }
 
     /// The overrides of each solver of `solvers`, each value checked on its own so that an

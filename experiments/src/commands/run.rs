@@ -65,8 +65,9 @@ pub fn run(args: RunArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
                 if let Some(shard) = &args.shard {
                     command.push_str(&format!(" --shard {shard}"));
                 }
-                for set in &args.parameters.set {
-                    command.push_str(&format!(" --set {set}"));
+                for set in args.parameters.set_flags().unwrap_or_default() {
+                    command.push(' ');
+                    command.push_str(&set);
                 }
                 Interrupted(format!(
                     "{}: {stopped} in {}; resume with: {command}",

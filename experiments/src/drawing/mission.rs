@@ -52,7 +52,7 @@ impl<'a> MissionPicture<'a> {
         let r = self.report;
         let mut title = format!(
             "{} ({}): mission time {:.1} s",
-            r.solver.to_uppercase(),
+            crate::charts::variant_label(&r.solver),
             r.objective,
             r.mission_time
         );

@@ -172,6 +172,11 @@ pub(super) fn checked_sweep(
                     ))
                 }
             };
+            // Two equal values would run the same cell or configuration twice, and a
+            // comparison would count its instances twice.
+            if checked.iter().any(|c: &Value| c.as_f64() == value.as_f64()) {
+                return Err(cx.error(values_span.clone(), &named, format!("lists {value} twice")));
+            }
             checked.push(value);
         }
         sweep.push((column, checked));
@@ -283,7 +288,53 @@ pub(super) fn check_chart(
         let keys: Vec<String> = panel.split(',').map(|p| canonical(p.trim())).collect();
         keys.join(",")
     });
+    check_lines(&spec, experiment).map_err(|(key, message)| error(key, message))?;
     Ok(spec)
+}
+
+/// A line must join points of one kind: over a swept solver parameter, every swept generator
+/// setting is the series or a panel (else two cells' points share an x); with
+/// `series = "solver"`, a solver's configurations may differ only along x (a budget curve
+/// over a metric or over the swept parameter), else one line zig-zags between them.
+fn check_lines(spec: &ChartSpec, experiment: &Experiment) -> Result<(), (&'static str, String)> {
+    let panels: Vec<&str> = spec
+        .panel
+        .as_deref()
+        .map_or(Vec::new(), |p| p.split(',').collect());
+    let x_is_solver_parameter =
+        super::generator_key_type(&spec.x).is_none() && !METRICS.contains(&spec.x.as_str());
+    if x_is_solver_parameter {
+        let apart = |k: &str| spec.series == k || panels.contains(&k);
+        if let Some((k, _)) = experiment
+            .sweep
+            .iter()
+            .find(|(k, _)| super::generator_key_type(k).is_some() && !apart(k))
+        {
+            return Err((
+                "chart.panel",
+                format!(
+                    "x is {}, so each swept generator setting must be the series or a panel; {k} is neither",
+                    spec.x
+                ),
+            ));
+        }
+    }
+    if spec.series == "solver" && !x_is_solver_parameter && !METRICS.contains(&spec.x.as_str()) {
+        let mut seen: Vec<&str> = Vec::new();
+        for v in &experiment.variants {
+            if seen.contains(&v.solver) {
+                return Err((
+                    "chart.series",
+                    format!(
+                        "{} has several configurations, which one line per solver would join; use series = \"variant\"",
+                        v.solver
+                    ),
+                ));
+            }
+            seen.push(v.solver);
+        }
+    }
+    Ok(())
 }
 
 /// What a chart's `series` may name besides a swept parameter: one line per configuration, per

@@ -354,10 +354,9 @@ pub fn parse(
         }
     }
     // The gap's reference is the configuration named `oracle`: added when none is declared.
-    let adds_oracle = kind == Kind::Gap && !declared.iter().any(|d| d.name == ORACLE);
     // The solvers whose parameters the run records: the listed ones, and the oracle of a gap.
     let mut run_solvers = solvers.clone();
-    if adds_oracle && !run_solvers.iter().any(|s| s == ORACLE) {
+    if kind == Kind::Gap && !run_solvers.iter().any(|s| s == ORACLE) {
         registry.get(ORACLE).map_err(|e| {
             cx.error(
                 0..0,
@@ -393,18 +392,11 @@ pub fn parse(
     let solver_sweeps = variants::solver_sweeps(registry, &entries, &sweep);
     // Sizes before anything is built: a sweep's product and its units grow multiplicatively.
     // Only generator settings make cells; a solver's swept parameter makes configurations.
-    let configurations = solver_sweeps
-        .iter()
-        .try_fold(declared.len(), |n, s| n.checked_mul(s.values.len()))
-        .filter(|&n| n <= MAX_CELLS);
-    let Some(_) = configurations else {
-        return Err(cx.error(
-            0..0,
-            "sweep",
-            format!("the swept solver parameters make more than {MAX_CELLS} configurations"),
-        ));
-    };
+    variants::within_limit(&cx, &declared, &solver_sweeps, MAX_CELLS)?;
     let variants = variants::expand(&cx, &declared, &overrides, &solver_sweeps, registry)?;
+    // The gap's reference is the configuration named `oracle`; when none is (a swept oracle
+    // parameter renames it), the reference is added with the `[solver.oracle]` parameters.
+    let adds_oracle = kind == Kind::Gap && !variants.iter().any(|v| v.name == ORACLE);
     let gap_oracle = if adds_oracle {
         let parameters = registry
             .get(ORACLE)
@@ -672,6 +664,13 @@ impl Experiment {
         }
     }
 
+    /// Whether the sweep lists a solver parameter (it makes configurations, not cells).
+    pub fn sweeps_solver_parameters(&self) -> bool {
+        self.sweep
+            .iter()
+            .any(|(k, _)| generator_key_type(k).is_none())
+    }
+
     /// Every configuration that runs: the declared ones, then a gap's added oracle.
     pub fn run_variants(&self) -> impl Iterator<Item = &Variant> {
         self.variants.iter().chain(&self.gap_oracle)
@@ -893,6 +892,56 @@ series = "sensor_range"
 
     fn err(text: &str) -> ManifestError {
         parse("m.toml", text, &registry()).unwrap_err()
+    }
+
+    #[test]
+    fn the_readme_manifest_parses() {
+        let readme = include_str!("../../../README.md");
+        let start = readme
+            .find("```toml\nname = \"my_sweep\"")
+            .expect("the README's manifest");
+        let block = &readme[start + "```toml\n".len()..];
+        let text = &block[..block.find("```").expect("its end")];
+        let e = ok(text);
+        let names: Vec<&str> = e.variants.iter().map(|v| v.name.as_str()).collect();
+        assert!(names.contains(&"pso-wide@iterations=200"), "{names:?}");
+    }
+
+    #[test]
+    fn charts_never_join_two_cells_or_two_configurations_in_a_line() {
+        let text = r#"
+name = "c"
+repetitions = 1
+solvers = ["ptcfa", "pso"]
+
+[[variant]]
+name = "pso-wide"
+solver = "pso"
+swarm_size = 80
+
+[sweep]
+uavs = [3, 4]
+pso.iterations = [5, 10]
+
+[[chart]]
+name = "c"
+x = "pso_iterations"
+y = "mission_time"
+series = "variant"
+panel = "uavs"
+"#;
+        assert_eq!(ok(text).charts[0].x, "pso_iterations");
+        let e = err(&text.replace("panel = \"uavs\"\n", ""));
+        assert_eq!(e.key, "chart.panel", "{e}");
+        assert!(e.message.contains("uavs is neither"), "{e}");
+        // One line per solver joins pso and pso-wide: only along a budget.
+        let by_uavs = text
+            .replace("x = \"pso_iterations\"", "x = \"uavs\"")
+            .replace("series = \"variant\"", "series = \"solver\"")
+            .replace("panel = \"uavs\"", "panel = \"pso_iterations\"");
+        let e = err(&by_uavs);
+        assert_eq!(e.key, "chart.series", "{e}");
+        ok(&by_uavs.replace("x = \"uavs\"", "x = \"compute_ms\""));
     }
 
     #[test]

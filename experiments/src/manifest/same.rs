@@ -30,7 +30,7 @@ impl Experiment {
                     let names: Vec<&str> = e.run_variants().map(|v| v.name.as_str()).collect();
                     names.join(", ")
                 };
-                differs("the configurations", names(self), names(stored))
+                differs("the list of configurations", names(self), names(stored))
             })
             .or_else(|| {
                 self.run_variants()

@@ -122,15 +122,20 @@ pub(super) fn declared(
         let descriptor = registry
             .get(solver.get_ref())
             .map_err(|e| cx.error(solver.span(), &key("solver"), e.to_string()))?;
-        if registry.get(n).is_ok_and(|d| d.name() != descriptor.name()) || n == crate::runner::BOUND
-        {
+        // A name that is a solver's, in any case, must be that very solver's own default.
+        let lower = n.to_ascii_lowercase();
+        let names_another = registry
+            .iter()
+            .any(|d| d.name() == lower && (d.name() != descriptor.name() || lower != *n));
+        if names_another || lower == crate::runner::BOUND {
             return Err(cx.error(
                 name.span(),
                 "variant.name",
                 format!("'{n}' names another solver; choose a name of its own"),
             ));
         }
-        if out.iter().any(|d| d.name == *n) {
+        // Names differing only in case would share a legend label (labels are capitals).
+        if out.iter().any(|d| d.name.eq_ignore_ascii_case(n)) {
             return Err(cx.error(
                 name.span(),
                 "variant.name",
@@ -177,6 +182,36 @@ pub(super) struct SolverSweep<'e> {
     pub(super) values: Vec<Value>,
 }
 
+/// Whether the declared configurations, expanded over the swept parameters of their solvers,
+/// stay within `limit`; the error points at the first swept solver key.
+pub(super) fn within_limit(
+    cx: &Context<'_>,
+    declared: &[Declared],
+    sweeps: &[SolverSweep<'_>],
+    limit: usize,
+) -> Result<(), ManifestError> {
+    let count = declared.iter().try_fold(0usize, |total, d| {
+        let own = sweeps
+            .iter()
+            .filter(|s| s.solver == d.solver)
+            .try_fold(1usize, |n, s| n.checked_mul(s.values.len()))?;
+        total.checked_add(own)
+    });
+    match count {
+        Some(n) if n <= limit => Ok(()),
+        _ => {
+            let (span, key) = sweeps.first().map_or((0..0, "sweep".to_string()), |s| {
+                (s.entry.key_span.clone(), format!("sweep.{}", s.entry.key))
+            });
+            Err(cx.error(
+                span,
+                &key,
+                format!("the swept solver parameters make more than {limit} configurations"),
+            ))
+        }
+    }
+}
+
 /// Every configuration that runs: each declared one, expanded over the swept parameters of its
 /// solver, in declaration order (within one, the first swept key varies slowest).
 pub(super) fn expand(
@@ -209,6 +244,19 @@ pub(super) fn expand(
         }
         let own: Vec<&SolverSweep> = sweeps.iter().filter(|s| s.solver == d.solver).collect();
         for s in &own {
+            if overrides
+                .get(d.solver)
+                .is_some_and(|o| o.contains_key(s.parameter))
+            {
+                return Err(cx.error(
+                    s.entry.key_span.clone(),
+                    &format!("sweep.{}", s.entry.key),
+                    format!(
+                        "is swept and set in [solver.{}]; set it or sweep it, not both",
+                        d.solver
+                    ),
+                ));
+            }
             if let Some((k, _)) = d.own.iter().find(|(k, _)| k.get_ref() == s.parameter) {
                 return Err(cx.error(
                     k.span(),
@@ -433,6 +481,46 @@ uavs = [3, 4]
         assert!(e.message.contains("twice"), "{e}");
         let e = err(&BASE.replace("name = \"pso-400\"", "name = 400"));
         assert_eq!(e.key, "variant.name", "{e}");
+        // Names are told apart in any case, as their legend labels are capitals.
+        let e = err(&BASE.replace("\"pso-400\"", "\"PSO\""));
+        assert!(e.message.contains("another solver"), "{e}");
+        let e = err(&BASE.replace("\"pso-400\"", "\"Ptcfa\""));
+        assert!(e.message.contains("another solver"), "{e}");
+        let twice = BASE.replace(
+            "[sweep]",
+            "[[variant]]\nname = \"PSO-400\"\nsolver = \"pso\"\n[sweep]",
+        );
+        assert!(
+            err(&twice).message.contains("already"),
+            "case-blind duplicates"
+        );
+        // A key of [solver.pso] may not be swept too, nor may a swept list repeat a value.
+        let e = err(&BASE.replace("uavs = [3, 4]", "pso.swarm_size = [10, 20]"));
+        assert_eq!(e.key, "sweep.pso.swarm_size", "{e}");
+        assert!(e.message.contains("[solver.pso]"), "{e}");
+        for repeated in [
+            "pso.inertia = [1, 1.0]",
+            "pso.iterations = [3, 3]",
+            "uavs = [3, 3]",
+        ] {
+            let e = err(&BASE.replace("uavs = [3, 4]", repeated));
+            assert!(e.message.contains("twice"), "{repeated}: {e}");
+        }
+    }
+
+    #[test]
+    fn the_configuration_limit_sums_over_solvers() {
+        let values = |n: usize, from: usize| {
+            let list: Vec<String> = (from..from + n).map(|v| v.to_string()).collect();
+            list.join(", ")
+        };
+        let text = format!(
+            "name = \"l\"\nrepetitions = 1\nsolvers = [\"ptcfa\", \"pso\", \"alns\"]\n[sweep]\n\
+             pso.iterations = [{}]\nalns.formations = [{}]\n",
+            values(400, 1),
+            values(300, 1000)
+        );
+        assert_eq!(parsed(&text).unwrap().variants.len(), 1 + 400 + 300);
     }
 
     #[test]
@@ -485,6 +573,28 @@ uavs = [3, 4]
             .map(|u| u.variant)
             .collect();
         assert_eq!(units, ["ptcfa", "oracle-plain", "oracle", "bound"]);
+        // A swept oracle parameter renames the listed oracle: the reference is added.
+        let swept = gap
+            .replace("solvers = [\"ptcfa\"]", "solvers = [\"ptcfa\", \"oracle\"]")
+            .replace(
+                "locations = [3]",
+                "locations = [3]\noracle.max_plans = [1000, 2000]",
+            );
+        let e = parsed(&swept).unwrap();
+        assert_eq!(
+            names(&e),
+            [
+                "ptcfa",
+                "oracle@max_plans=1000",
+                "oracle@max_plans=2000",
+                "oracle-plain@max_plans=1000",
+                "oracle-plain@max_plans=2000"
+            ]
+        );
+        assert_eq!(
+            e.gap_oracle.as_ref().map(|v| v.name.as_str()),
+            Some("oracle")
+        );
         let listed = gap.replace("solvers = [\"ptcfa\"]", "solvers = [\"ptcfa\", \"oracle\"]");
         let e = parsed(&listed).unwrap();
         assert!(e.gap_oracle.is_none(), "the listed oracle is the reference");
