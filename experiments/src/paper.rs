@@ -7,7 +7,7 @@ use crate::figure::{write_figure, Canvas, Format};
 use crate::frames::{write_string_table, SummaryRow};
 use crate::manifest::{parse, Experiment, Kind};
 use crate::output::{ci as ci_cell, column_names, fmt, markdown, num, write_atomic, Cell};
-use crate::record::RunRecord;
+use crate::record::{Provenance, RunRecord};
 use serde::Deserialize;
 use std::path::Path;
 use std::sync::Arc;
@@ -262,7 +262,9 @@ pub fn energy(experiment: &Experiment, dir: &Path) -> anyhow::Result<()> {
         serde_json::to_string_pretty(&json)?.as_bytes(),
     )?;
     write_atomic(&dir.join("manifest.toml"), experiment.source.as_bytes())?;
-    RunRecord::of(experiment).write(dir)
+    RunRecord::of(experiment)
+        .with_run(Provenance::now(None, None))
+        .write(dir)
 }
 
 pub fn trace(experiment: &Experiment, dir: &Path) -> anyhow::Result<()> {
@@ -401,7 +403,9 @@ pub fn trace(experiment: &Experiment, dir: &Path) -> anyhow::Result<()> {
         &Format::ALL,
     )?;
     write_atomic(&dir.join("manifest.toml"), experiment.source.as_bytes())?;
-    RunRecord::of(experiment).write(dir)
+    RunRecord::of(experiment)
+        .with_run(Provenance::now(None, None))
+        .write(dir)
 }
 
 /// The embedded manifests, parsed, with an optional repetition override.

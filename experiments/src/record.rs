@@ -2,6 +2,11 @@
 //! them — the manifest (by hash), the repetition override, the seed contract and the tool
 //! version. `--resume` and `uavc merge` compare it before they add to or join rows, so rows
 //! of different manifests, seed contracts or builds are never mixed.
+//!
+//! It also says where and when the rows were made ([`Provenance`]): one entry per run that
+//! added rows (the first, each resume, each shard a merge joins), with its start time, host,
+//! CPU model, the commit the tool was built from and the worker threads. These describe the
+//! compute times; they are never compared, and no row depends on them.
 
 use crate::error::BadInput;
 use crate::manifest::Experiment;
@@ -24,6 +29,55 @@ pub struct RunRecord {
     pub seed_contract: u32,
     /// The `uav-coalitions` version that ran the units.
     pub tool_version: String,
+    /// Each run that added rows, in order (records written before provenance existed have
+    /// none).
+    #[serde(default)]
+    pub runs: Vec<Provenance>,
+}
+
+/// Where and when one run made its rows.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Provenance {
+    /// When it started: UTC, RFC 3339, to the second.
+    pub started: String,
+    /// The machine's host name, where the system tells it.
+    pub host: Option<String>,
+    /// The CPU model, where the system tells it.
+    pub cpu: Option<String>,
+    /// The commit `uavc` was built from, when it was built from a git checkout.
+    pub commit: Option<String>,
+    /// Worker threads (`--jobs`, or every core).
+    pub jobs: usize,
+    /// `I/N` for a shard.
+    pub shard: Option<String>,
+    /// The `uav-coalitions` version.
+    pub tool_version: String,
+}
+
+impl Provenance {
+    /// This run's: now, here, with `jobs` threads (`None`: every core) and `shard`.
+    pub fn now(jobs: Option<usize>, shard: Option<(usize, usize)>) -> Provenance {
+        use sysinfo::{CpuRefreshKind, RefreshKind, System};
+        let system =
+            System::new_with_specifics(RefreshKind::nothing().with_cpu(CpuRefreshKind::nothing()));
+        let cpu = system
+            .cpus()
+            .first()
+            .map(|c| c.brand().trim().to_string())
+            .filter(|b| !b.is_empty());
+        let cores = std::thread::available_parallelism().map_or(1, usize::from);
+        Provenance {
+            started: chrono::DateTime::<chrono::Utc>::from(std::time::SystemTime::now())
+                .to_rfc3339_opts(chrono::SecondsFormat::Secs, true),
+            host: System::host_name(),
+            cpu,
+            commit: option_env!("UAVC_COMMIT").map(str::to_string),
+            jobs: jobs.unwrap_or(cores),
+            shard: shard.map(|(i, n)| format!("{i}/{n}")),
+            tool_version: uav_coalitions::VERSION.to_string(),
+        }
+    }
 }
 
 impl RunRecord {
@@ -34,7 +88,14 @@ impl RunRecord {
             repetitions_override: experiment.repetitions_override,
             seed_contract: experiment.seed_contract(),
             tool_version: uav_coalitions::VERSION.to_string(),
+            runs: Vec::new(),
         }
+    }
+
+    /// This record with `run` added to its runs.
+    pub fn with_run(mut self, run: Provenance) -> RunRecord {
+        self.runs.push(run);
+        self
     }
 
     /// The record in `dir`, if there is one; a malformed one is bad input.
@@ -150,6 +211,27 @@ mod tests {
         assert!(e.contains("seed_contract is 0"), "{e}");
         let e = ours.check_against(None, dir).unwrap_err().0;
         assert!(e.contains("no run.json"), "{e}");
+    }
+
+    #[test]
+    fn provenance_is_recorded_and_never_compared() {
+        let dir = Path::new("out");
+        let ours = RunRecord::of(&experiment());
+        let run = Provenance::now(Some(3), Some((1, 4)));
+        assert_eq!((run.jobs, run.shard.as_deref()), (3, Some("1/4")));
+        // 2026-12-16T19:23:18Z: a date, a time and the zone, to the second.
+        assert_eq!(run.started.len(), 20, "{}", run.started);
+        assert!(run.started.ends_with('Z') && run.started.as_bytes()[10] == b'T');
+        assert!(Provenance::now(None, None).jobs >= 1);
+        let recorded = ours.clone().with_run(run);
+        assert!(ours.check_against(Some(&recorded), dir).is_ok());
+        let back: RunRecord = serde_json::from_str(&recorded.to_json()).unwrap();
+        assert_eq!(back, recorded);
+        // A record written before provenance existed reads with no runs.
+        let older = "{\"manifest_hash\": \"00\", \"repetitions_override\": null, \
+                     \"seed_contract\": 1, \"tool_version\": \"0.1.0\"}";
+        let older: RunRecord = serde_json::from_str(older).unwrap();
+        assert!(older.runs.is_empty());
     }
 
     #[test]

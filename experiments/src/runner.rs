@@ -8,7 +8,7 @@
 
 use crate::manifest::{Cell, Experiment, Kind, Variant};
 use crate::progress::{recording, TracePoint, TRACE_RECORDER};
-use crate::record::{RunRecord, RUN_RECORD};
+use crate::record::{Provenance, RunRecord, RUN_RECORD};
 use anyhow::Context;
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, HashMap};
@@ -636,10 +636,15 @@ pub fn run_units(
     } else {
         crate::output::write_atomic(&manifest_path, experiment.source.as_bytes())?;
     }
+    let run = Provenance::now(options.jobs, options.shard);
     if rows_path.exists() {
-        // Resuming: the rows there must come from this very run.
-        record.check_against(RunRecord::read(dir)?.as_ref(), dir)?;
+        // Resuming: the rows there must come from this very run; the record adds this run.
+        let found = RunRecord::read(dir)?;
+        record.check_against(found.as_ref(), dir)?;
+        let resumed = found.map_or(record, |f| f.with_run(run));
+        crate::output::write_atomic(&dir.join(RUN_RECORD), resumed.to_json().as_bytes())?;
     } else {
+        let record = record.with_run(run);
         crate::output::write_atomic(&dir.join(RUN_RECORD), record.to_json().as_bytes())?;
     }
     let cells = experiment.cells();
@@ -730,6 +735,8 @@ pub fn merge_rows(
 ) -> anyhow::Result<(Vec<ResultRow>, RunRecord)> {
     let mut rows: BTreeMap<usize, ResultRow> = BTreeMap::new();
     let mut first_record: Option<RunRecord> = None;
+    // Every shard's runs: the merged record says where all its rows were made.
+    let mut runs: Vec<Provenance> = Vec::new();
     for dir in dirs {
         let text = std::fs::read_to_string(dir.join("manifest.toml")).or_else(|e| {
             crate::error::bad_input(format!(
@@ -749,6 +756,7 @@ pub fn merge_rows(
             })?)
         };
         let found = RunRecord::read(dir)?;
+        runs.extend(found.iter().flat_map(|f| f.runs.iter().cloned()));
         match &first_record {
             None => {
                 let Some(found) = found else {
@@ -778,6 +786,7 @@ pub fn merge_rows(
             rows.len()
         ));
     }
-    let record = first_record.ok_or_else(|| anyhow::anyhow!("no folder to merge"))?;
+    let mut record = first_record.ok_or_else(|| anyhow::anyhow!("no folder to merge"))?;
+    record.runs = runs;
     Ok((rows.into_values().collect(), record))
 }

@@ -174,6 +174,12 @@ fn resume_after_kill_gives_the_uninterrupted_table() {
     );
     run(&m, &killed, &["--resume", "--jobs", "1"]);
     assert_eq!(table_without_compute(&killed), table_without_compute(&full));
+    // The record keeps the first run and adds the resume.
+    let record: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(killed.join("run.json")).unwrap()).unwrap();
+    let runs = record["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 2, "{record}");
+    assert_eq!(runs[1]["jobs"], 1);
 }
 
 #[test]
@@ -216,6 +222,20 @@ fn merged_shards_equal_a_single_run() {
         table_without_compute(&single)
     );
     assert!(merged.join("small_mission_time.png").exists());
+    // The merged record lists where each shard's rows were made.
+    let record: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(merged.join("run.json")).unwrap()).unwrap();
+    let shards_run: Vec<&str> = record["runs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["shard"].as_str().unwrap())
+        .collect();
+    assert_eq!(shards_run, ["0/3", "1/3", "2/3"]);
+    assert!(record["runs"][0]["started"]
+        .as_str()
+        .unwrap()
+        .ends_with('Z'));
     // A merged folder compares like a single run's.
     let compared = |d: &Path| {
         let o = uavc(&["compare", d.to_str().unwrap(), "--json"]);
