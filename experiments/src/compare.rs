@@ -15,6 +15,7 @@
 use crate::manifest::{CompareSpec, Experiment, METRICS};
 use crate::output::Cell;
 use crate::runner::{ResultRow, BOUND};
+use crate::schema::RowStatus;
 use crate::stats::{holm, median, wilcoxon, Method};
 use std::collections::BTreeMap;
 
@@ -30,7 +31,7 @@ pub struct Observation {
     /// Which of its solver seeds (see [`instance_means`]).
     pub solver_rep: usize,
     pub objective: String,
-    pub status: String,
+    pub status: RowStatus,
     pub value: Option<f64>,
 }
 
@@ -44,7 +45,7 @@ impl Observation {
             variant: row.variant.clone(),
             solver_rep: row.solver_rep,
             objective: row.objective.clone(),
-            status: row.status.clone(),
+            status: row.status,
             value: row.metric(metric).filter(|_| row.is_complete()),
         }
     }
@@ -141,7 +142,7 @@ fn pair_row(
                 for (name, o) in [(variant, s), (baseline, b)] {
                     let why = match o {
                         None => "missing".to_string(),
-                        Some(o) if o.value.is_none() => o.status.clone(),
+                        Some(o) if o.value.is_none() => o.status.to_string(),
                         Some(_) => continue,
                     };
                     *reasons.entry(format!("{name} {why}")).or_default() += 1;
@@ -217,7 +218,7 @@ pub fn instance_means(observations: &[Observation]) -> Vec<Observation> {
             let values: Vec<f64> = group.iter().filter_map(|o| o.value).collect();
             Observation {
                 solver_rep: 0,
-                status: failed.unwrap_or(&group[0]).status.clone(),
+                status: failed.unwrap_or(&group[0]).status,
                 value: failed
                     .is_none()
                     .then(|| values.iter().sum::<f64>() / values.len() as f64),
@@ -479,7 +480,8 @@ mod tests {
             } else {
                 "incomplete"
             }
-            .into(),
+            .parse()
+            .unwrap(),
             value,
         }
     }

@@ -1,8 +1,9 @@
 //! Tables with polars: the long-format results (Parquet and CSV) and the per-cell summary.
 
-use crate::manifest::{ColumnType, Experiment, ParameterColumn, METRICS};
+use crate::manifest::{ColumnType, Experiment, ParameterColumn, GENERATOR_COLUMNS, METRICS};
 use crate::output::{markdown, write_atomic, Cell};
 use crate::runner::ResultRow;
+use crate::schema::RowStatus;
 use polars::prelude::*;
 use statrs::distribution::{ContinuousCDF, StudentsT};
 use std::path::Path;
@@ -97,44 +98,40 @@ pub fn results_frame(experiment: &Experiment, rows: &[ResultRow]) -> PolarsResul
                 .collect::<Vec<u64>>(),
         ),
         s("objective", &|r| r.objective.clone()),
-        u("uavs", &|r| r.uavs as u64),
-        u("locations", &|r| r.locations as u64),
-        u("resource_types", &|r| r.resource_types as u64),
-        column_f64("sensor_range", rows, |r| Some(r.sensor_range)),
-        column_f64("side", rows, |r| Some(r.side)),
-        column_f64("margin", rows, |r| Some(r.margin)),
-        column_f64("speed", rows, |r| Some(r.speed)),
-        column_f64("min_turn_radius", rows, |r| Some(r.min_turn_radius)),
-        u("requirement_max", &|r| r.requirement_max as u64),
-        u("capacity_max", &|r| r.capacity_max as u64),
-        Column::new(
-            "feasibility_filter".into(),
-            rows.iter()
-                .map(|r| r.feasibility_filter)
-                .collect::<Vec<bool>>(),
-        ),
     ];
+    let settings: Vec<uav_coalitions::GeneratorSettings> =
+        rows.iter().map(ResultRow::settings).collect();
+    columns.extend(GENERATOR_COLUMNS.iter().map(|g| {
+        let values = settings.iter().map(|s| (g.value)(s));
+        let name = g.name.into();
+        match g.ty {
+            ColumnType::Integer => {
+                Column::new(name, values.map(|v| v as i64).collect::<Vec<i64>>())
+            }
+            ColumnType::Number => Column::new(name, values.collect::<Vec<f64>>()),
+            ColumnType::Flag => Column::new(name, values.map(|v| v != 0.0).collect::<Vec<bool>>()),
+        }
+    }));
     columns.extend(
         experiment
             .parameter_columns()
             .iter()
             .map(|c| parameter_column(c, rows)),
     );
+    columns.push(s("status", &|r| r.status.to_string()));
+    columns.extend(crate::schema::METRIC_COLUMNS.iter().map(|m| {
+        if m.integer {
+            Column::new(
+                m.name.into(),
+                rows.iter()
+                    .map(|r| (m.value)(r).map(|c| c as i64))
+                    .collect::<Vec<Option<i64>>>(),
+            )
+        } else {
+            column_f64(m.name, rows, m.value)
+        }
+    }));
     columns.extend([
-        s("status", &|r| r.status.clone()),
-        column_f64("mission_time", rows, |r| r.mission_time),
-        column_f64("coalition_time", rows, |r| r.coalition_time),
-        column_f64("coalition_path_length", rows, |r| r.coalition_path_length),
-        column_f64("total_distance", rows, |r| r.total_distance),
-        column_f64("member_path_length", rows, |r| r.member_path_length),
-        Column::new(
-            "coalition_count".into(),
-            rows.iter()
-                .map(|r| r.coalition_count.map(|c| c as i64))
-                .collect::<Vec<Option<i64>>>(),
-        ),
-        column_f64("mean_coalition_size", rows, |r| r.mean_coalition_size),
-        column_f64("compute_ms", rows, |r| r.compute_ms),
         u("unserved", &|r| r.unserved as u64),
         s("unserved_cause", &|r| r.unserved_cause.clone()),
         s("version", &|r| r.version.clone()),
@@ -212,7 +209,7 @@ pub fn summarise(experiment: &Experiment, rows: &[ResultRow]) -> Vec<SummaryRow>
                 .registry
                 .get(&solver)
                 .is_ok_and(|d| d.info.kind == SolverKind::Exact);
-            let proven = |r: &ResultRow| !exact || r.status == Status::Optimal.as_str();
+            let proven = |r: &ResultRow| !exact || r.status == RowStatus::Solver(Status::Optimal);
             let complete: Vec<&&ResultRow> = group
                 .iter()
                 .filter(|r| r.is_complete() && proven(r))

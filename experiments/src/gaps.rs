@@ -7,6 +7,7 @@ use crate::manifest::{Experiment, ORACLE};
 use crate::output::{ci, column_names, num, Cell};
 use crate::profiles::Curves;
 use crate::runner::{ResultRow, BOUND};
+use crate::schema::RowStatus;
 use crate::stats::median;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -30,6 +31,9 @@ pub fn rows_by_instance(rows: &[ResultRow]) -> BTreeMap<(usize, usize), Vec<&Res
     by_instance
 }
 
+/// An oracle row's status when it proved its mission optimal.
+const OPTIMAL: RowStatus = RowStatus::Solver(uav_coalitions::Status::Optimal);
+
 /// The pseudo-solver of the gap tables whose value is each instance's best known objective.
 pub const BEST_KNOWN: &str = "best-known";
 
@@ -47,7 +51,7 @@ impl InstanceReferences {
     pub fn of(objective: Objective, instance: &[&ResultRow]) -> Self {
         let of = |name: &str| instance.iter().find(|r| r.variant == name);
         let oracle = of(ORACLE)
-            .filter(|r| r.status == "optimal" && r.objective == objective.as_str())
+            .filter(|r| r.status == OPTIMAL && r.objective == objective.as_str())
             .and_then(|r| objective_value(objective, r));
         let best_known = instance
             .iter()
@@ -210,7 +214,7 @@ pub const GAP_COLUMNS: &str = "gap_oracle: (value − the oracle's proven optimu
 /// "The oracle proved K of N instances optimal."
 pub fn oracle_sentence(rows: &[ResultRow]) -> String {
     let oracle_rows: Vec<&ResultRow> = rows.iter().filter(|r| r.variant == ORACLE).collect();
-    let optimal = oracle_rows.iter().filter(|r| r.status == "optimal").count();
+    let optimal = oracle_rows.iter().filter(|r| r.status == OPTIMAL).count();
     format!(
         "The oracle proved {optimal} of {} instances optimal.",
         oracle_rows.len()

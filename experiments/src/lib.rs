@@ -62,6 +62,7 @@ pub mod profiles;
 pub mod progress;
 pub mod record;
 pub mod runner;
+pub mod schema;
 pub mod seeds;
 pub mod stats;
 pub mod text_table;

@@ -12,6 +12,7 @@ use crate::compare::{variants_of, Observation};
 use crate::figure::style::{LegendPosition, MarkerElement, SeriesStyle};
 use crate::figure::{write_figure, Canvas, Figure, Format};
 use crate::manifest::ORACLE;
+use crate::schema::RowStatus;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::collections::BTreeMap;
@@ -92,7 +93,7 @@ pub fn reference_gaps(observations: &[Observation], objective: &str) -> Curves {
     curves(observations, objective, |v, by_solver, best| {
         let reference = by_solver
             .get(ORACLE)
-            .filter(|o| o.status == "optimal")
+            .filter(|o| o.status == RowStatus::Solver(uav_coalitions::Status::Optimal))
             .and_then(|o| o.value)
             .unwrap_or(best);
         if reference > 0.0 {
@@ -334,7 +335,7 @@ mod tests {
             variant: solver.into(),
             solver_rep: 0,
             objective: "mission-time".into(),
-            status: status.into(),
+            status: status.parse().unwrap(),
             value,
         }
     }

@@ -6,9 +6,10 @@
 //! are built from the rows sorted by unit, so they are identical whatever the thread count,
 //! interruptions or sharding (compute-time columns aside).
 
-use crate::manifest::{Cell, Experiment, Kind, Variant};
+use crate::manifest::{generator_column, Cell, Experiment, Kind, Variant};
 use crate::progress::{recording, TracePoint, TRACE_RECORDER};
 use crate::record::{Provenance, RunRecord, RUN_RECORD};
+use crate::schema::RowStatus;
 use anyhow::Context;
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, HashMap};
@@ -16,7 +17,7 @@ use std::io::{BufRead, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use uav_coalitions::generator::GeneratorError;
-use uav_coalitions::{generate, MissionReport, Objective, SolveContext, SolveError, Status};
+use uav_coalitions::{generate, MissionReport, Objective, SolveContext, SolveError};
 use uav_coalitions_solvers::mission_time_lower_bound;
 
 /// One finished unit: every parameter, every metric, the status, the seed and the version.
@@ -56,7 +57,7 @@ pub struct ResultRow {
     /// configuration's values, null in another solver's columns.
     #[serde(flatten)]
     pub parameters: BTreeMap<String, serde_json::Value>,
-    pub status: String,
+    pub status: RowStatus,
     pub mission_time: Option<f64>,
     pub coalition_time: Option<f64>,
     pub coalition_path_length: Option<f64>,
@@ -78,40 +79,40 @@ pub struct ResultRow {
 }
 
 impl ResultRow {
-    /// A metric by its column name.
+    /// A metric by its column name ([`crate::schema::METRIC_COLUMNS`]).
     pub fn metric(&self, name: &str) -> Option<f64> {
-        match name {
-            "mission_time" => self.mission_time,
-            "coalition_time" => self.coalition_time,
-            "coalition_path_length" => self.coalition_path_length,
-            "total_distance" => self.total_distance,
-            "member_path_length" => self.member_path_length,
-            "coalition_count" => self.coalition_count,
-            "mean_coalition_size" => self.mean_coalition_size,
-            "compute_ms" => self.compute_ms,
-            _ => None,
+        crate::schema::metric(name).and_then(|m| (m.value)(self))
+    }
+
+    /// The generator settings the row's columns hold (the capacity bound as the generator
+    /// used it; the retry limits, which no column holds, at their defaults).
+    pub fn settings(&self) -> uav_coalitions::GeneratorSettings {
+        uav_coalitions::GeneratorSettings {
+            uavs: self.uavs,
+            locations: self.locations,
+            resource_types: self.resource_types,
+            side: self.side,
+            margin: self.margin,
+            speed: self.speed,
+            min_turn_radius: self.min_turn_radius,
+            sensor_range: self.sensor_range,
+            requirement_max: self.requirement_max,
+            capacity_max: Some(self.capacity_max),
+            feasibility_filter: self.feasibility_filter,
+            ..Default::default()
         }
     }
 
-    /// A parameter by its manifest name.
+    /// A parameter by its manifest name: a generator setting ([`crate::manifest::GENERATOR_COLUMNS`]) or a
+    /// solver parameter's column.
     pub fn parameter(&self, name: &str) -> Option<f64> {
-        Some(match name {
-            "uavs" => self.uavs as f64,
-            "locations" => self.locations as f64,
-            "resource_types" => self.resource_types as f64,
-            "sensor_range" => self.sensor_range,
-            "side" => self.side,
-            "margin" => self.margin,
-            "speed" => self.speed,
-            "min_turn_radius" => self.min_turn_radius,
-            "requirement_max" => self.requirement_max as f64,
-            "capacity_max" => self.capacity_max as f64,
-            "feasibility_filter" => self.feasibility_filter as u8 as f64,
-            other => match self.parameters.get(other)? {
-                serde_json::Value::Bool(b) => *b as u8 as f64,
-                value => value.as_f64()?,
-            },
-        })
+        if let Some(g) = generator_column(name) {
+            return Some((g.value)(&self.settings()));
+        }
+        match self.parameters.get(name)? {
+            serde_json::Value::Bool(b) => Some(*b as u8 as f64),
+            value => value.as_f64(),
+        }
     }
 
     /// The row of `unit` before it runs: every parameter, no metric yet.
@@ -152,7 +153,8 @@ impl ResultRow {
             capacity_max: g.effective_capacity_max(),
             feasibility_filter: g.feasibility_filter,
             parameters,
-            status: String::new(),
+            // Every path of `run_unit` sets it before the row is kept.
+            status: RowStatus::NoInstance,
             mission_time: None,
             coalition_time: None,
             coalition_path_length: None,
@@ -170,7 +172,7 @@ impl ResultRow {
 
     /// Fill the metrics from a solver's report.
     fn record(&mut self, report: &MissionReport) {
-        self.status = report.status.as_str().into();
+        self.status = RowStatus::Solver(report.status);
         // An incomplete mission has no mission time; its other metrics describe the served part.
         self.mission_time = report.is_complete().then_some(report.mission_time);
         self.coalition_time = Some(report.total_coalition_time);
@@ -192,7 +194,7 @@ impl ResultRow {
 
     /// Take the measured columns (status, metrics, unserved) of `other`.
     fn copy_measurement(&mut self, other: &ResultRow) {
-        self.status = other.status.clone();
+        self.status = other.status;
         self.mission_time = other.mission_time;
         self.coalition_time = other.coalition_time;
         self.coalition_path_length = other.coalition_path_length;
@@ -226,35 +228,17 @@ pub struct Unit {
     pub objective: Objective,
 }
 
-/// Every status a results row may carry: a solver's ([`Status`]) and the runner's own for
-/// units that gave no mission (no instance, no bound, a bound, a refused scenario).
-pub const ROW_STATUSES: [&str; 10] = [
-    Status::ALL[0].as_str(),
-    Status::ALL[1].as_str(),
-    Status::ALL[2].as_str(),
-    Status::ALL[3].as_str(),
-    Status::ALL[4].as_str(),
-    Status::ALL[5].as_str(),
-    "no-instance",
-    "bound",
-    "no-bound",
-    "needs-full-knowledge",
-];
-
 /// How the rows of one (configuration, objective) ended: each status with its count.
 pub type StatusCounts = (String, String, Vec<(String, usize)>);
 
 /// How the rows ended, per (configuration, objective) in order of first appearance (unit
-/// order: as declared): each status with its count, statuses in [`ROW_STATUSES`] order.
+/// order: as declared): each status with its count, statuses in [`RowStatus::ALL`] order.
 pub fn status_counts<'a>(rows: impl IntoIterator<Item = &'a ResultRow>) -> Vec<StatusCounts> {
     let mut index: HashMap<(String, String), usize> = HashMap::new();
     let mut keys: Vec<(String, String)> = Vec::new();
     let mut counts: Vec<BTreeMap<usize, usize>> = Vec::new();
     for r in rows {
-        let rank = ROW_STATUSES
-            .iter()
-            .position(|s| *s == r.status)
-            .unwrap_or(ROW_STATUSES.len());
+        let rank = r.status.rank();
         let key = (r.variant.clone(), r.objective.clone());
         let at = *index.entry(key.clone()).or_insert_with(|| {
             keys.push(key);
@@ -269,7 +253,7 @@ pub fn status_counts<'a>(rows: impl IntoIterator<Item = &'a ResultRow>) -> Vec<S
             let statuses = by_status
                 .into_iter()
                 .map(|(rank, n)| {
-                    let name = ROW_STATUSES.get(rank).copied().unwrap_or("other");
+                    let name = RowStatus::ALL.get(rank).map_or("other", |s| s.as_str());
                     (name.to_string(), n)
                 })
                 .collect();
@@ -372,7 +356,7 @@ fn run_unit(
         Ok(s) => s,
         Err(GeneratorError::FilterHopeless { .. } | GeneratorError::FilterExhausted { .. }) => {
             // The cell's settings cannot give an instance: a row that says so, not an abort.
-            row.status = "no-instance".into();
+            row.status = RowStatus::NoInstance;
             row.unserved = cell.generator.locations;
             return Ok(row);
         }
@@ -382,11 +366,10 @@ fn run_unit(
     if unit.solver == BOUND {
         let bound = mission_time_lower_bound(&scenario)?;
         row.status = if bound.mission_time.is_some() {
-            "bound"
+            RowStatus::Bound
         } else {
-            "no-bound"
-        }
-        .into();
+            RowStatus::NoBound
+        };
         row.mission_time = bound.mission_time;
         row.compute_ms = Some(bound.compute_ms);
     } else {
@@ -408,7 +391,7 @@ fn run_unit(
             }
             Ok(report) => row.record(&report),
             Err(SolveError::NeedsFullKnowledge { .. }) => {
-                row.status = "needs-full-knowledge".into();
+                row.status = RowStatus::NeedsFullKnowledge;
                 row.unserved = scenario.locations.len();
             }
             Err(e) => return Err(e.into()),
@@ -468,14 +451,6 @@ fn read_journal(path: &Path) -> anyhow::Result<Journal> {
         number += 1;
         let is_last = lines.peek().is_none();
         match serde_json::from_slice::<ResultRow>(&line) {
-            Ok(row) if !ROW_STATUSES.contains(&row.status.as_str()) => {
-                return crate::error::bad_input(format!(
-                    "{}: line {number}, field 'status': '{}' is not a status ({})",
-                    path.display(),
-                    row.status,
-                    ROW_STATUSES.join(", ")
-                ));
-            }
             Ok(mut row) => {
                 good_bytes += line.len() as u64 + 1;
                 if row.variant.is_empty() {
@@ -485,11 +460,26 @@ fn read_journal(path: &Path) -> anyhow::Result<Journal> {
                 row.solver_seed.get_or_insert(row.seed);
                 journal.rows.push(row);
             }
-            // A run killed mid-write leaves a torn last line: resume drops it.
-            Err(_) if is_last => journal.torn_after = Some(good_bytes),
+            // A run killed mid-write leaves a torn last line, one that is not whole JSON:
+            // resume drops it. A whole line that is no row (an unknown status, say) is damage.
+            Err(_) if is_last && serde_json::from_slice::<serde_json::Value>(&line).is_err() => {
+                journal.torn_after = Some(good_bytes)
+            }
+            // A field with a value no row may have names itself (serde's position, within
+            // the line, is left out: the line number says where).
+            Err(e) if e.classify() == serde_json::error::Category::Data => {
+                let message = e.to_string();
+                let message = message
+                    .rsplit_once(" at line ")
+                    .map_or(&*message, |(m, _)| m);
+                return crate::error::bad_input(format!(
+                    "{}: line {number}, {message}",
+                    path.display()
+                ));
+            }
             Err(e) => {
                 return crate::error::bad_input(format!(
-                    "{}: line {number}: a damaged row before the last: {e}",
+                    "{}: line {number}: a damaged row: {e}",
                     path.display()
                 ))
             }

@@ -42,23 +42,15 @@ pub fn axis_title(name: &str, log: bool) -> String {
     }
 }
 
-/// Axis title with its unit.
+/// Axis title with its unit: a metric's from [`crate::schema`], else a parameter's.
 fn unit_title(name: &str) -> String {
+    if let Some(m) = crate::schema::metric(name) {
+        return m.title.to_string();
+    }
+    if let Some(g) = crate::manifest::generator_column(name) {
+        return g.title.to_string();
+    }
     match name {
-        "mission_time" => "Mission time (s)".into(),
-        "coalition_time" => "Total coalition time (s)".into(),
-        "coalition_path_length" => "Total coalition path length (m)".into(),
-        "compute_ms" => "Compute time (ms)".into(),
-        "total_distance" => "Total distance flown (m)".into(),
-        "member_path_length" => "Distance flown in coalitions (m)".into(),
-        "coalition_count" => "Coalitions".into(),
-        "mean_coalition_size" => "Mean coalition size (UAVs)".into(),
-        "sensor_range" => "Sensor range (m)".into(),
-        "uavs" => "Number of UAVs".into(),
-        "locations" => "Number of locations".into(),
-        "resource_types" => "Number of resource types".into(),
-        "min_turn_radius" => "Minimum turning radius (m)".into(),
-        "speed" => "Speed (m/s)".into(),
         "pso_iterations" => "PSO iterations".into(),
         "pso_swarm_size" => "PSO swarm size".into(),
         other => other.replace('_', " "),

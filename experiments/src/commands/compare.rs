@@ -9,6 +9,7 @@ use crate::error::bad_input;
 use crate::manifest::CompareSpec;
 use crate::output::Table;
 use crate::pipeline::{draw_comparison_charts, write_comparison, ChartOutput};
+use crate::schema::RowStatus;
 use crate::text_table::TextTable;
 use clap::Args;
 use std::path::{Path, PathBuf};
@@ -70,15 +71,10 @@ impl ResultsTable {
             |t| t.parse::<Objective>().ok().map(|_| t.to_string()),
             "an objective (mission-time, coalition-time)",
         )?;
-        let known = crate::runner::ROW_STATUSES.join(", ");
         let status = table.required(
             "status",
-            |t| {
-                crate::runner::ROW_STATUSES
-                    .contains(&t)
-                    .then(|| t.to_string())
-            },
-            &format!("a status ({known})"),
+            |t| t.parse::<RowStatus>().ok(),
+            &format!("a status ({})", RowStatus::known()),
         )?;
         let mission_time = table.numbers("mission_time", false)?;
         let value = table.numbers(metric, false)?;
@@ -92,7 +88,7 @@ impl ResultsTable {
                     variant: variant[i].clone(),
                     solver_rep: solver_rep[i] as usize,
                     objective: objective[i].clone(),
-                    status: status[i].clone(),
+                    status: status[i],
                     value: value[i].filter(|_| complete),
                 }
             })

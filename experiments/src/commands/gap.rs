@@ -151,7 +151,10 @@ pub fn run(args: GapArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
             Ok(_) => crate::error::Interrupted("interrupted: nothing was written".into()).into(),
             Err(e) => e,
         })?;
-    if let Some(r) = rows.iter().find(|r| r.status == "no-instance") {
+    if let Some(r) = rows
+        .iter()
+        .find(|r| r.status == crate::schema::RowStatus::NoInstance)
+    {
         return bad_input(format!(
             "--uavs {} --locations {} --types {}: the generator's feasibility filter cannot be met",
             r.uavs, r.locations, r.resource_types

@@ -40,8 +40,8 @@ pub use overrides::override_charts;
 pub use variants::Variant;
 
 pub use sweep::{
-    apply_generator, generator_key_type, ColumnType, ParameterColumn, SweepKey, Value,
-    GENERATOR_KEYS,
+    apply_generator, generator_column, generator_key_type, ColumnType, GeneratorColumn,
+    ParameterColumn, SweepKey, Value, GENERATOR_COLUMNS,
 };
 
 use crate::figure::style::{LegendPosition, Length};
@@ -134,17 +134,8 @@ pub const FONT_SIZE_RANGE: (f64, f64) = (4.0, 36.0);
 /// PNG resolutions a chart may have, in dots per inch.
 pub const DPI_RANGE: (f64, f64) = (50.0, 1200.0);
 
-/// The metrics of a mission, as results columns: rows, summaries and charts read this list.
-pub const METRICS: [&str; 8] = [
-    "mission_time",
-    "coalition_time",
-    "coalition_path_length",
-    "compute_ms",
-    "total_distance",
-    "member_path_length",
-    "coalition_count",
-    "mean_coalition_size",
-];
+/// The metrics of a mission, as results columns ([`crate::schema`] declares them).
+pub use crate::schema::METRICS;
 
 /// What a paired comparison compares (`[compare]` in a manifest, flags of `uavc compare`).
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -820,21 +811,7 @@ impl Cell {
         if let Some((_, v)) = self.values.iter().find(|(k, _)| k == name) {
             return Some(v.as_f64());
         }
-        let g = &self.generator;
-        Some(match name {
-            "uavs" => g.uavs as f64,
-            "locations" => g.locations as f64,
-            "resource_types" => g.resource_types as f64,
-            "sensor_range" => g.sensor_range,
-            "side" => g.side,
-            "margin" => g.margin,
-            "speed" => g.speed,
-            "min_turn_radius" => g.min_turn_radius,
-            "requirement_max" => g.requirement_max as f64,
-            "capacity_max" => g.effective_capacity_max() as f64,
-            "feasibility_filter" => g.feasibility_filter as u8 as f64,
-            _ => return None,
-        })
+        generator_column(name).map(|c| (c.value)(&self.generator))
     }
 
     pub fn describe(&self) -> String {

@@ -41,27 +41,97 @@ pub enum ColumnType {
     Flag,
 }
 
-/// Generator settings a sweep may list, with their column types.
-pub const GENERATOR_KEYS: [(&str, ColumnType); 11] = [
-    ("uavs", ColumnType::Integer),
-    ("locations", ColumnType::Integer),
-    ("resource_types", ColumnType::Integer),
-    ("side", ColumnType::Number),
-    ("margin", ColumnType::Number),
-    ("speed", ColumnType::Number),
-    ("min_turn_radius", ColumnType::Number),
-    ("sensor_range", ColumnType::Number),
-    ("requirement_max", ColumnType::Integer),
-    ("capacity_max", ColumnType::Integer),
-    ("feasibility_filter", ColumnType::Flag),
+/// A generator setting as a results column: declared once, read by the sweep, the cells, the
+/// rows, the results table and the chart titles.
+#[derive(Debug, Clone, Copy)]
+pub struct GeneratorColumn {
+    pub name: &'static str,
+    pub ty: ColumnType,
+    /// The axis title, with its unit.
+    pub title: &'static str,
+    /// Its value in a cell's settings (a flag as 1 or 0; `capacity_max` as the generator uses
+    /// it, following the location count when unset).
+    pub value: fn(&GeneratorSettings) -> f64,
+}
+
+/// Generator settings a sweep may list, in the results table's column order.
+pub const GENERATOR_COLUMNS: [GeneratorColumn; 11] = [
+    GeneratorColumn {
+        name: "uavs",
+        ty: ColumnType::Integer,
+        title: "Number of UAVs",
+        value: |g| g.uavs as f64,
+    },
+    GeneratorColumn {
+        name: "locations",
+        ty: ColumnType::Integer,
+        title: "Number of locations",
+        value: |g| g.locations as f64,
+    },
+    GeneratorColumn {
+        name: "resource_types",
+        ty: ColumnType::Integer,
+        title: "Number of resource types",
+        value: |g| g.resource_types as f64,
+    },
+    GeneratorColumn {
+        name: "sensor_range",
+        ty: ColumnType::Number,
+        title: "Sensor range (m)",
+        value: |g| g.sensor_range,
+    },
+    GeneratorColumn {
+        name: "side",
+        ty: ColumnType::Number,
+        title: "Side of the area (m)",
+        value: |g| g.side,
+    },
+    GeneratorColumn {
+        name: "margin",
+        ty: ColumnType::Number,
+        title: "Margin of the fly zone (m)",
+        value: |g| g.margin,
+    },
+    GeneratorColumn {
+        name: "speed",
+        ty: ColumnType::Number,
+        title: "Speed (m/s)",
+        value: |g| g.speed,
+    },
+    GeneratorColumn {
+        name: "min_turn_radius",
+        ty: ColumnType::Number,
+        title: "Minimum turning radius (m)",
+        value: |g| g.min_turn_radius,
+    },
+    GeneratorColumn {
+        name: "requirement_max",
+        ty: ColumnType::Integer,
+        title: "Largest requirement per resource type",
+        value: |g| g.requirement_max as f64,
+    },
+    GeneratorColumn {
+        name: "capacity_max",
+        ty: ColumnType::Integer,
+        title: "Largest capacity per resource type",
+        value: |g| g.effective_capacity_max() as f64,
+    },
+    GeneratorColumn {
+        name: "feasibility_filter",
+        ty: ColumnType::Flag,
+        title: "Feasibility filter",
+        value: |g| g.feasibility_filter as u8 as f64,
+    },
 ];
+
+/// The generator setting named `name`.
+pub fn generator_column(name: &str) -> Option<&'static GeneratorColumn> {
+    GENERATOR_COLUMNS.iter().find(|c| c.name == name)
+}
 
 /// The column type of a generator setting, if `key` is one.
 pub fn generator_key_type(key: &str) -> Option<ColumnType> {
-    GENERATOR_KEYS
-        .iter()
-        .find(|(k, _)| *k == key)
-        .map(|(_, t)| *t)
+    generator_column(key).map(|c| c.ty)
 }
 
 /// What a sweep key sets.
@@ -77,8 +147,8 @@ pub enum SweepKey {
 impl SweepKey {
     /// `uavs`, or `NAME.PARAM` / `NAME_PARAM` of a registered solver.
     pub fn parse(registry: &Registry, key: &str) -> Option<SweepKey> {
-        if let Some(&(g, _)) = GENERATOR_KEYS.iter().find(|(g, _)| *g == key) {
-            return Some(SweepKey::Generator(g));
+        if let Some(g) = generator_column(key) {
+            return Some(SweepKey::Generator(g.name));
         }
         registry.iter().find_map(|d| {
             let rest = key.strip_prefix(d.name())?;
@@ -101,7 +171,10 @@ impl SweepKey {
 
     /// Every key a sweep accepts, for messages.
     pub fn known(registry: &Registry) -> String {
-        let mut keys: Vec<String> = GENERATOR_KEYS.iter().map(|(k, _)| k.to_string()).collect();
+        let mut keys: Vec<String> = GENERATOR_COLUMNS
+            .iter()
+            .map(|c| c.name.to_string())
+            .collect();
         for d in registry.iter() {
             keys.extend(
                 d.parameters
