@@ -1,23 +1,13 @@
 //! Input the user can fix ([`BadInput`], exit code 2) and reading files named on the command
 //! line.
 
-use std::path::Path;
-
-/// Input the user can fix: reported with exit code 2 and one message naming the field.
-#[derive(Debug, thiserror::Error)]
-#[error("{0}")]
-pub struct BadInput(pub String);
+pub use uav_coalitions_study::error::{bad_input, read_input, BadInput};
 
 /// Work stopped by Ctrl-C: reported with exit code 130 and a message that says what was kept
 /// and how to go on.
 #[derive(Debug, thiserror::Error)]
 #[error("{0}")]
 pub struct Interrupted(pub String);
-
-/// Shorthand for returning a [`BadInput`].
-pub fn bad_input<T>(message: impl Into<String>) -> anyhow::Result<T> {
-    Err(BadInput(message.into()).into())
-}
 
 /// `println!` that returns the write error instead of panicking on it: `uavc … | head` closes
 /// the pipe early, and [`crate::cli::main`] ends quietly on a broken pipe.
@@ -43,10 +33,4 @@ pub fn is_broken_pipe(error: &anyhow::Error) -> bool {
             .downcast_ref::<std::io::Error>()
             .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
     })
-}
-
-/// Read a file given on the command line; a missing or unreadable file is bad input.
-pub fn read_input(path: &Path) -> anyhow::Result<String> {
-    std::fs::read_to_string(path)
-        .or_else(|e| bad_input(format!("cannot read {}: {e}", path.display())))
 }

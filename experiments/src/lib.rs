@@ -1,15 +1,17 @@
 //! # uav-coalitions-lab
 //!
-//! The experiment side of uav-coalitions, usable as a library: TOML manifests
+//! The experiment side of uav-coalitions, usable as a library. From the study crate
+//! (`uav-coalitions-study`, re-exported here under the same module names): TOML manifests
 //! ([`manifest::parse`] → [`Experiment`], its cells and solver configurations
-//! [`manifest::Variant`]), the sweep runner with its crash-safe journal, resume
-//! and shards ([`runner`]), the versioned seed contract ([`seeds`]) and the run record each
-//! results folder keeps ([`record::RunRecord`]), polars tables ([`frames`]) and their booktabs LaTeX ([`latex`]), print-safe
-//! charts as PNG, SVG and PDF ([`charts`], [`figure`]), missions and Dubins paths drawn to scale
-//! from the engine's recorded flight ([`drawing`]), the
-//! paper's embedded manifests and comparison tables ([`paper`]), paired comparisons of configurations
-//! and performance profiles ([`compare`], [`stats`], [`profiles`]), and the `uavc` command line
-//! ([`cli::main`]).
+//! [`manifest::Variant`]), the sweep runner with its crash-safe journal, resume and shards
+//! ([`runner`]), the versioned seed contract ([`seeds`]), the run record each results folder
+//! keeps ([`record::RunRecord`]), the row schema ([`schema`]) and solve traces
+//! ([`progress`]). Here: polars tables ([`frames`]) and their booktabs LaTeX ([`latex`]),
+//! print-safe charts as PNG, SVG and PDF ([`charts`], [`figure`], [`convergence`]), missions
+//! and Dubins paths drawn to scale from the engine's recorded flight ([`drawing`]), the
+//! paper's embedded manifests and comparison tables ([`paper`]), paired comparisons of
+//! configurations and performance profiles ([`compare`], [`stats`], [`profiles`]), and the
+//! `uavc` command line ([`cli::main`]).
 //!
 //! Every solver comes from a [`Registry`]: a binary of your own can register its solvers beside
 //! the built-in ones and run any manifest with them through the same runner, journal, tables
@@ -54,18 +56,14 @@ pub mod frames;
 pub mod gaps;
 pub mod interrupt;
 pub mod latex;
-pub mod manifest;
 pub mod output;
 pub mod paper;
 pub mod pipeline;
 pub mod profiles;
-pub mod progress;
-pub mod record;
-pub mod runner;
-pub mod schema;
-pub mod seeds;
 pub mod stats;
 pub mod text_table;
+
+pub use uav_coalitions_study::{manifest, progress, record, runner, schema, seeds};
 
 pub use error::{bad_input, read_input, BadInput};
 pub use manifest::{Cell, Experiment};

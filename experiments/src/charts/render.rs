@@ -102,7 +102,7 @@ impl Look {
         DB::ErrorType: 'static,
         CT: plotters::coord::CoordTranslate,
     {
-        let Some(position) = self.legend.plotters() else {
+        let Some(position) = crate::figure::style::plotters_legend(self.legend) else {
             return Ok(());
         };
         let c = &self.canvas;

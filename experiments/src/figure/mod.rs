@@ -81,7 +81,7 @@ impl std::str::FromStr for Format {
 }
 
 /// Centimetres in an inch.
-pub const CM_PER_INCH: f64 = 2.54;
+pub use uav_coalitions_study::look::CM_PER_INCH;
 
 /// A drawing surface of a physical size.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -8,7 +8,6 @@
 use plotters::element::{Drawable, PointCollection};
 use plotters::prelude::*;
 use plotters_backend::{BackendCoord, DrawingBackend, DrawingErrorKind};
-use serde::Deserialize;
 
 /// Okabe & Ito (2008), "Color Universal Design", in an order that keeps neighbours apart;
 /// yellow, the faintest on white, comes last.
@@ -314,82 +313,22 @@ impl<DB: DrawingBackend> Drawable<DB> for LegendSample {
     }
 }
 
-/// A length written with its unit: `"8.5cm"`, `"85mm"`, `"3.3in"`.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
-#[serde(try_from = "String")]
-pub struct Length {
-    pub cm: f64,
-}
+pub use uav_coalitions_study::look::{LegendPosition, Length, LENGTH_RANGE_CM};
 
-/// Lengths a chart may have: a postage stamp to a poster.
-pub const LENGTH_RANGE_CM: (f64, f64) = (1.0, 100.0);
-
-impl std::str::FromStr for Length {
-    type Err = String;
-    fn from_str(text: &str) -> Result<Self, String> {
-        let t = text.trim();
-        let (number, per_cm) = if let Some(n) = t.strip_suffix("cm") {
-            (n, 1.0)
-        } else if let Some(n) = t.strip_suffix("mm") {
-            (n, 0.1)
-        } else if let Some(n) = t.strip_suffix("in") {
-            (n, crate::figure::CM_PER_INCH)
-        } else {
-            return Err(format!(
-                "'{text}' has no unit (write e.g. \"8.5cm\", \"85mm\" or \"3.3in\")"
-            ));
-        };
-        let value: f64 = number
-            .trim()
-            .parse()
-            .map_err(|_| format!("'{text}' is not a number with a unit"))?;
-        let cm = value * per_cm;
-        let (low, high) = LENGTH_RANGE_CM;
-        if !(low..=high).contains(&cm) {
-            return Err(format!("'{text}' is outside {low}–{high} cm"));
-        }
-        Ok(Length { cm })
-    }
-}
-
-impl TryFrom<String> for Length {
-    type Error = String;
-    fn try_from(text: String) -> Result<Self, String> {
-        text.parse()
-    }
-}
-
-/// Where a chart's legend stands (`none`: no legend).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum LegendPosition {
-    UpperLeft,
-    UpperMiddle,
-    UpperRight,
-    MiddleLeft,
-    MiddleRight,
-    LowerLeft,
-    LowerMiddle,
-    LowerRight,
-    None,
-}
-
-impl LegendPosition {
-    /// plotters' position, or `None` for no legend.
-    pub fn plotters(self) -> Option<SeriesLabelPosition> {
-        use SeriesLabelPosition as P;
-        Some(match self {
-            LegendPosition::UpperLeft => P::UpperLeft,
-            LegendPosition::UpperMiddle => P::UpperMiddle,
-            LegendPosition::UpperRight => P::UpperRight,
-            LegendPosition::MiddleLeft => P::MiddleLeft,
-            LegendPosition::MiddleRight => P::MiddleRight,
-            LegendPosition::LowerLeft => P::LowerLeft,
-            LegendPosition::LowerMiddle => P::LowerMiddle,
-            LegendPosition::LowerRight => P::LowerRight,
-            LegendPosition::None => return None,
-        })
-    }
+/// plotters' position of a legend, or `None` for no legend.
+pub fn plotters_legend(position: LegendPosition) -> Option<SeriesLabelPosition> {
+    use SeriesLabelPosition as P;
+    Some(match position {
+        LegendPosition::UpperLeft => P::UpperLeft,
+        LegendPosition::UpperMiddle => P::UpperMiddle,
+        LegendPosition::UpperRight => P::UpperRight,
+        LegendPosition::MiddleLeft => P::MiddleLeft,
+        LegendPosition::MiddleRight => P::MiddleRight,
+        LegendPosition::LowerLeft => P::LowerLeft,
+        LegendPosition::LowerMiddle => P::LowerMiddle,
+        LegendPosition::LowerRight => P::LowerRight,
+        LegendPosition::None => return None,
+    })
 }
 
 #[cfg(test)]

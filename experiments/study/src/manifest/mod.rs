@@ -44,7 +44,7 @@ pub use sweep::{
     ParameterColumn, SweepKey, Value, GENERATOR_COLUMNS,
 };
 
-use crate::figure::style::{LegendPosition, Length};
+use crate::look::{LegendPosition, Length};
 use checks::{check_charts, check_compare, checked_sweep, solver_overrides, sweep_entries};
 use raw::{line_column, Context, RawManifest};
 use serde::Deserialize;
@@ -872,8 +872,44 @@ series = "sensor_range"
     }
 
     #[test]
+    fn a_manifest_pairs_its_cells_along_the_settings_it_names() {
+        let registry = std::sync::Arc::new(uav_coalitions_solvers::Registry::builtin());
+        let text = "name = \"p\"\nrepetitions = 2\nsolvers = [\"ptcfa\"]\n[sweep]\n\
+                    sensor_range = [300.0, 1500.0]\nuavs = [3, 4]\n";
+        let unpaired = parse("p.toml", text, &registry).unwrap();
+        let paired = parse(
+            "p.toml",
+            &text.replace("[sweep]", "pair_over = [\"sensor_range\"]\n[sweep]"),
+            &registry,
+        )
+        .unwrap();
+        assert_eq!((unpaired.seed_contract(), paired.seed_contract()), (1, 2));
+        let seeds = |e: &Experiment| -> Vec<u64> {
+            e.cells()
+                .iter()
+                .map(|c| c.instance_seed(e.seed, 1))
+                .collect()
+        };
+        // Cells in order: (300, 3), (300, 4), (1500, 3), (1500, 4).
+        let (u, p) = (seeds(&unpaired), seeds(&paired));
+        assert_ne!(u[0], u[2]);
+        assert_eq!((p[0], p[1]), (p[2], p[3]), "paired along the sensor range");
+        assert_ne!(p[0], p[1], "not along the UAV count");
+        // The cell at the manifest's own sensor range (the default, 1500 m) keeps its seeds.
+        assert_eq!((p[2], p[3]), (u[2], u[3]));
+        let e = parse(
+            "p.toml",
+            &text.replace("[sweep]", "pair_over = [\"uavs\"]\n[sweep]"),
+            &registry,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("pair_over") && e.contains("'uavs'"), "{e}");
+    }
+
+    #[test]
     fn the_readme_manifest_parses() {
-        let readme = include_str!("../../../README.md");
+        let readme = include_str!("../../../../README.md");
         let start = readme
             .find("```toml\nname = \"my_sweep\"")
             .expect("the README's manifest");

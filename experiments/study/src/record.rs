@@ -113,7 +113,7 @@ impl RunRecord {
 
     /// Write this record into `dir` (for the kinds without rows to resume).
     pub fn write(&self, dir: &Path) -> anyhow::Result<()> {
-        crate::output::write_atomic(&dir.join(RUN_RECORD), self.to_json().as_bytes())
+        crate::files::write_atomic(&dir.join(RUN_RECORD), self.to_json().as_bytes())
     }
 
     pub fn to_json(&self) -> String {

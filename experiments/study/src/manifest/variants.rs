@@ -127,7 +127,7 @@ pub(super) fn declared(
         let names_another = registry
             .iter()
             .any(|d| d.name() == lower && (d.name() != descriptor.name() || lower != *n));
-        if names_another || lower == crate::runner::BOUND {
+        if names_another || lower == crate::schema::BOUND {
             return Err(cx.error(
                 name.span(),
                 "variant.name",
@@ -528,17 +528,13 @@ uavs = [3, 4]
         let text = BASE.replace("repetitions = 2", "repetitions = 2\nsolver_seeds = 3");
         let e = parsed(&text).unwrap();
         assert_eq!(e.solver_seeds, 3);
-        let units = crate::runner::units(&e, e.cells());
-        // Per instance: ptcfa once, pso and pso-400 three times each.
-        assert_eq!(units.len(), 2 * 2 * (1 + 3 + 3));
-        assert_eq!(units.len(), 2 * 2 * e.units_per_repetition());
-        let first: Vec<(String, usize)> = units[..7]
-            .iter()
-            .map(|u| (u.variant.clone(), u.solver_rep))
-            .collect();
-        assert_eq!(first[0], ("ptcfa".to_string(), 0));
-        assert_eq!(first[3], ("pso".to_string(), 2));
-        assert_eq!(first[6], ("pso-400".to_string(), 2));
+        let runs: Vec<usize> = e.variants.iter().map(|v| e.seeds_of(v)).collect();
+        assert_eq!(
+            runs,
+            [1, 3, 3],
+            "ptcfa once, pso and pso-400 three times each"
+        );
+        assert_eq!(e.units_per_repetition(), 7);
         let err = |k: &str| {
             parsed(&BASE.replace(
                 "repetitions = 2",
@@ -568,11 +564,9 @@ uavs = [3, 4]
             (reference.name.as_str(), reference.solver),
             ("oracle", "oracle")
         );
-        let units: Vec<String> = crate::runner::units(&e, e.cells())
-            .into_iter()
-            .map(|u| u.variant)
-            .collect();
-        assert_eq!(units, ["ptcfa", "oracle-plain", "oracle", "bound"]);
+        let runs: Vec<&str> = e.run_variants().map(|v| v.name.as_str()).collect();
+        assert_eq!(runs, ["ptcfa", "oracle-plain", "oracle"]);
+        assert_eq!(e.units_per_repetition(), 4, "the bound unit counted");
         // A swept oracle parameter renames the listed oracle: the reference is added.
         let swept = gap
             .replace("solvers = [\"ptcfa\"]", "solvers = [\"ptcfa\", \"oracle\"]")
@@ -598,7 +592,6 @@ uavs = [3, 4]
         let listed = gap.replace("solvers = [\"ptcfa\"]", "solvers = [\"ptcfa\", \"oracle\"]");
         let e = parsed(&listed).unwrap();
         assert!(e.gap_oracle.is_none(), "the listed oracle is the reference");
-        assert_eq!(crate::runner::units(&e, e.cells()).len(), 4);
         assert_eq!(e.units_per_repetition(), 4, "the bound unit counted");
     }
 }

@@ -6,12 +6,12 @@
 //! are built from the rows sorted by unit, so they are identical whatever the thread count,
 //! interruptions or sharding (compute-time columns aside).
 
-use crate::manifest::{generator_column, Cell, Experiment, Kind, Variant};
-use crate::progress::{recording, TracePoint, TRACE_RECORDER};
+use crate::manifest::{Cell, Experiment, Kind, Variant};
+use crate::progress::{recording, TRACE_RECORDER};
 use crate::record::{Provenance, RunRecord, RUN_RECORD};
 use crate::schema::RowStatus;
+pub use crate::schema::{ResultRow, BOUND};
 use anyhow::Context;
-use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, HashMap};
 use std::io::{BufRead, Write};
 use std::path::{Path, PathBuf};
@@ -20,101 +20,7 @@ use uav_coalitions::generator::GeneratorError;
 use uav_coalitions::{generate, MissionReport, Objective, SolveContext, SolveError};
 use uav_coalitions_solvers::mission_time_lower_bound;
 
-/// One finished unit: every parameter, every metric, the status, the seed and the version.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ResultRow {
-    pub experiment: String,
-    pub unit: usize,
-    pub cell: usize,
-    pub rep: usize,
-    pub seed: u64,
-    pub solver: String,
-    /// The configuration ([`Variant`]) the row is of; [`BOUND`] for a gap's bound. Journals
-    /// written before configurations existed have none: read as the solver's name.
-    #[serde(default)]
-    pub variant: String,
-    /// Which of the configuration's solver seeds ran (0 to `solver_seeds` − 1; always 0 for an
-    /// unseeded solver).
-    #[serde(default)]
-    pub solver_rep: usize,
-    /// The seed of the solve's own draws ([`crate::seeds::solver_seed`]); journals written
-    /// before solver seeds existed have none: read as the instance seed, which it was.
-    #[serde(default)]
-    pub solver_seed: Option<u64>,
-    pub objective: String,
-    pub uavs: usize,
-    pub locations: usize,
-    pub resource_types: usize,
-    pub sensor_range: f64,
-    pub side: f64,
-    pub margin: f64,
-    pub speed: f64,
-    pub min_turn_radius: f64,
-    pub requirement_max: u32,
-    pub capacity_max: u32,
-    pub feasibility_filter: bool,
-    /// Every parameter of every solver in the run, by column name (`pso_iterations`, …): its
-    /// configuration's values, null in another solver's columns.
-    #[serde(flatten)]
-    pub parameters: BTreeMap<String, serde_json::Value>,
-    pub status: RowStatus,
-    pub mission_time: Option<f64>,
-    pub coalition_time: Option<f64>,
-    pub coalition_path_length: Option<f64>,
-    pub total_distance: Option<f64>,
-    pub member_path_length: Option<f64>,
-    pub coalition_count: Option<f64>,
-    pub mean_coalition_size: Option<f64>,
-    pub compute_ms: Option<f64>,
-    pub unserved: usize,
-    /// Why the unserved locations were left: each cause once, in order of first location
-    /// (`not-detected+not-planned`); empty for a complete mission.
-    #[serde(default)]
-    pub unserved_cause: String,
-    pub version: String,
-    /// Each improvement of the incumbent during the solve, in a run with `traces = true`
-    /// (journaled with the row; not a column of the results table).
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub trace: Vec<TracePoint>,
-}
-
 impl ResultRow {
-    /// A metric by its column name ([`crate::schema::METRIC_COLUMNS`]).
-    pub fn metric(&self, name: &str) -> Option<f64> {
-        crate::schema::metric(name).and_then(|m| (m.value)(self))
-    }
-
-    /// The generator settings the row's columns hold (the capacity bound as the generator
-    /// used it; the retry limits, which no column holds, at their defaults).
-    pub fn settings(&self) -> uav_coalitions::GeneratorSettings {
-        uav_coalitions::GeneratorSettings {
-            uavs: self.uavs,
-            locations: self.locations,
-            resource_types: self.resource_types,
-            side: self.side,
-            margin: self.margin,
-            speed: self.speed,
-            min_turn_radius: self.min_turn_radius,
-            sensor_range: self.sensor_range,
-            requirement_max: self.requirement_max,
-            capacity_max: Some(self.capacity_max),
-            feasibility_filter: self.feasibility_filter,
-            ..Default::default()
-        }
-    }
-
-    /// A parameter by its manifest name: a generator setting ([`crate::manifest::GENERATOR_COLUMNS`]) or a
-    /// solver parameter's column.
-    pub fn parameter(&self, name: &str) -> Option<f64> {
-        if let Some(g) = generator_column(name) {
-            return Some((g.value)(&self.settings()));
-        }
-        match self.parameters.get(name)? {
-            serde_json::Value::Bool(b) => Some(*b as u8 as f64),
-            value => value.as_f64(),
-        }
-    }
-
     /// The row of `unit` before it runs: every parameter, no metric yet.
     fn new(experiment: &Experiment, cell: &Cell, unit: &Unit, seed: u64) -> ResultRow {
         let g = &cell.generator;
@@ -207,11 +113,6 @@ impl ResultRow {
         self.unserved_cause = other.unserved_cause.clone();
         self.trace = other.trace.clone();
     }
-
-    /// Whether the mission served every location (its metrics describe a whole mission).
-    pub fn is_complete(&self) -> bool {
-        self.unserved == 0 && self.mission_time.is_some()
-    }
 }
 
 /// One unit of work: a configuration (or a gap's bound) on one instance, for one objective.
@@ -261,9 +162,6 @@ pub fn status_counts<'a>(rows: impl IntoIterator<Item = &'a ResultRow>) -> Vec<S
         })
         .collect()
 }
-
-/// The pseudo-solver name of the LP bound in gap experiments.
-pub const BOUND: &str = "bound";
 
 /// Every unit of an experiment, in order: cell, repetition, configuration (a gap's bound
 /// last), solver seed, objective.
@@ -624,7 +522,7 @@ pub fn run_units(
             ));
         }
     } else {
-        crate::output::write_atomic(&manifest_path, experiment.source.as_bytes())?;
+        crate::files::write_atomic(&manifest_path, experiment.source.as_bytes())?;
     }
     let run = Provenance::now(options.jobs, options.shard);
     if rows_path.exists() {
@@ -632,10 +530,10 @@ pub fn run_units(
         let found = RunRecord::read(dir)?;
         record.check_against(found.as_ref(), dir)?;
         let resumed = found.map_or(record, |f| f.with_run(run));
-        crate::output::write_atomic(&dir.join(RUN_RECORD), resumed.to_json().as_bytes())?;
+        crate::files::write_atomic(&dir.join(RUN_RECORD), resumed.to_json().as_bytes())?;
     } else {
         let record = record.with_run(run);
-        crate::output::write_atomic(&dir.join(RUN_RECORD), record.to_json().as_bytes())?;
+        crate::files::write_atomic(&dir.join(RUN_RECORD), record.to_json().as_bytes())?;
     }
     let cells = experiment.cells();
     let all = units(experiment, cells);
@@ -779,4 +677,59 @@ pub fn merge_rows(
     let mut record = first_record.ok_or_else(|| anyhow::anyhow!("no folder to merge"))?;
     record.runs = runs;
     Ok((rows.into_values().collect(), record))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::manifest::parse;
+
+    fn experiment(text: &str) -> Experiment {
+        parse(
+            "u.toml",
+            text,
+            &std::sync::Arc::new(crate::Registry::builtin()),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn units_follow_cells_repetitions_configurations_seeds_and_objectives() {
+        let e = experiment(
+            "name = \"u\"\nrepetitions = 2\nsolver_seeds = 3\nsolvers = [\"ptcfa\", \"pso\"]\n\
+             [[variant]]\nname = \"pso-400\"\nsolver = \"pso\"\niterations = 400\n\
+             [sweep]\nuavs = [3, 4]\n",
+        );
+        let all = units(&e, e.cells());
+        assert_eq!(all.len(), 2 * 2 * e.units_per_repetition());
+        let first: Vec<(&str, usize)> = all[..7]
+            .iter()
+            .map(|u| (u.variant.as_str(), u.solver_rep))
+            .collect();
+        assert_eq!(
+            first,
+            [
+                ("ptcfa", 0),
+                ("pso", 0),
+                ("pso", 1),
+                ("pso", 2),
+                ("pso-400", 0),
+                ("pso-400", 1),
+                ("pso-400", 2)
+            ]
+        );
+        assert!(all.iter().enumerate().all(|(i, u)| u.index == i));
+        // A gap: the configurations, its reference oracle, then its bound.
+        let gap = experiment(
+            "name = \"g\"\nkind = \"gap\"\nrepetitions = 1\nsolvers = [\"ptcfa\"]\n\
+             [[variant]]\nname = \"oracle-plain\"\nsolver = \"oracle\"\nprune = false\n\
+             [sweep]\nuavs = [3]\nlocations = [3]\n",
+        );
+        let names: Vec<String> = units(&gap, gap.cells())
+            .into_iter()
+            .map(|u| u.variant)
+            .collect();
+        assert_eq!(names, ["ptcfa", "oracle-plain", "oracle", "bound"]);
+        assert_eq!(names.len(), gap.units_per_repetition());
+    }
 }

@@ -29,7 +29,7 @@
 //!
 //! ```
 //! use uav_coalitions::GeneratorSettings;
-//! use uav_coalitions_lab::seeds::{instance_seed, SEED_CONTRACT};
+//! use uav_coalitions_study::seeds::{instance_seed, SEED_CONTRACT};
 //! assert_eq!(SEED_CONTRACT, 1);
 //! let settings = GeneratorSettings::new(5, 5).unwrap();
 //! // Figure 13's first instance (master seed 13), as the committed reports hold it.
@@ -165,43 +165,6 @@ mod tests {
         );
         assert!(!seeds.contains(&instance));
         assert_ne!(solver_seed(instance + 1, 1), seeds[0]);
-    }
-
-    #[test]
-    fn a_manifest_pairs_its_cells_along_the_settings_it_names() {
-        use crate::manifest::parse;
-        let registry = std::sync::Arc::new(uav_coalitions_solvers::Registry::builtin());
-        let text = "name = \"p\"\nrepetitions = 2\nsolvers = [\"ptcfa\"]\n[sweep]\n\
-                    sensor_range = [300.0, 1500.0]\nuavs = [3, 4]\n";
-        let unpaired = parse("p.toml", text, &registry).unwrap();
-        let paired = parse(
-            "p.toml",
-            &text.replace("[sweep]", "pair_over = [\"sensor_range\"]\n[sweep]"),
-            &registry,
-        )
-        .unwrap();
-        assert_eq!((unpaired.seed_contract(), paired.seed_contract()), (1, 2));
-        let seeds = |e: &crate::manifest::Experiment| -> Vec<u64> {
-            e.cells()
-                .iter()
-                .map(|c| c.instance_seed(e.seed, 1))
-                .collect()
-        };
-        // Cells in order: (300, 3), (300, 4), (1500, 3), (1500, 4).
-        let (u, p) = (seeds(&unpaired), seeds(&paired));
-        assert_ne!(u[0], u[2]);
-        assert_eq!((p[0], p[1]), (p[2], p[3]), "paired along the sensor range");
-        assert_ne!(p[0], p[1], "not along the UAV count");
-        // The cell at the manifest's own sensor range (the default, 1500 m) keeps its seeds.
-        assert_eq!((p[2], p[3]), (u[2], u[3]));
-        let e = parse(
-            "p.toml",
-            &text.replace("[sweep]", "pair_over = [\"uavs\"]\n[sweep]"),
-            &registry,
-        )
-        .unwrap_err()
-        .to_string();
-        assert!(e.contains("pair_over") && e.contains("'uavs'"), "{e}");
     }
 
     #[test]
