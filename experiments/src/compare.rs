@@ -116,7 +116,8 @@ pairs with them, else the normal approximation with tie correction and no contin
 correction). p_holm: Holm–Bonferroni over the per-cell rows of the table (the all-cells rows are \
 a second family). Effect: matched-pairs rank-biserial correlation of configuration − baseline (−1: \
 it is always lower). With 5 or fewer non-zero differences no two-sided p-value can fall \
-below 0.05.";
+below 0.05. With several solver seeds, a configuration enters each pair with its mean over \
+them, and an instance where any of its seeds did not complete is left out.";
 
 /// Pair a configuration with the baseline in one group of observations, keyed by instance.
 fn pair_row(

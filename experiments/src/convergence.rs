@@ -7,7 +7,8 @@
 //! that reports no improvements, PTCFA say, is a single step at its compute time). Before its
 //! first incumbent a run has none, counted as +∞. On each instance the **reference** is the best
 //! objective any configuration reached there (its final missions and traced incumbents), and
-//! a run's gap at t is 100 · (incumbent − reference) / reference. The chart draws, per
+//! a run's gap at t is 100 · (incumbent − reference) / reference; an instance without one (no
+//! run finished, or no instance drawn) is left out. The chart draws, per
 //! configuration, the median gap over its runs (instances × solver seeds) against time on a
 //! log axis, with the band between the quartiles; where more than half the runs have no
 //! incumbent yet the median is +∞ and no line is drawn.
@@ -169,13 +170,20 @@ pub fn convergence(rows: &[ResultRow], objective: Objective) -> Option<Convergen
         .collect();
     let mut order: Vec<String> = Vec::new();
     let mut by_variant: BTreeMap<&str, Vec<usize>> = BTreeMap::new();
-    for (i, r) in runs.iter().enumerate() {
+    // An instance no run finished (or no instance at all) has no reference: its runs say
+    // nothing about convergence, and are left out.
+    let referenced = |r: &ResultRow| {
+        reference
+            .get(&(r.cell, r.rep))
+            .is_some_and(|v| v.is_finite() && *v > 0.0)
+    };
+    for (i, r) in runs.iter().enumerate().filter(|(_, r)| referenced(r)) {
         if !order.contains(&r.variant) {
             order.push(r.variant.clone());
         }
         by_variant.entry(&r.variant).or_default().push(i);
     }
-    let variants = order
+    let variants: Vec<(String, Vec<[f64; 3]>)> = order
         .into_iter()
         .map(|name| {
             let members = &by_variant[name.as_str()];
@@ -186,11 +194,8 @@ pub fn convergence(rows: &[ResultRow], objective: Objective) -> Option<Convergen
                         .iter()
                         .map(|&i| {
                             let r = runs[i];
-                            let reference = reference.get(&(r.cell, r.rep)).copied();
-                            match reference.filter(|v| v.is_finite() && *v > 0.0) {
-                                Some(v) => 100.0 * (at(&run_steps[i], t) - v) / v,
-                                None => f64::INFINITY,
-                            }
+                            let v = reference[&(r.cell, r.rep)];
+                            100.0 * (at(&run_steps[i], t) - v) / v
                         })
                         .collect();
                     gaps.sort_by(f64::total_cmp);
@@ -200,9 +205,15 @@ pub fn convergence(rows: &[ResultRow], objective: Objective) -> Option<Convergen
             (name, curve)
         })
         .collect();
+    if variants.is_empty() {
+        return None;
+    }
     Some(Convergence {
         times: grid,
-        instances: reference.values().filter(|v| v.is_finite()).count(),
+        instances: reference
+            .values()
+            .filter(|v| v.is_finite() && **v > 0.0)
+            .count(),
         variants,
     })
 }
@@ -414,5 +425,14 @@ mod tests {
             }
         }
         assert!(convergence(&[], Objective::MissionTime).is_none());
+        // An instance no run finished is left out, not counted as a run without incumbent.
+        let mut unfinished = rows.clone();
+        for variant in ["alns", "ptcfa"] {
+            let mut r = run(2, variant, &[], 1.0, 0.0);
+            r.mission_time = None;
+            r.unserved = 3;
+            unfinished.push(r);
+        }
+        assert_eq!(convergence(&unfinished, Objective::MissionTime), Some(c));
     }
 }

@@ -149,16 +149,18 @@ pub struct SummaryRow {
     /// The configuration ([`crate::manifest::Variant`]).
     pub variant: String,
     pub objective: String,
-    /// Rows averaged: complete missions; for an exact solver, proven optima only.
+    /// Instances averaged: every run there (each solver seed) complete; for an exact solver,
+    /// proven optimal. Each enters with its mean over its seeds.
     pub n: usize,
-    /// Rows without a complete mission (incomplete, refused, no instance).
+    /// Instances where some run has no complete mission (incomplete, refused, no instance).
     pub incomplete: usize,
-    /// Complete missions of an exact solver without a proof (`budget-exceeded`, `interrupted`):
-    /// not averaged, since its mean is read as the optimum's.
+    /// Instances whose runs are complete but, for an exact solver, not all proven
+    /// (`budget-exceeded`, `interrupted`): not averaged, since its mean is read as the
+    /// optimum's.
     pub not_proven: usize,
     /// Every row's status with its count (`optimal 98, budget-exceeded 2`).
     pub statuses: String,
-    /// Per metric: (mean, std, ci95), over the averaged rows (every instance × solver seed).
+    /// Per metric: (mean, std, ci95) over the averaged instances.
     pub metrics: Vec<(String, (f64, f64, f64))>,
     /// The spread due to the solver's seeds: over the instances with two complete seeds or
     /// more, the mean of the mission time's sample standard deviation across seeds (NaN
@@ -210,14 +212,23 @@ pub fn summarise(experiment: &Experiment, rows: &[ResultRow]) -> Vec<SummaryRow>
                 .get(&solver)
                 .is_ok_and(|d| d.info.kind == SolverKind::Exact);
             let proven = |r: &ResultRow| !exact || r.status == RowStatus::Solver(Status::Optimal);
-            let complete: Vec<&&ResultRow> = group
-                .iter()
-                .filter(|r| r.is_complete() && proven(r))
+            // One value per instance: the mean over its solver seeds, where every seed gave a
+            // complete (for an exact solver, proven) mission. Seeds of one instance are not
+            // independent draws, so the interval is over instances.
+            let mut by_instance: std::collections::BTreeMap<usize, Vec<&ResultRow>> =
+                Default::default();
+            for r in &group {
+                by_instance.entry(r.rep).or_default().push(r);
+            }
+            let averaged: Vec<&Vec<&ResultRow>> = by_instance
+                .values()
+                .filter(|runs| runs.iter().all(|r| r.is_complete() && proven(r)))
                 .collect();
-            let not_proven = group
-                .iter()
-                .filter(|r| r.is_complete() && !proven(r))
-                .count();
+            let not_proven = by_instance
+                .values()
+                .filter(|runs| runs.iter().all(|r| r.is_complete()))
+                .count()
+                - averaged.len();
             let statuses = crate::runner::status_counts(group.iter().copied())
                 .into_iter()
                 .flat_map(|(_, _, counts)| counts)
@@ -225,7 +236,7 @@ pub fn summarise(experiment: &Experiment, rows: &[ResultRow]) -> Vec<SummaryRow>
                 .collect::<Vec<_>>()
                 .join(", ");
             SummaryRow {
-                seed_std: seed_spread(&complete),
+                seed_std: seed_spread(&averaged),
                 cell,
                 parameters: parameters
                     .iter()
@@ -234,15 +245,20 @@ pub fn summarise(experiment: &Experiment, rows: &[ResultRow]) -> Vec<SummaryRow>
                 solver,
                 variant,
                 objective,
-                n: complete.len(),
-                incomplete: group.len() - complete.len() - not_proven,
+                n: averaged.len(),
+                incomplete: by_instance.len() - averaged.len() - not_proven,
                 not_proven,
                 statuses,
                 metrics: METRICS
                     .iter()
                     .map(|m| {
-                        let values: Vec<f64> =
-                            complete.iter().filter_map(|r| r.metric(m)).collect();
+                        let values: Vec<f64> = averaged
+                            .iter()
+                            .filter_map(|runs| {
+                                let v: Vec<f64> = runs.iter().filter_map(|r| r.metric(m)).collect();
+                                (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+                            })
+                            .collect();
                         (m.to_string(), mean_std_ci(&values))
                     })
                     .collect(),
@@ -252,18 +268,17 @@ pub fn summarise(experiment: &Experiment, rows: &[ResultRow]) -> Vec<SummaryRow>
 }
 
 /// The mean over instances of the mission time's standard deviation across solver seeds (see
-/// [`SummaryRow::seed_std`]); `rows` are one group's complete rows.
-fn seed_spread(rows: &[&&ResultRow]) -> f64 {
-    let mut by_instance: std::collections::BTreeMap<usize, Vec<f64>> = Default::default();
-    for r in rows {
-        if let Some(t) = r.mission_time {
-            by_instance.entry(r.rep).or_default().push(t);
-        }
-    }
-    let spreads: Vec<f64> = by_instance
-        .values()
+/// [`SummaryRow::seed_std`]); `instances` are one group's averaged instances, each its runs.
+fn seed_spread(instances: &[&Vec<&ResultRow>]) -> f64 {
+    let spreads: Vec<f64> = instances
+        .iter()
+        .map(|runs| {
+            runs.iter()
+                .filter_map(|r| r.mission_time)
+                .collect::<Vec<f64>>()
+        })
         .filter(|v| v.len() >= 2)
-        .map(|v| mean_std_ci(v).1)
+        .map(|v| mean_std_ci(&v).1)
         .collect();
     mean_std_ci(&spreads).0
 }

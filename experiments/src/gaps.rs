@@ -50,8 +50,10 @@ pub struct InstanceReferences {
 impl InstanceReferences {
     pub fn of(objective: Objective, instance: &[&ResultRow]) -> Self {
         let of = |name: &str| instance.iter().find(|r| r.variant == name);
-        let oracle = of(ORACLE)
-            .filter(|r| r.status == OPTIMAL && r.objective == objective.as_str())
+        let oracle = instance
+            .iter()
+            .find(|r| r.variant == ORACLE && r.objective == objective.as_str())
+            .filter(|r| r.status == OPTIMAL)
             .and_then(|r| objective_value(objective, r));
         let best_known = instance
             .iter()
@@ -101,33 +103,43 @@ pub fn gap_statistics(objective: Objective, rows: &[ResultRow]) -> Vec<CellGaps>
     let mut gaps: BTreeMap<(usize, String), CellGaps> = BTreeMap::new();
     for ((cell, _), instance) in rows_by_instance(rows) {
         let refs = InstanceReferences::of(objective, &instance);
-        // One value per configuration: the mean over its complete solver seeds (seed order).
-        let mut values: Vec<(String, usize, usize, f64)> = Vec::new();
-        let mut seeds: Vec<usize> = Vec::new();
+        // One value per configuration: the mean over its solver seeds (seed order), where
+        // every seed completed, as comparisons take it; otherwise the instance is left out of
+        // that configuration's gaps.
         let mut runs: Vec<&&ResultRow> = instance
             .iter()
             .filter(|r| r.variant != BOUND && r.variant != ORACLE)
-            .filter(|r| r.objective == objective.as_str() && r.is_complete())
+            .filter(|r| r.objective == objective.as_str())
             .collect();
         runs.sort_by_key(|r| r.solver_rep); // stable: configurations keep their order
+        let mut values: Vec<(String, usize, usize, f64)> = Vec::new();
+        let mut seeds: Vec<Option<usize>> = Vec::new();
         for r in runs {
-            let Some(v) = objective_value(objective, r) else {
-                continue;
-            };
-            match values.iter().position(|(name, ..)| *name == r.variant) {
-                Some(i) => {
-                    values[i].3 += v;
-                    seeds[i] += 1;
-                }
+            let value = objective_value(objective, r).filter(|_| r.is_complete());
+            let at = match values.iter().position(|(name, ..)| *name == r.variant) {
+                Some(at) => at,
                 None => {
-                    values.push((r.variant.clone(), r.uavs, r.locations, v));
-                    seeds.push(1);
+                    values.push((r.variant.clone(), r.uavs, r.locations, 0.0));
+                    seeds.push(Some(0));
+                    values.len() - 1
                 }
+            };
+            match (value, seeds[at]) {
+                (Some(v), Some(n)) => {
+                    values[at].3 += v;
+                    seeds[at] = Some(n + 1);
+                }
+                _ => seeds[at] = None,
             }
         }
-        for (value, n) in values.iter_mut().zip(&seeds) {
-            value.3 /= *n as f64;
-        }
+        let mut values: Vec<(String, usize, usize, f64)> = values
+            .into_iter()
+            .zip(&seeds)
+            .filter_map(|(mut v, n)| {
+                v.3 /= (*n)? as f64;
+                Some(v)
+            })
+            .collect();
         if let (Some(best), Some(first)) = (refs.best_known, instance.first()) {
             values.push((BEST_KNOWN.into(), first.uavs, first.locations, best));
         }

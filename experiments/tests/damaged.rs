@@ -240,6 +240,9 @@ fn a_damaged_journal_is_refused_by_line() {
     let manifest = dir.path().join("m.toml");
     let status = lines[2].replace("\"status\":\"heuristic\"", "\"status\":\"finished\"");
     assert_ne!(status, lines[2]);
+    let mut row: serde_json::Value = serde_json::from_str(lines[2]).unwrap();
+    row["alns_iterations"] = "many".into();
+    let parameter = row.to_string();
     for (line, expected) in [
         (
             lines[2][..lines[2].len() / 2].to_string(),
@@ -248,6 +251,10 @@ fn a_damaged_journal_is_refused_by_line() {
         (
             status,
             "rows.jsonl: line 3, field 'status': 'finished' is not a status",
+        ),
+        (
+            parameter,
+            "rows.jsonl: line 3, field 'alns_iterations': \"many\" is not a parameter value",
         ),
     ] {
         let mut damaged = lines.clone();

@@ -174,12 +174,17 @@ fn resume_after_kill_gives_the_uninterrupted_table() {
     );
     run(&m, &killed, &["--resume", "--jobs", "1"]);
     assert_eq!(table_without_compute(&killed), table_without_compute(&full));
-    // The record keeps the first run and adds the resume.
-    let record: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(killed.join("run.json")).unwrap()).unwrap();
-    let runs = record["runs"].as_array().unwrap();
-    assert_eq!(runs.len(), 2, "{record}");
-    assert_eq!(runs[1]["jobs"], 1);
+    // The record keeps the first run and adds the resume; a resume with nothing left to run
+    // adds no rows, and no run.
+    let runs = |dir: &Path| -> Vec<serde_json::Value> {
+        let text = std::fs::read_to_string(dir.join("run.json")).unwrap();
+        let record: serde_json::Value = serde_json::from_str(&text).unwrap();
+        record["runs"].as_array().unwrap().clone()
+    };
+    assert_eq!(runs(&killed).len(), 2);
+    assert_eq!(runs(&killed)[1]["jobs"], 1);
+    run(&m, &killed, &["--resume"]);
+    assert_eq!(runs(&killed).len(), 2);
 }
 
 #[test]
@@ -903,11 +908,18 @@ fn solver_seeds_add_runs_and_keep_the_first_seed_as_it_was() {
         }
     }
     let summary = std::fs::read_to_string(out_three.join("summary.csv")).unwrap();
-    assert!(summary
-        .lines()
-        .next()
-        .unwrap()
-        .contains("mission_time_seed_std"));
+    let header: Vec<&str> = summary.lines().next().unwrap().split(',').collect();
+    assert!(header.contains(&"mission_time_seed_std"));
+    let at = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    // n and the intervals are over the 3 instances, each the mean over its seeds.
+    for line in summary.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let (n, incomplete): (usize, usize) = (
+            f[at("n")].parse().unwrap(),
+            f[at("incomplete")].parse().unwrap(),
+        );
+        assert_eq!(n + incomplete, 3, "{line}");
+    }
     let o = uavc(&["compare", out_three.to_str().unwrap(), "--json"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let rows: Vec<serde_json::Value> = serde_json::from_slice(&o.stdout).unwrap();
@@ -979,6 +991,23 @@ fn a_traced_run_writes_every_improvement_and_its_convergence_chart() {
     assert!(
         out.join("conv_convergence.png").exists(),
         "redrawn from the journal"
+    );
+    // A merged folder keeps the journal it was merged from, and redraws the chart too.
+    let merged = dir.path().join("merged");
+    let o = uavc(&[
+        "merge",
+        out.to_str().unwrap(),
+        "--out",
+        merged.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    std::fs::remove_file(merged.join("conv_convergence.png")).unwrap();
+    let o = uavc(&["plot", merged.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(merged.join("conv_convergence.png").exists());
+    assert_eq!(
+        std::fs::read_to_string(merged.join("traces.csv")).unwrap(),
+        std::fs::read_to_string(out.join("traces.csv")).unwrap()
     );
     // Only sweeps and gaps solve units.
     let trace_kind =

@@ -32,8 +32,15 @@ pub fn run(args: MergeArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
         .unwrap_or_else(|| PathBuf::from("merged").join(&experiment.name));
     finish(&experiment, &rows, &out)?;
     // The merged folder is a results folder like a run's: `uavc compare` and a later merge
-    // read its manifest.
+    // read its manifest, and `uavc plot` redraws the charts drawn from the rows (certified
+    // gaps, convergence) from its journal.
     write_atomic(&out.join("manifest.toml"), experiment.source.as_bytes())?;
+    let mut journal = Vec::new();
+    for row in &rows {
+        serde_json::to_writer(&mut journal, row)?;
+        journal.push(b'\n');
+    }
+    write_atomic(&out.join("rows.jsonl"), &journal)?;
     write_atomic(&out.join(RUN_RECORD), record.to_json().as_bytes())?;
     eprintln!("merged {} rows into {}", rows.len(), out.display());
     Ok(())

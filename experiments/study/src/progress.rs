@@ -86,7 +86,8 @@ impl ProgressSink for SolveProgress {
     fn update(&self, update: &Progress) {
         let mut state = self.state.lock().expect("progress lock");
         if update.improved {
-            if let Some(best) = update.best {
+            let tie = |best: f64| state.trace.last().is_some_and(|last| best >= last.best);
+            if let Some(best) = update.best.filter(|&b| !tie(b)) {
                 state.trace.push(TracePoint {
                     seconds: update.elapsed.as_secs_f64(),
                     evaluations: update.evaluations,
@@ -137,6 +138,10 @@ impl ProgressSink for TraceRecorder {
         };
         RECORDED.with(|recorded| {
             if let Some(trace) = recorded.borrow_mut().as_mut() {
+                // A tie with the incumbent (another plan of the same value) is no improvement.
+                if trace.last().is_some_and(|last| best >= last.best) {
+                    return;
+                }
                 trace.push(TracePoint {
                     seconds: update.elapsed.as_secs_f64(),
                     evaluations: update.evaluations,
@@ -150,10 +155,17 @@ impl ProgressSink for TraceRecorder {
 
 /// Run `solve` with this thread's improvements recorded; its result and the improvements, in
 /// order.
+/// Nested calls (a solver that runs another unit's work on this thread) keep their traces
+/// apart: the outer trace is put back when the inner ends.
 pub fn recording<T>(solve: impl FnOnce() -> T) -> (T, Vec<TracePoint>) {
-    RECORDED.with(|recorded| *recorded.borrow_mut() = Some(Vec::new()));
+    let outer = RECORDED.with(|recorded| recorded.borrow_mut().replace(Vec::new()));
     let result = solve();
-    let trace = RECORDED.with(|recorded| recorded.borrow_mut().take().unwrap_or_default());
+    let trace = RECORDED.with(|recorded| {
+        let mut recorded = recorded.borrow_mut();
+        let trace = recorded.take().unwrap_or_default();
+        *recorded = outer;
+        trace
+    });
     (result, trace)
 }
 
@@ -209,6 +221,10 @@ mod tests {
                     .unwrap()
             });
             assert_eq!(other.1.len(), 1, "the other thread's own");
+            // A nested recording on this thread keeps its own and leaves the outer one.
+            let nested = recording(|| TRACE_RECORDER.update(&at(0.35, 45.0)));
+            assert_eq!(nested.1.len(), 1);
+            TRACE_RECORDER.update(&at(0.38, 50.0)); // a tie: no improvement
             TRACE_RECORDER.update(&at(0.4, 40.0));
             2 + 2
         });

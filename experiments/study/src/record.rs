@@ -1,7 +1,7 @@
 //! The run record: a small `run.json` beside every results folder's rows that says what made
 //! them — the manifest (by hash), the repetition override, the seed contract and the tool
 //! version. `--resume` and `uavc merge` compare it before they add to or join rows, so rows
-//! of different manifests, seed contracts or builds are never mixed.
+//! of different manifests, seed contracts or tool versions are never mixed.
 //!
 //! It also says where and when the rows were made ([`Provenance`]): one entry per run that
 //! added rows (the first, each resume, each shard a merge joins), with its start time, host,
@@ -35,9 +35,9 @@ pub struct RunRecord {
     pub runs: Vec<Provenance>,
 }
 
-/// Where and when one run made its rows.
+/// Where and when one run made its rows. Never compared, so a field a later version adds is
+/// read past, not refused.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct Provenance {
     /// When it started: UTC, RFC 3339, to the second.
     pub started: String,
@@ -45,9 +45,10 @@ pub struct Provenance {
     pub host: Option<String>,
     /// The CPU model, where the system tells it.
     pub cpu: Option<String>,
-    /// The commit `uavc` was built from, when it was built from a git checkout.
+    /// The HEAD commit of the git checkout `uavc` was built from, when it was (changes not
+    /// yet committed are not marked).
     pub commit: Option<String>,
-    /// Worker threads (`--jobs`, or every core).
+    /// Worker threads (`--jobs`, else the pool's default: `RAYON_NUM_THREADS` or every core).
     pub jobs: usize,
     /// `I/N` for a shard.
     pub shard: Option<String>,
@@ -56,7 +57,7 @@ pub struct Provenance {
 }
 
 impl Provenance {
-    /// This run's: now, here, with `jobs` threads (`None`: every core) and `shard`.
+    /// This run's: now, here, with `jobs` threads (`None`: the pool's default) and `shard`.
     pub fn now(jobs: Option<usize>, shard: Option<(usize, usize)>) -> Provenance {
         use sysinfo::{CpuRefreshKind, RefreshKind, System};
         let system =
@@ -66,14 +67,13 @@ impl Provenance {
             .first()
             .map(|c| c.brand().trim().to_string())
             .filter(|b| !b.is_empty());
-        let cores = std::thread::available_parallelism().map_or(1, usize::from);
         Provenance {
             started: chrono::DateTime::<chrono::Utc>::from(std::time::SystemTime::now())
                 .to_rfc3339_opts(chrono::SecondsFormat::Secs, true),
             host: System::host_name(),
             cpu,
             commit: option_env!("UAVC_COMMIT").map(str::to_string),
-            jobs: jobs.unwrap_or(cores),
+            jobs: jobs.unwrap_or_else(rayon::current_num_threads),
             shard: shard.map(|(i, n)| format!("{i}/{n}")),
             tool_version: uav_coalitions::VERSION.to_string(),
         }

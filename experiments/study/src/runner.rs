@@ -349,6 +349,22 @@ fn read_journal(path: &Path) -> anyhow::Result<Journal> {
         number += 1;
         let is_last = lines.peek().is_none();
         match serde_json::from_slice::<ResultRow>(&line) {
+            Ok(row)
+                if row
+                    .parameters
+                    .values()
+                    .any(|v| !(v.is_number() || v.is_boolean() || v.is_null())) =>
+            {
+                let (name, value) = row
+                    .parameters
+                    .iter()
+                    .find(|(_, v)| !(v.is_number() || v.is_boolean() || v.is_null()))
+                    .expect("found above");
+                return crate::error::bad_input(format!(
+                    "{}: line {number}, field '{name}': {value} is not a parameter value (a number, true or false)",
+                    path.display()
+                ));
+            }
             Ok(mut row) => {
                 good_bytes += line.len() as u64 + 1;
                 if row.variant.is_empty() {
@@ -525,16 +541,17 @@ pub fn run_units(
         crate::files::write_atomic(&manifest_path, experiment.source.as_bytes())?;
     }
     let run = Provenance::now(options.jobs, options.shard);
-    if rows_path.exists() {
-        // Resuming: the rows there must come from this very run; the record adds this run.
+    // Resuming, the rows there must come from this very run; the record adds this run only
+    // once it is known to add rows (below).
+    let resumed = if rows_path.exists() {
         let found = RunRecord::read(dir)?;
         record.check_against(found.as_ref(), dir)?;
-        let resumed = found.map_or(record, |f| f.with_run(run));
-        crate::files::write_atomic(&dir.join(RUN_RECORD), resumed.to_json().as_bytes())?;
+        found
     } else {
-        let record = record.with_run(run);
+        let record = record.with_run(run.clone());
         crate::files::write_atomic(&dir.join(RUN_RECORD), record.to_json().as_bytes())?;
-    }
+        None
+    };
     let cells = experiment.cells();
     let all = units(experiment, cells);
     let mine: Vec<&Unit> = all
@@ -554,6 +571,10 @@ pub fn run_units(
         .copied()
         .filter(|u| !done.contains_key(&u.index))
         .collect();
+    if let (Some(found), false) = (resumed, pending.is_empty()) {
+        let record = found.with_run(run);
+        crate::files::write_atomic(&dir.join(RUN_RECORD), record.to_json().as_bytes())?;
+    }
     let written = std::sync::atomic::AtomicUsize::new(0);
     let writer = Mutex::new(
         std::fs::OpenOptions::new()

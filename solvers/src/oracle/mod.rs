@@ -166,6 +166,8 @@ impl Oracle {
             if incumbent.plan.coalitions.len() == scenario.locations.len() {
                 search.best_value = incumbent.value;
                 search.best_plan = Some(incumbent.plan);
+                // The warm start is the first incumbent: a trace starts with it.
+                search.progress(search.started.elapsed(), true);
             }
         }
         let proven_at_root = self.options.prune

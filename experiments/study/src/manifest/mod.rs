@@ -576,7 +576,7 @@ fn units_within_limit(
     match units {
         Some(units) if units <= MAX_UNITS => Ok(()),
         _ => Err(format!(
-            "{cells} cells × {repetitions} repetitions × {per_repetition} units (configurations × objectives, a gap's bound) exceed the limit of {MAX_UNITS} units"
+            "{cells} cells × {repetitions} repetitions × {per_repetition} units (configurations × solver seeds × objectives, a gap's bound) exceed the limit of {MAX_UNITS} units"
         )),
     }
 }
