@@ -864,21 +864,10 @@ fn solver_seeds_add_runs_and_keep_the_first_seed_as_it_was() {
     let three_dir = tempfile::tempdir().unwrap();
     let three = one.replace("repetitions = 3", "repetitions = 3\nsolver_seeds = 3");
     let (out_three, _) = support::run_manifest(three_dir.path(), &three);
-    let read = |out: &Path| -> Vec<std::collections::HashMap<String, String>> {
-        let text = std::fs::read_to_string(out.join("results.csv")).unwrap();
-        let mut lines = text.lines();
-        let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
-        lines
-            .map(|l| {
-                header
-                    .iter()
-                    .cloned()
-                    .zip(l.split(',').map(String::from))
-                    .collect()
-            })
-            .collect()
-    };
-    let (a, b) = (read(&out_one), read(&out_three));
+    let (a, b) = (
+        support::csv_rows(&out_one.join("results.csv")),
+        support::csv_rows(&out_three.join("results.csv")),
+    );
     assert_eq!((a.len(), b.len()), (3 * 2, 3 * (1 + 3)));
     let measured = |r: &std::collections::HashMap<String, String>| {
         let keep = [
@@ -948,21 +937,10 @@ fn a_traced_run_writes_every_improvement_and_its_convergence_chart() {
     ] {
         assert!(out.join(file).exists(), "missing {file}");
     }
-    let read = |name: &str| -> Vec<std::collections::HashMap<String, String>> {
-        let text = std::fs::read_to_string(out.join(name)).unwrap();
-        let mut lines = text.lines();
-        let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
-        lines
-            .map(|l| {
-                header
-                    .iter()
-                    .cloned()
-                    .zip(l.split(',').map(String::from))
-                    .collect()
-            })
-            .collect()
-    };
-    let (traces, results) = (read("traces.csv"), read("results.csv"));
+    let (traces, results) = (
+        support::csv_rows(&out.join("traces.csv")),
+        support::csv_rows(&out.join("results.csv")),
+    );
     let mut last: std::collections::BTreeMap<String, (f64, f64)> = Default::default();
     for t in &traces {
         let (seconds, best): (f64, f64) =

@@ -37,3 +37,21 @@ pub fn run_manifest(dir: &Path, text: &str) -> (PathBuf, Output) {
     assert!(o.status.success(), "{}", stderr(&o));
     (out, o)
 }
+
+/// The rows of a CSV table the run wrote (no quoted commas in the columns read), each as
+/// column name → field.
+#[allow(dead_code)]
+pub fn csv_rows(path: &Path) -> Vec<std::collections::HashMap<String, String>> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    lines
+        .map(|l| {
+            header
+                .iter()
+                .cloned()
+                .zip(l.split(',').map(String::from))
+                .collect()
+        })
+        .collect()
+}
