@@ -64,7 +64,7 @@ solvers = ["ptcfa", "nearest"]
 generator.locations = 8
 sweep.uavs = [5, 10]
 sweep.nearest.max_size = [2, 5]
-chart = [{ name = "nearest_mission_time", x = "uavs", y = "mission_time", series = "solver", panel = "nearest.max_size" }]
+chart = [{ name = "nearest_mission_time", x = "uavs", y = "mission_time", series = "variant", panel = "nearest.max_size" }]
 "#;
 
 fn main() -> anyhow::Result<ExitCode> {

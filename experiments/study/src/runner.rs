@@ -1,6 +1,7 @@
 //! The sweep runner: units of work, parallel execution, crash-safe persistence, resume, shards.
 //!
-//! A **unit** is one (cell, repetition, solver, objective). Units run in parallel on a rayon
+//! A **unit** is one (cell, repetition, configuration, solver seed, objective), or a gap's
+//! bound on one instance. Units run in parallel on a rayon
 //! pool; each finished unit is appended as one JSON line to `rows.jsonl` and flushed, so a run
 //! killed at any point (even `kill -9`) resumes without redoing finished units. The final tables
 //! are built from the rows sorted by unit, so they are identical whatever the thread count,
@@ -98,7 +99,7 @@ impl ResultRow {
         self.unserved_cause = causes.join("+");
     }
 
-    /// Take the measured columns (status, metrics, unserved) of `other`.
+    /// Take the measured columns (status, metrics, unserved, trace) of `other`.
     fn copy_measurement(&mut self, other: &ResultRow) {
         self.status = other.status;
         self.mission_time = other.mission_time;
