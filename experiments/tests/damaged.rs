@@ -243,6 +243,9 @@ fn a_damaged_journal_is_refused_by_line() {
     let mut row: serde_json::Value = serde_json::from_str(lines[2]).unwrap();
     row["alns_iterations"] = "many".into();
     let parameter = row.to_string();
+    let mut row: serde_json::Value = serde_json::from_str(lines[2]).unwrap();
+    row["uavs"] = "three".into();
+    let uavs = row.to_string();
     for (line, expected) in [
         (
             lines[2][..lines[2].len() / 2].to_string(),
@@ -251,6 +254,10 @@ fn a_damaged_journal_is_refused_by_line() {
         (
             status,
             "rows.jsonl: line 3, field 'status': 'finished' is not a status",
+        ),
+        (
+            uavs,
+            "rows.jsonl: line 3, field 'uavs': invalid type: string \"three\", expected usize",
         ),
         (
             parameter,

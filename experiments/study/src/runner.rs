@@ -380,15 +380,20 @@ fn read_journal(path: &Path) -> anyhow::Result<Journal> {
             Err(_) if is_last && serde_json::from_slice::<serde_json::Value>(&line).is_err() => {
                 journal.torn_after = Some(good_bytes)
             }
-            // A field with a value no row may have names itself (serde's position, within
-            // the line, is left out: the line number says where).
+            // A whole line with a value no row may have: the field is named (serde's
+            // position within the line is left out: the line number says where).
             Err(e) if e.classify() == serde_json::error::Category::Data => {
-                let message = e.to_string();
+                let mut reader = serde_json::Deserializer::from_slice(&line);
+                let (field, message) =
+                    match serde_path_to_error::deserialize::<_, ResultRow>(&mut reader) {
+                        Err(e) => (e.path().to_string(), e.into_inner().to_string()),
+                        Ok(_) => (String::from("?"), e.to_string()),
+                    };
                 let message = message
                     .rsplit_once(" at line ")
                     .map_or(&*message, |(m, _)| m);
                 return crate::error::bad_input(format!(
-                    "{}: line {number}, {message}",
+                    "{}: line {number}, field '{field}': {message}",
                     path.display()
                 ));
             }

@@ -384,8 +384,7 @@ impl serde::Serialize for RowStatus {
 impl<'de> serde::Deserialize<'de> for RowStatus {
     fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
         let text = String::deserialize(deserializer)?;
-        text.parse()
-            .map_err(|e| serde::de::Error::custom(format!("field 'status': {e}")))
+        text.parse().map_err(serde::de::Error::custom)
     }
 }
 

@@ -534,6 +534,14 @@ pub fn parse(
             "only a sweep or gap experiment keeps incumbent traces",
         ));
     }
+    if experiment.solver_seeds > 1 && !experiment.run_variants().any(|v| v.seeded) {
+        let span = raw.solver_seeds.as_ref().map_or(0..0, |k| k.span());
+        return Err(cx.error(
+            span,
+            "solver_seeds",
+            "no configuration here draws random numbers (PSO and ALNS do): more seeds would run nothing",
+        ));
+    }
     if matches!(kind, Kind::Trace | Kind::Energy) && experiment.solver_seeds != 1 {
         let span = raw.solver_seeds.as_ref().map_or(0..0, |k| k.span());
         return Err(cx.error(

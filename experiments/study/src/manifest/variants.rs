@@ -547,6 +547,12 @@ uavs = [3, 4]
             assert_eq!((e.key.as_str(), e.line), ("solver_seeds", 4), "{e}");
         }
         assert_eq!(err("\"three\"").key, "solver_seeds");
+        let unseeded = BASE
+            .replace("repetitions = 2", "repetitions = 2\nsolver_seeds = 2")
+            .replace("solvers = [\"ptcfa\", \"pso\"]", "solvers = [\"ptcfa\"]")
+            .replace("solver = \"pso\"\niterations = 400", "solver = \"ocfa\"")
+            .replace("[solver.pso]\nswarm_size = 12\n", "");
+        assert!(parsed(&unseeded).unwrap_err().message.contains("random"));
         let trace = "name = \"t\"\nkind = \"trace\"\nrepetitions = 1\nsolver_seeds = 2\n\
                      solvers = [\"pso\"]\n";
         assert_eq!(parsed(trace).unwrap_err().key, "solver_seeds");
