@@ -13,7 +13,7 @@
 //! log axis, with the band between the quartiles; where more than half the runs have no
 //! incumbent yet the median is +∞ and no line is drawn.
 
-use crate::charts::{tick_label, variant_label, Look};
+use crate::charts::{variant_label, Look};
 use crate::figure::style::{LegendPosition, SeriesStyle};
 use crate::figure::{write_figure, Canvas, Figure, Format};
 use crate::gaps::objective_value;
@@ -226,7 +226,7 @@ struct ConvergenceFigure<'c> {
 }
 
 impl Figure for ConvergenceFigure<'_> {
-    fn draw<DB>(&self, root: &DrawingArea<DB, Shift>, canvas: &Canvas) -> anyhow::Result<()>
+    fn draw<DB>(&self, root: &DrawingArea<DB, Shift>, _canvas: &Canvas) -> anyhow::Result<()>
     where
         DB: DrawingBackend,
         DB::ErrorType: 'static,
@@ -240,29 +240,15 @@ impl Figure for ConvergenceFigure<'_> {
             .filter(|v| v.is_finite());
         let top = (finite.fold(0.0, f64::max) * 1.05).max(1.0);
         let (first, last) = (curves.times[0], curves.times[curves.times.len() - 1]);
-        let [axis, major, minor] = look.grid();
-        let mut plot = ChartBuilder::on(root)
-            .caption(self.title, ("sans-serif", look.font(1.0)))
-            .margin(canvas.px_u32(look.font_pt * 0.5))
-            .x_label_area_size(canvas.px_u32(look.font_pt * 3.0))
-            .y_label_area_size(canvas.px_u32(look.font_pt * 4.0))
+        let mut plot = look
+            .builder(root, self.title)
             .build_cartesian_2d((first..last).log_scale(), 0.0..top)
             .map_err(|e| anyhow::anyhow!("chart layout: {e}"))?;
-        plot.configure_mesh()
-            .x_desc("Time (s, log scale)")
-            .y_desc(format!(
-                "Gap to the instance's best (%), {} instances",
-                curves.instances
-            ))
-            .axis_desc_style(("sans-serif", look.font(1.0)))
-            .label_style(("sans-serif", look.font(0.875)))
-            .x_label_formatter(&|v| tick_label(*v))
-            .y_label_formatter(&|v| tick_label(*v))
-            .axis_style(axis)
-            .bold_line_style(major)
-            .light_line_style(minor)
-            .draw()
-            .map_err(|e| anyhow::anyhow!("chart mesh: {e}"))?;
+        let y_desc = format!(
+            "Gap to the instance's best (%), {} instances",
+            curves.instances
+        );
+        look.draw_mesh(&mut plot, "Time (s, log scale)", &y_desc)?;
         for (i, (name, curve)) in curves.variants.iter().enumerate() {
             let style = SeriesStyle::of(i);
             // The band between the quartiles, where both are finite (the upper one clipped to

@@ -7,7 +7,7 @@
 //! The gap ECDF is the share of instances on which a solver is within g % of the reference:
 //! the oracle's proven optimum where it has one, else the best value of any solver.
 
-use crate::charts::{tick_label, Look};
+use crate::charts::Look;
 use crate::compare::{variants_of, Observation};
 use crate::figure::style::{LegendPosition, MarkerElement, SeriesStyle};
 use crate::figure::{write_figure, Canvas, Figure, Format};
@@ -169,29 +169,12 @@ impl Figure for StepFigure<'_, '_> {
         let caption = chart.title;
         let y_desc = format!("Share of {} instances", chart.curves.instances);
         let labels = curve_labels(chart.curves);
-        let mut builder = ChartBuilder::on(root);
-        builder
-            .caption(caption, ("sans-serif", look.font(1.0)))
-            .margin(canvas.px_u32(look.font_pt * 0.5))
-            .x_label_area_size(canvas.px_u32(look.font_pt * 3.0))
-            .y_label_area_size(canvas.px_u32(look.font_pt * 4.0));
+        let mut builder = look.builder(root, caption);
         let radius = look.marker_radius();
-        let [axis, major, minor] = look.grid();
         macro_rules! body {
             ($plot:expr) => {{
                 let mut plot = $plot.map_err(|e| anyhow::anyhow!("chart layout: {e}"))?;
-                plot.configure_mesh()
-                    .x_desc(chart.x_desc)
-                    .y_desc(&y_desc)
-                    .axis_desc_style(("sans-serif", look.font(1.0)))
-                    .label_style(("sans-serif", look.font(0.875)))
-                    .x_label_formatter(&|v| tick_label(*v))
-                    .y_label_formatter(&|v| tick_label(*v))
-                    .axis_style(axis)
-                    .bold_line_style(major)
-                    .light_line_style(minor)
-                    .draw()
-                    .map_err(|e| anyhow::anyhow!("chart mesh: {e}"))?;
+                look.draw_mesh(&mut plot, chart.x_desc, &y_desc)?;
                 for (i, (_, values)) in chart.curves.solvers.iter().enumerate() {
                     let style = SeriesStyle::of(i);
                     let points = step_points(values, chart.curves.instances, chart.start, end);

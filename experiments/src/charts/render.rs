@@ -161,6 +161,51 @@ impl Look {
         self.canvas.px(MARKER_PT)
     }
 
+    /// A chart on `root` with this look's caption, margin and label areas (a step chart's or
+    /// the convergence chart's; line charts give their y labels more room).
+    pub fn builder<'a, 'b, DB: DrawingBackend>(
+        &self,
+        root: &'a DrawingArea<DB, Shift>,
+        caption: &str,
+    ) -> ChartBuilder<'a, 'b, DB> {
+        let c = &self.canvas;
+        let mut builder = ChartBuilder::on(root);
+        builder
+            .caption(caption, ("sans-serif", self.font(1.0)))
+            .margin(c.px_u32(self.font_pt * 0.5))
+            .x_label_area_size(c.px_u32(self.font_pt * 3.0))
+            .y_label_area_size(c.px_u32(self.font_pt * 4.0));
+        builder
+    }
+
+    /// Draw a chart's mesh in this look: axis titles, tick labels, axes and grid.
+    pub fn draw_mesh<'a, DB, X, Y>(
+        &self,
+        plot: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+        x_desc: &str,
+        y_desc: &str,
+    ) -> anyhow::Result<()>
+    where
+        DB: DrawingBackend + 'a,
+        DB::ErrorType: 'static,
+        X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+        Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    {
+        let [axis, major, minor] = self.grid();
+        plot.configure_mesh()
+            .x_desc(x_desc)
+            .y_desc(y_desc)
+            .axis_desc_style(("sans-serif", self.font(1.0)))
+            .label_style(("sans-serif", self.font(0.875)))
+            .x_label_formatter(&|v| tick_label(*v))
+            .y_label_formatter(&|v| tick_label(*v))
+            .axis_style(axis)
+            .bold_line_style(major)
+            .light_line_style(minor)
+            .draw()
+            .map_err(|e| anyhow::anyhow!("chart mesh: {e}"))
+    }
+
     pub fn title_px(&self, titled: bool) -> u32 {
         if titled {
             self.canvas.px_u32(Look::title_points(self.font_pt))
