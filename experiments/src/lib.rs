@@ -1,17 +1,20 @@
 //! # uav-coalitions-lab
 //!
-//! The experiment side of uav-coalitions, usable as a library. From the study crate
-//! (`uav-coalitions-study`, re-exported here under the same module names): TOML manifests
-//! ([`manifest::parse`] → [`Experiment`], its cells and solver configurations
-//! [`manifest::Variant`]), the sweep runner with its crash-safe journal, resume and shards
-//! ([`runner`]), the versioned seed contract ([`seeds`]), the run record each results folder
-//! keeps ([`record::RunRecord`]), the row schema ([`schema`]) and solve traces
-//! ([`progress`]). Here: polars tables ([`frames`]) and their booktabs LaTeX ([`latex`]),
-//! print-safe charts as PNG, SVG and PDF ([`charts`], [`figure`], [`convergence`]), missions
-//! and Dubins paths drawn to scale from the engine's recorded flight ([`drawing`]), the
-//! paper's embedded manifests and comparison tables ([`paper`]), paired comparisons of
-//! configurations and performance profiles ([`compare`], [`stats`], [`profiles`]), and the
-//! `uavc` command line ([`cli::main`]).
+//! The experiment side of uav-coalitions as one library and the `uavc` command line
+//! ([`cli::main`]), built from three crates along the data's way, whose modules it re-exports
+//! under the same names:
+//! - `uav-coalitions-study`: TOML manifests ([`manifest::parse`] → [`Experiment`], its cells
+//!   and solver configurations [`manifest::Variant`]), the sweep runner with its crash-safe
+//!   journal, resume and shards ([`runner`]), the seed contract ([`seeds`]), run records
+//!   ([`record::RunRecord`]), the row schema ([`schema`]) and solve traces ([`progress`]);
+//! - `uav-coalitions-analysis`: polars tables ([`frames`]), paired comparisons and their
+//!   statistics ([`compare`], [`stats`]), gaps ([`gaps`]) and booktabs LaTeX ([`latex`]);
+//! - `uav-coalitions-plots`: print-safe charts as PNG, SVG and PDF ([`charts`], [`figure`],
+//!   [`profiles`], [`convergence`]) and missions and Dubins paths drawn to scale
+//!   ([`drawing`]).
+//!
+//! Here: the paper's embedded manifests and comparison tables ([`paper`]), an experiment's
+//! run and outputs by kind ([`pipeline`]) and the subcommands ([`commands`]).
 //!
 //! Every solver comes from a [`Registry`]: a binary of your own can register its solvers beside
 //! the built-in ones and run any manifest with them through the same runner, journal, tables
@@ -45,24 +48,14 @@
 // First, so that its `outln!` and `out!` macros are in scope in every module after it.
 #[macro_use]
 pub mod error;
-pub mod charts;
 pub mod cli;
 pub mod commands;
-pub mod compare;
-pub mod convergence;
-pub mod drawing;
-pub mod figure;
-pub mod frames;
-pub mod gaps;
 pub mod interrupt;
-pub mod latex;
-pub mod output;
 pub mod paper;
 pub mod pipeline;
-pub mod profiles;
-pub mod stats;
-pub mod text_table;
 
+pub use uav_coalitions_analysis::{compare, frames, gaps, latex, output, stats, text_table};
+pub use uav_coalitions_plots::{charts, convergence, drawing, figure, profiles};
 pub use uav_coalitions_study::{manifest, progress, record, runner, schema, seeds};
 
 pub use error::{bad_input, read_input, BadInput};

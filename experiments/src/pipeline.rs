@@ -128,7 +128,7 @@ fn convergence_stem(experiment: &Experiment) -> String {
 
 /// Write every traced improvement as `traces.parquet` and `traces.csv`.
 pub fn write_traces(rows: &[ResultRow], dir: &Path) -> anyhow::Result<()> {
-    let mut frame = crate::convergence::traces_frame(rows)?;
+    let mut frame = crate::frames::traces_frame(rows)?;
     crate::frames::write_parquet(&dir.join("traces.parquet"), &mut frame)?;
     crate::frames::write_csv(&dir.join("traces.csv"), &mut frame)
 }

@@ -1,6 +1,6 @@
-//! Incumbent traces of a run with `traces = true`: the long table of every improvement
-//! ([`traces_frame`], written as `traces.parquet` and `traces.csv`) and the convergence chart
-//! drawn from it ([`convergence`], [`draw_convergence`]).
+//! The convergence chart of a run with `traces = true` ([`convergence`], [`draw_convergence`]),
+//! drawn from the incumbent traces its rows keep (the table of every improvement is
+//! `frames::traces_frame`).
 //!
 //! A run's **incumbent** at time t is the best objective it had found by t: its last traced
 //! improvement at or before t, and from the end of the solve on, its final mission (a solver
@@ -20,62 +20,9 @@ use crate::gaps::objective_value;
 use crate::runner::{ResultRow, BOUND};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use polars::prelude::*;
 use std::collections::BTreeMap;
 use std::path::Path;
 use uav_coalitions::Objective;
-
-/// Every traced improvement, one row each: the unit's keys, then seconds since the solve
-/// started, the solver's evaluations, the best objective and the bound where it has one.
-pub fn traces_frame(rows: &[ResultRow]) -> PolarsResult<DataFrame> {
-    let points: Vec<(&ResultRow, &crate::progress::TracePoint)> = rows
-        .iter()
-        .flat_map(|r| r.trace.iter().map(move |p| (r, p)))
-        .collect();
-    let count = |name: &str, f: &dyn Fn(&ResultRow) -> usize| {
-        let values: Vec<i64> = points.iter().map(|(r, _)| f(r) as i64).collect();
-        Column::new(name.into(), values)
-    };
-    let text = |name: &str, f: &dyn Fn(&ResultRow) -> String| {
-        let values: Vec<String> = points.iter().map(|(r, _)| f(r)).collect();
-        Column::new(name.into(), values)
-    };
-    DataFrame::new_infer_height(vec![
-        count("unit", &|r| r.unit),
-        count("cell", &|r| r.cell),
-        count("rep", &|r| r.rep),
-        Column::new(
-            "seed".into(),
-            points.iter().map(|(r, _)| r.seed).collect::<Vec<u64>>(),
-        ),
-        text("solver", &|r| r.solver.clone()),
-        text("variant", &|r| r.variant.clone()),
-        count("solver_rep", &|r| r.solver_rep),
-        text("objective", &|r| r.objective.clone()),
-        Column::new(
-            "seconds".into(),
-            points.iter().map(|(_, p)| p.seconds).collect::<Vec<f64>>(),
-        ),
-        Column::new(
-            "evaluations".into(),
-            points
-                .iter()
-                .map(|(_, p)| p.evaluations as i64)
-                .collect::<Vec<i64>>(),
-        ),
-        Column::new(
-            "best".into(),
-            points.iter().map(|(_, p)| p.best).collect::<Vec<f64>>(),
-        ),
-        Column::new(
-            "bound".into(),
-            points
-                .iter()
-                .map(|(_, p)| p.bound)
-                .collect::<Vec<Option<f64>>>(),
-        ),
-    ])
-}
 
 /// Points of the time grid the curves are evaluated on.
 const GRID: usize = 60;

@@ -51,6 +51,16 @@ impl Observation {
     }
 }
 
+/// Each configuration's values on one set of instances, in configuration order: what a
+/// performance profile, a gap ECDF or a certified-gap chart draws.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Curves {
+    /// Instances with at least one complete mission.
+    pub instances: usize,
+    /// (configuration, sorted values; ∞ where it did not complete).
+    pub solvers: Vec<(String, Vec<f64>)>,
+}
+
 /// Why a comparison cannot be made.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum CompareError {

@@ -2,10 +2,10 @@
 //! the best known value and the proven lower bound ([`InstanceReferences`], [`CellGaps`]);
 //! shared by `uavc gap` and the `gap` table of a `kind = "gap"` run.
 
+use crate::compare::Curves;
 use crate::frames::{mean_std_ci, write_string_table};
 use crate::manifest::{Experiment, ORACLE};
 use crate::output::{ci, column_names, num, Cell};
-use crate::profiles::Curves;
 use crate::runner::{ResultRow, BOUND};
 use crate::schema::RowStatus;
 use crate::stats::median;

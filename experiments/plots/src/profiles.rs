@@ -18,14 +18,7 @@ use plotters::prelude::*;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-/// Each solver's values on one set of instances, in solver order.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Curves {
-    /// Instances with at least one complete mission.
-    pub instances: usize,
-    /// (solver, sorted values; ∞ where the solver did not complete).
-    pub solvers: Vec<(String, Vec<f64>)>,
-}
+pub use crate::compare::Curves;
 
 /// instance → solver → observation, for one objective.
 fn instances<'o>(
