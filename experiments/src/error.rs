@@ -1,5 +1,6 @@
-//! Input the user can fix ([`BadInput`], exit code 2) and reading files named on the command
-//! line.
+//! How the command line ends: input the user can fix ([`BadInput`], exit code 2; the study
+//! crate's, with [`read_input`]), work stopped by Ctrl-C ([`Interrupted`], exit code 130),
+//! printing that returns a closed pipe as an error (`outln!`, `out!`, [`is_broken_pipe`]).
 
 pub use uav_coalitions_study::error::{bad_input, read_input, BadInput};
 

@@ -1,8 +1,8 @@
 //! # uav-coalitions-lab
 //!
 //! The experiment side of uav-coalitions as one library and the `uavc` command line
-//! ([`cli::main`]), built from three crates along the data's way, whose modules it re-exports
-//! under the same names:
+//! ([`cli::main`]), built from three crates along the data's way, whose main modules it
+//! re-exports under the same names:
 //! - `uav-coalitions-study`: TOML manifests ([`manifest::parse`] → [`Experiment`], its cells
 //!   and solver configurations [`manifest::Variant`]), the sweep runner with its crash-safe
 //!   journal, resume and shards ([`runner`]), the seed contract ([`seeds`]), run records

@@ -1,4 +1,5 @@
-//! Tables with polars: the long-format results (Parquet and CSV) and the per-cell summary.
+//! Tables with polars: the long-format results (Parquet and CSV), the traced improvements, and
+//! the summary per cell, configuration and objective.
 
 use crate::manifest::{ColumnType, Experiment, ParameterColumn, GENERATOR_COLUMNS, METRICS};
 use crate::output::{markdown, write_atomic, Cell};

@@ -1,4 +1,5 @@
-//! Optimality gaps of a gap experiment, per cell: each solver against the oracle's proven optimum,
+//! Optimality gaps of a gap experiment, per cell: each configuration (its mean over its solver
+//! seeds on an instance) against the oracle's proven optimum,
 //! the best known value and the proven lower bound ([`InstanceReferences`], [`CellGaps`]);
 //! shared by `uavc gap` and the `gap` table of a `kind = "gap"` run.
 

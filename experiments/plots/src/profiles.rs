@@ -2,8 +2,9 @@
 //! set ("solvers" below: each configuration is one), drawn as step charts (PNG, SVG, PDF).
 //!
 //! On each instance (cell, repetition, seed) of one objective, solver s's ratio is its value
-//! over the best value of any solver there; ρ_s(τ) is the share of instances with ratio ≤ τ. A
-//! solver that did not complete an instance has ratio ∞ there, so its curve stays below 1.
+//! (its mean over its solver seeds) over the best value of any solver there; ρ_s(τ) is the
+//! share of instances with ratio ≤ τ. A solver that did not complete an instance (any of its
+//! seeds) has ratio ∞ there, so its curve stays below 1.
 //! The gap ECDF is the share of instances on which a solver is within g % of the reference:
 //! the oracle's proven optimum where it has one, else the best value of any solver.
 

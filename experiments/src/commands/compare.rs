@@ -24,7 +24,8 @@ pub struct CompareArgs {
     /// The metric compared (a results column: mission_time, compute_ms, …).
     #[arg(long, default_value = "mission_time")]
     metric: String,
-    /// The configuration every other is compared with (default: the manifest's first).
+    /// The configuration every other is compared with (default: the manifest's `[compare]`
+    /// baseline, else its first configuration).
     #[arg(long)]
     baseline: Option<String>,
     /// The objective whose rows are compared (default: the manifest's first).
@@ -110,7 +111,11 @@ pub fn run(args: CompareArgs, registry: &Arc<Registry>) -> anyhow::Result<()> {
     crate::runner::check_layout(&experiment, !table.0.has("variant"), &results)?;
     let spec = CompareSpec {
         metric: args.metric.clone(),
-        baseline: args.baseline.clone(),
+        // The manifest's own comparison names the baseline its compare.md was written with.
+        baseline: args
+            .baseline
+            .clone()
+            .or_else(|| experiment.compare.as_ref().and_then(|c| c.baseline.clone())),
         objective: args.objective.map(|o| o.as_str().to_string()),
     };
     let observations = table

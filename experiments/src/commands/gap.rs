@@ -34,7 +34,7 @@ pub struct GapArgs {
     /// Instances per (uavs, locations) cell.
     #[arg(long, default_value = "10")]
     reps: NonZeroUsize,
-    /// Master seed; instance seeds derive from (seed, cell, repetition).
+    /// Master seed; instance seeds derive from (seed, the cell's generator settings, repetition).
     #[arg(long, default_value_t = 0)]
     seed: u64,
     /// Solvers to compare, comma-separated.

@@ -1,5 +1,6 @@
 //! `uavc plot`: redraw the charts of a results folder (one run or a merged one) from its
-//! `summary.csv`, `results.csv` and manifest, in the formats asked, optionally with `[[chart]]`
+//! `summary.csv`, `results.csv`, `rows.jsonl` (certified gaps, convergence) and manifest, in the
+//! formats asked, optionally with `[[chart]]`
 //! blocks from a TOML file laid over the manifest's, without running a single solve.
 
 use super::compare::ResultsTable;

@@ -7,8 +7,9 @@
 //! versioned seed contract ([`seeds`]), the run record each results folder keeps
 //! ([`record::RunRecord`]), the row schema ([`schema`]: metrics and [`schema::RowStatus`])
 //! and the incumbent traces of solves ([`progress`]). A crate of your own solvers depends on
-//! this one and the solvers' registry to run manifests; `uav-coalitions-lab` adds the
-//! tables, statistics, charts and the `uavc` command line on top.
+//! this one and the solvers' registry to run manifests; `uav-coalitions-analysis` adds the
+//! tables and statistics, `uav-coalitions-plots` the charts, and `uav-coalitions-lab` the
+//! paper's artefacts and the `uavc` command line.
 //!
 //! ```
 //! use std::sync::Arc;

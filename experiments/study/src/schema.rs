@@ -28,7 +28,7 @@ pub struct ResultRow {
     pub rep: usize,
     pub seed: u64,
     pub solver: String,
-    /// The configuration ([`Variant`]) the row is of; [`BOUND`] for a gap's bound. Journals
+    /// The configuration ([`crate::manifest::Variant`]) the row is of; [`BOUND`] for a gap's bound. Journals
     /// written before configurations existed have none: read as the solver's name.
     #[serde(default)]
     pub variant: String,

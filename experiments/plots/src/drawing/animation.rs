@@ -1,6 +1,7 @@
 //! A mission as a GIF: frames at evenly spaced instants from 0 to the mission's end, each the
 //! mission as it stands then (UAVs moving along their recorded pieces, coalitions appearing as
-//! they form, the clock in the title), written with plotters' GIF backend.
+//! they form, the clock in the title), each drawn with plotters and encoded with the `gif`
+//! crate on a NeuQuant palette.
 
 use super::MissionPicture;
 use crate::figure::{register_fonts, Canvas};

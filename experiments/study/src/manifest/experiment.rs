@@ -11,7 +11,7 @@ use uav_coalitions::Objective;
 impl Experiment {
     /// Run `reps` repetitions instead of the manifest's; the stored manifest records it, so
     /// resumed and merged runs see the same units.
-    /// Refused, with the reason, when the run would exceed [`MAX_UNITS`].
+    /// Refused, with the reason, when the run would exceed [`super::MAX_UNITS`].
     pub fn override_repetitions(&mut self, reps: usize) -> Result<(), String> {
         if self.kind == Kind::Trace && reps != 1 {
             return Err(
