@@ -257,15 +257,7 @@ pub fn draw_convergence(
         return Ok(());
     };
     let title = format!("Convergence: {objective}, median and quartiles");
-    let look = Look::new(
-        None,
-        None,
-        None,
-        None,
-        LegendPosition::UpperRight,
-        (1, 1),
-        false,
-    );
+    let look = Look::single(LegendPosition::UpperRight);
     let figure = ConvergenceFigure {
         curves: &curves,
         title: &title,

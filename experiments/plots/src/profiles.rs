@@ -286,15 +286,7 @@ pub fn draw_step_chart(
     formats: &[Format],
 ) -> anyhow::Result<()> {
     anyhow::ensure!(chart.curves.instances > 0, "{stem}: no instance to draw");
-    let look = Look::new(
-        None,
-        None,
-        None,
-        None,
-        legend_position(chart),
-        (1, 1),
-        false,
-    );
+    let look = Look::single(legend_position(chart));
     let figure = StepFigure { chart, look };
     write_figure(&figure, &look.canvas, dir, stem, formats)?;
     Ok(())

@@ -72,6 +72,12 @@ impl Look {
         }
     }
 
+    /// The default look of a one-panel chart without a title band (a step chart, the
+    /// convergence chart): one column of a two-column paper at 300 dpi, the legend at `legend`.
+    pub fn single(legend: LegendPosition) -> Look {
+        Look::new(None, None, None, None, legend, (1, 1), false)
+    }
+
     /// The height of a figure's title band, in points.
     fn title_points(font_pt: f64) -> f64 {
         font_pt * 2.2
@@ -732,15 +738,7 @@ mod tests {
 
     #[test]
     fn the_default_look_is_one_column_at_300_dpi() {
-        let look = Look::new(
-            None,
-            None,
-            None,
-            None,
-            LegendPosition::UpperRight,
-            (1, 1),
-            false,
-        );
+        let look = Look::single(LegendPosition::UpperRight);
         assert_eq!(look.canvas.pixels(), (1004, 756));
         let two = Look::new(None, None, None, None, LegendPosition::None, (2, 2), true);
         assert_eq!(two.canvas.width_cm, TEXT_WIDTH_CM);
