@@ -17,6 +17,7 @@
 //! - [`plan`]: plans and the full-knowledge [`plan::PlanSimulator`].
 //! - [`reach`]: a proven lower bound on when a free UAV can next arrive at a location
 //!   ([`reach::earliest_arrival_bound`]), the core of the model-aware mission-time bound.
+//! - [`legs`]: proven lower bounds on a route's legs by heading interval ([`legs::LegBounds`]).
 //! - [`report`]: [`MissionReport`], [`Objective`], [`Status`].
 //! - [`solver`]: the [`Solver`] trait, the [`SolveContext`] of each call, [`SolveError`].
 //!
@@ -35,6 +36,7 @@ pub mod engine;
 pub mod flight;
 pub mod generator;
 pub mod geometry;
+pub mod legs;
 pub mod plan;
 pub mod reach;
 pub mod report;

@@ -99,7 +99,7 @@ pub struct ArrivalBound {
 
 /// DLP length with the loop at pointing instants (L̃ of the module docs); `None` only when the
 /// UAV is on the target.
-fn loop_length(pose: &Pose, target: &Point2<f64>, radius: f64) -> Option<f64> {
+pub(crate) fn loop_length(pose: &Pose, target: &Point2<f64>, radius: f64) -> Option<f64> {
     let turn = match dlp_turn(pose, target) {
         Turn::Straight => Turn::Left,
         turn => turn,

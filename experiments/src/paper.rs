@@ -17,7 +17,7 @@ use uav_coalitions::SolveContext;
 use uav_coalitions_solvers::Registry;
 
 /// The paper's manifests, in the order `uavc paper` runs them.
-pub const MANIFESTS: [(&str, &str); 11] = [
+pub const MANIFESTS: [(&str, &str); 12] = [
     ("energy", include_str!("../manifests/energy.toml")),
     ("table2", include_str!("../manifests/table2.toml")),
     (
@@ -44,6 +44,7 @@ pub const MANIFESTS: [(&str, &str); 11] = [
         "certified_gap",
         include_str!("../manifests/certified_gap.toml"),
     ),
+    ("sequencing", include_str!("../manifests/sequencing.toml")),
 ];
 
 /// The figures the paper reports (a copy of `experiments/data/paper_numbers.toml`).

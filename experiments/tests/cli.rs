@@ -468,7 +468,7 @@ fn bound_prints_each_method_and_refuses_bad_input() {
     let path = generate_file(dir.path(), "4", "4", "3");
     let path = path.to_str().unwrap();
     let mut values = Vec::new();
-    for method in ["transport", "dlp-transport", "dlp-sequencing"] {
+    for method in ["transport", "dlp-transport", "dlp-sequencing", "dlp-route"] {
         let out = uavc(&["bound", path, "--method", method, "--json"]);
         assert!(out.status.success(), "{method}: {}", stderr(&out));
         let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
@@ -482,7 +482,15 @@ fn bound_prints_each_method_and_refuses_bad_input() {
         assert!(parts.values().all(|p| p.as_f64().unwrap() <= bound), "{v}");
         assert_eq!(
             parts.contains_key("sequencing"),
-            method == "dlp-sequencing",
+            method.starts_with("dlp-") && method != "dlp-transport",
+            "{v}"
+        );
+        // The route parts, exact routes included at 4 locations, with their intervals.
+        assert_eq!(parts.contains_key("routes"), method == "dlp-route", "{v}");
+        assert_eq!(parts.contains_key("walks"), method == "dlp-route", "{v}");
+        assert_eq!(
+            v["intervals"].as_u64(),
+            (method == "dlp-route").then_some(16),
             "{v}"
         );
         values.push(bound);
@@ -490,14 +498,29 @@ fn bound_prints_each_method_and_refuses_bad_input() {
     assert!(values.windows(2).all(|w| w[0] <= w[1]), "{values:?}");
     let out = uavc(&["solve", path, "--solver", "oracle", "--json"]);
     let optimum: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert!(values[2] <= optimum["mission_time"].as_f64().unwrap() + 1e-9);
+    assert!(values[3] <= optimum["mission_time"].as_f64().unwrap() + 1e-9);
     // The default is the strongest method, and the text form says how it was found.
     let out = uavc(&["bound", path]);
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(
-        text.contains("dlp-sequencing") && text.contains("sequencing MILP"),
+        text.contains("dlp-route") && text.contains("sequencing MILP") && text.contains("routes"),
         "{text}"
     );
+    // Refining the heading intervals never lowers the bound; a count that is not a power of
+    // two is refused, naming the flag.
+    let refined: Vec<f64> = ["4", "16", "64"]
+        .iter()
+        .map(|n| {
+            let out = uavc(&["bound", path, "--intervals", n, "--json"]);
+            assert!(out.status.success(), "{}", stderr(&out));
+            let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+            v["lower_bound"].as_f64().unwrap()
+        })
+        .collect();
+    assert!(refined.windows(2).all(|w| w[0] <= w[1]), "{refined:?}");
+    let out = uavc(&["bound", path, "--intervals", "12"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("--intervals"), "{}", stderr(&out));
 
     let out = uavc(&["bound", path, "--method", "lp"]);
     assert_eq!(out.status.code(), Some(2));

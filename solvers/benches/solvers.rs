@@ -17,8 +17,10 @@
 //!   route moves written into one buffer, 60.6–64.4 ms (about 160 000 per second) before: not
 //!   yet met (the formation cache's hashing and lookup is now the largest part, about a
 //!   quarter);
-//! - the default lower bound (`dlp-sequencing`) on 20 × 20: ≤ 5 s per instance (about 0.1 s
-//!   here); the free-heading `transport` bound beside it, no target;
+//! - the default lower bound (`dlp-route`) on 20 × 20 (`bound_20x20`) and on 5 × 20
+//!   (`bound_5x20`, where each UAV serves several locations): ≤ 5 s per instance each.
+//!   Measured 1.28 s and 0.72 s (the leg tables and the walks; `dlp-sequencing` took about
+//!   0.02–0.1 s); the free-heading `transport` bound beside them (13 ms), no target;
 //! - the oracle on 6 × 6, proven optimal: ≤ 10 s per instance (`oracle_6x6`, four instances in
 //!   turn; the mean is what the target is about).
 
@@ -72,6 +74,14 @@ fn bench(c: &mut Criterion) {
     group.bench_function("bound_20x20", |b| {
         b.iter(|| {
             mission_time_lower_bound(black_box(&big))
+                .unwrap()
+                .mission_time
+        })
+    });
+    let few = generate(&GeneratorSettings::new(5, 20).unwrap(), 3).unwrap();
+    group.bench_function("bound_5x20", |b| {
+        b.iter(|| {
+            mission_time_lower_bound(black_box(&few))
                 .unwrap()
                 .mission_time
         })

@@ -10,7 +10,8 @@
 //!   simulated annealing), the strongest full-knowledge planner;
 //! - [`Oracle`]: exhaustive search over plans, proven optimal on small instances;
 //! - [`bound::lower_bound`]: proven lower bounds on mission time ([`BoundMethod`]: the
-//!   transportation LP with free-heading or Dubins-longest-path reach, clarabel) for large ones;
+//!   transportation LP with free-heading or Dubins-longest-path reach, clarabel; the
+//!   sequencing MILP; routes on heading-aware legs, the default) for large ones;
 //! - [`registry`]: the [`Registry`] of [`SolverDescriptor`]s, the one list of solvers, with
 //!   their typed options ([`options`], declared with [`solver_options!`]).
 //!
@@ -51,7 +52,10 @@ macro_rules! builtin_solvers {
 builtin_solvers!(ptcfa, ocfa, pso, oracle, alns);
 
 pub use alns::{Alns, AlnsOptions};
-pub use bound::{lower_bound, mission_time_lower_bound, BoundMethod, BoundPart, LowerBound};
+pub use bound::{
+    lower_bound, lower_bound_with, mission_time_lower_bound, BoundMethod, BoundOptions, BoundPart,
+    LowerBound,
+};
 pub use descriptor::{RegistryError, SolverDescriptor, SolverInfo, SolverKind};
 pub use ocfa::{Ocfa, OcfaRule};
 pub use oracle::{Oracle, OracleOptions};

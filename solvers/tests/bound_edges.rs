@@ -145,3 +145,74 @@ fn uavs_outside_on_and_near_the_edge_with_targets_on_their_heading_line() {
     }
     assert!(cases >= 40, "{cases} cases");
 }
+
+#[test]
+fn routes_through_collinear_locations_and_locations_on_or_beyond_the_edge() {
+    // A route whose legs may fly straight: the UAV arrives at a location heading exactly at the
+    // next one (collinear stops), or a rounding unit off that; stops on the zone's edge, in the
+    // margin strip outside it, and dead behind.
+    let mut cases = 0;
+    for k in [-2, -1, 0, 1, 2] {
+        let y = ulps(500.0, k);
+        let layouts: [(&str, Pose, Vec<Point2<f64>>); 5] = [
+            (
+                "collinear ahead",
+                Pose::new(200.0, 500.0, 0.0),
+                vec![
+                    Point2::new(400.0, y),
+                    Point2::new(600.0, 500.0),
+                    Point2::new(800.0, y),
+                ],
+            ),
+            (
+                "collinear behind",
+                Pose::new(500.0, 500.0, 0.0),
+                vec![Point2::new(300.0, y), Point2::new(150.0, 500.0)],
+            ),
+            (
+                "on the edge and beyond it",
+                Pose::new(300.0, 500.0, std::f64::consts::PI),
+                vec![
+                    Point2::new(100.0, y),
+                    Point2::new(50.0, 500.0),
+                    Point2::new(100.0, 700.0),
+                ],
+            ),
+            (
+                "a hair inside the edge",
+                Pose::new(300.0, 500.0, std::f64::consts::PI),
+                vec![Point2::new(100.0 + 5e-8, y), Point2::new(400.0, 520.0)],
+            ),
+            (
+                "near stops",
+                Pose::new(500.0, 300.0, 1.5),
+                vec![
+                    Point2::new(520.0, y),
+                    Point2::new(560.0, 500.0),
+                    Point2::new(500.0, 540.0),
+                ],
+            ),
+        ];
+        for (label, pose, stops) in layouts {
+            let alone = scenario(
+                vec![(pose, vec![stops.len() as u32])],
+                stops.iter().map(|&p| (p, vec![1])).collect(),
+            );
+            check(&alone, &format!("{label}, {k} ulps, one UAV"));
+            // Two UAVs that must share the first stop.
+            let mut shared: Vec<(Point2<f64>, Vec<u32>)> =
+                stops.iter().map(|&p| (p, vec![1, 0])).collect();
+            shared[0].1 = vec![1, 1];
+            let two = scenario(
+                vec![
+                    (pose, vec![stops.len() as u32, 0]),
+                    (Pose::new(700.0, 200.0, 2.0), vec![1, 1]),
+                ],
+                shared,
+            );
+            check(&two, &format!("{label}, {k} ulps, two UAVs"));
+            cases += 1;
+        }
+    }
+    assert_eq!(cases, 25);
+}

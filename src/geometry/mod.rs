@@ -122,6 +122,8 @@ pub enum GeometryError {
     },
     #[error("radius stretching did not converge for length {required} m")]
     NoConvergence { required: f64 },
+    #[error("heading intervals must be a power of two from 1 to {limit}, got {count}")]
+    HeadingIntervals { count: usize, limit: usize },
 }
 
 /// A two-segment path: an arc from `start` (possibly empty), then a straight line to `target`.

@@ -7,7 +7,7 @@ use clap::Args;
 use serde_json::json;
 use std::path::PathBuf;
 use uav_coalitions::SolveError;
-use uav_coalitions_solvers::{lower_bound, BoundMethod};
+use uav_coalitions_solvers::{lower_bound_with, BoundMethod, BoundOptions};
 
 /// The method names, for clap (the list lives in the solvers crate).
 fn method_names() -> Vec<&'static str> {
@@ -22,6 +22,10 @@ pub struct BoundArgs {
     #[arg(long, default_value_t = BoundMethod::default().as_str().to_string(),
           value_parser = clap::builder::PossibleValuesParser::new(method_names()))]
     method: String,
+    /// Heading intervals of the leg bounds (dlp-route): a power of two from 1 to 1024; more
+    /// never lowers the bound.
+    #[arg(long, default_value_t = BoundOptions::default().intervals)]
+    intervals: usize,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -31,7 +35,16 @@ pub fn run(args: BoundArgs) -> anyhow::Result<()> {
     let scenario = load_scenario(&args.scenario)?;
     // Clap admits only the listed names.
     let method: BoundMethod = args.method.parse().map_err(anyhow::Error::msg)?;
-    let bound = match lower_bound(&scenario, method) {
+    if !args.intervals.is_power_of_two() || args.intervals > 1024 {
+        return bad_input(format!(
+            "--intervals: {} is not a power of two from 1 to 1024",
+            args.intervals
+        ));
+    }
+    let options = BoundOptions {
+        intervals: args.intervals,
+    };
+    let bound = match lower_bound_with(&scenario, method, &options) {
         // A scenario past the bound's size limit: input the user can change.
         Err(e @ SolveError::InvalidParameter { .. }) => return bad_input(e.to_string()),
         other => other?,
@@ -40,6 +53,7 @@ pub fn run(args: BoundArgs) -> anyhow::Result<()> {
         let value = json!({
             "lower_bound": bound.mission_time,
             "method": method.as_str(),
+            "intervals": (method == BoundMethod::DlpRoute).then_some(args.intervals),
             "compute_ms": bound.compute_ms,
             "lp_solves": bound.lp_solves,
             "candidates": bound.candidates,
@@ -91,6 +105,15 @@ pub fn run(args: BoundArgs) -> anyhow::Result<()> {
             } else {
                 "node budget used up: its best proven bound"
             }
+        );
+    }
+    if method == BoundMethod::DlpRoute {
+        outln!(
+            "  route legs        {} heading intervals and {} exact bearings per location; exact routes up to {} locations and {} UAVs",
+            args.intervals,
+            scenario.locations.len().saturating_sub(1),
+            uav_coalitions_solvers::bound::MAX_ROUTE_LOCATIONS,
+            uav_coalitions_solvers::bound::MAX_ROUTE_UAVS
         );
     }
     if method != BoundMethod::Transport {

@@ -13,10 +13,16 @@
 //!   reach_kj = min(E_kj, min_i E_ki + |ij| / v), with E_kj also at least d_kj / v. Chains of
 //!   more than two visits are no shorter (triangle inequality).
 //!
-//! - [`BoundMethod::DlpSequencing`] (the default): `dlp-transport`, raised where the instance is
+//! - [`BoundMethod::DlpSequencing`]: `dlp-transport`, raised where the instance is
 //!   small ([`MAX_BINARIES`]) by the optimum of a MILP with the same reach times, one arrival
 //!   time per location shared by its members, and each UAV's coalitions in sequence
 //!   ([`sequencing`] module).
+//! - [`BoundMethod::DlpRoute`] (the default): `dlp-sequencing`, raised by two relaxations of
+//!   each UAV's route on heading-aware legs ([`route`] module, on
+//!   [`uav_coalitions::legs::LegBounds`] with [`BoundOptions::intervals`] heading intervals):
+//!   exact route covers where the instance has at most [`MAX_ROUTE_LOCATIONS`] locations and
+//!   [`MAX_ROUTE_UAVS`] UAVs, and, at every size, walks whose stops must give every location its
+//!   members and resources. It is the largest of its parts, so never below `dlp-sequencing`.
 //!
 //! For a given T the relaxation asks for flows f_kjc ≥ 0 of each type c from UAVs that reach j
 //! by T that meet every requirement without exceeding any capacity, and one such UAV for every
@@ -31,7 +37,9 @@
 //! type, so the least shortfall is an integer, and "feasible" means "shortfall < 0.5" — robust to
 //! the interior-point solver's tolerances.
 
+pub mod route;
 pub mod sequencing;
+pub use route::{RouteBounds, MAX_ROUTE_LOCATIONS, MAX_ROUTE_UAVS};
 pub use sequencing::{MAX_BINARIES, NODE_LIMIT};
 
 use good_lp::{constraint, variable, Expression, ProblemVariables, Solution, SolverModel};
@@ -40,6 +48,7 @@ use std::str::FromStr;
 use std::time::Instant;
 use uav_coalitions::flight::SearchRule;
 use uav_coalitions::geometry::shortest_distance_to_point;
+use uav_coalitions::legs::{HeadingIntervals, LegBounds};
 use uav_coalitions::reach::{earliest_arrival_bound, shaded};
 use uav_coalitions::{Scenario, SolveError};
 
@@ -74,8 +83,29 @@ bound_methods! {
     /// Dubins-longest-path first legs along the search flight, straight legs after.
     DlpTransport = "dlp-transport", "transportation LP, reach by the DLP first leg along the search flight, straight legs after";
     /// `dlp-transport`, and the sequencing MILP where the instance is small enough.
-    #[default]
     DlpSequencing = "dlp-sequencing", "dlp-transport, raised by a MILP with shared arrival times and each UAV's coalitions in sequence where it is small";
+    /// `dlp-sequencing`, and the route relaxations on heading-aware legs.
+    #[default]
+    DlpRoute = "dlp-route", "dlp-sequencing, raised by each UAV's route on heading-aware legs (exact route covers where small, walks at every size)";
+}
+
+/// Settings of the bound methods.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BoundOptions {
+    /// Heading intervals of the leg bounds (`dlp-route`): a power of two; refining never lowers
+    /// the bound.
+    pub intervals: usize,
+}
+
+/// The heading intervals of `dlp-route` unless set.
+pub const DEFAULT_INTERVALS: usize = 16;
+
+impl Default for BoundOptions {
+    fn default() -> Self {
+        BoundOptions {
+            intervals: DEFAULT_INTERVALS,
+        }
+    }
 }
 
 impl fmt::Display for BoundMethod {
@@ -132,6 +162,10 @@ pub enum BoundPart {
     Transport,
     /// The sequencing MILP (shared arrival times, each UAV's coalitions in sequence).
     Sequencing,
+    /// Exact covers by each UAV's routes on heading-aware legs.
+    Routes,
+    /// Each UAV's walks on heading-aware legs against the members the locations need.
+    Walks,
 }
 
 impl BoundPart {
@@ -139,6 +173,8 @@ impl BoundPart {
         match self {
             BoundPart::Transport => "transport",
             BoundPart::Sequencing => "sequencing",
+            BoundPart::Routes => "routes",
+            BoundPart::Walks => "walks",
         }
     }
 }
@@ -240,7 +276,7 @@ fn reach_times(
             );
             let first = match method {
                 BoundMethod::Transport => shortest,
-                BoundMethod::DlpTransport | BoundMethod::DlpSequencing => {
+                BoundMethod::DlpTransport | BoundMethod::DlpSequencing | BoundMethod::DlpRoute => {
                     let arrival =
                         earliest_arrival_bound(&search, &u.pose, 0.0, &l.position, radius)
                             .map_err(backend)?;
@@ -267,8 +303,19 @@ fn reach_times(
     Ok((times, intervals))
 }
 
-/// The lower bound on the mission time of every complete mission of `scenario` by `method`.
+/// The lower bound on the mission time of every complete mission of `scenario` by `method`,
+/// with the default [`BoundOptions`].
 pub fn lower_bound(scenario: &Scenario, method: BoundMethod) -> Result<LowerBound, SolveError> {
+    lower_bound_with(scenario, method, &BoundOptions::default())
+}
+
+/// [`lower_bound`] with `options`.
+pub fn lower_bound_with(
+    scenario: &Scenario,
+    method: BoundMethod,
+    options: &BoundOptions,
+) -> Result<LowerBound, SolveError> {
+    let intervals = HeadingIntervals::new(options.intervals).map_err(backend)?;
     scenario.validate()?;
     crate::check_planner_size("the lower bound", scenario)?;
     let started = Instant::now();
@@ -312,25 +359,34 @@ pub fn lower_bound(scenario: &Scenario, method: BoundMethod) -> Result<LowerBoun
         }
     }
     let transport = candidates[high];
-    if method == BoundMethod::DlpSequencing {
+    let mut bound = found(None, None);
+    bound.parts = vec![(BoundPart::Transport, transport)];
+    if matches!(method, BoundMethod::DlpSequencing | BoundMethod::DlpRoute) {
         if let Some(milp) = sequencing::sequencing_bound(scenario, &times)? {
             // Shaded by the LP solver's tolerances.
             let value = milp.value * (1.0 - 1e-9) - 1e-7;
-            let mut bound = found(
-                Some(transport.max(value)),
-                Some(sequencing::binaries(scenario)),
-            );
+            bound.milp_binaries = Some(sequencing::binaries(scenario));
             bound.milp_nodes = milp.nodes;
             bound.milp_optimal = milp.optimal;
-            bound.parts = vec![
-                (BoundPart::Transport, transport),
-                (BoundPart::Sequencing, value),
-            ];
-            return Ok(bound);
+            bound.parts.push((BoundPart::Sequencing, value));
         }
     }
-    let mut bound = found(Some(transport), None);
-    bound.parts = vec![(BoundPart::Transport, transport)];
+    if method == BoundMethod::DlpRoute {
+        let legs = LegBounds::new(scenario, intervals).map_err(backend)?;
+        // The transportation relaxation found a feasible point, so every location has members
+        // to give it what it needs: no route cover is a broken proof.
+        let routes = route::route_bounds(scenario, &legs)?.ok_or_else(|| {
+            sequencing::contradiction(
+                "no UAVs' routes cover the locations, yet the transportation relaxation is feasible",
+            )
+        })?;
+        if let Some(value) = routes.routes {
+            bound.parts.push((BoundPart::Routes, value));
+        }
+        bound.parts.push((BoundPart::Walks, routes.walks));
+    }
+    bound.mission_time = bound.parts.iter().map(|&(_, v)| v).reduce(f64::max);
+    bound.compute_ms = started.elapsed().as_secs_f64() * 1e3;
     Ok(bound)
 }
 
@@ -389,11 +445,11 @@ mod tests {
     }
 
     #[test]
-    fn the_sequencing_bound_is_below_every_solver_at_5x5() {
+    fn the_default_bound_is_below_every_solver_at_5x5() {
         for seed in 0..10 {
             let s = generate(&GeneratorSettings::new(5, 5).unwrap(), seed).unwrap();
             let bound = mission_time_lower_bound(&s).unwrap();
-            assert_eq!(bound.method, BoundMethod::DlpSequencing);
+            assert_eq!(bound.method, BoundMethod::DlpRoute);
             assert!(bound.milp_binaries.is_some());
             let b = bound.mission_time.unwrap();
             for solver in [

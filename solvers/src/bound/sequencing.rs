@@ -80,7 +80,7 @@ pub fn binaries(scenario: &Scenario) -> usize {
 
 /// A detected contradiction between the proven terms and a real mission: an error that says
 /// so, never a silent fallback to a weaker bound.
-fn contradiction(detail: impl Into<String>) -> SolveError {
+pub(super) fn contradiction(detail: impl Into<String>) -> SolveError {
     SolveError::Backend {
         solver: "bound (dlp-sequencing)".into(),
         reason: format!(

@@ -1,0 +1,294 @@
+//! Route relaxations of the mission time on heading-aware legs ([`uav_coalitions::legs`]): the
+//! `routes` and `walks` parts of the `dlp-route` bound.
+//!
+//! In a complete mission each UAV k is a member at a set S_k of locations, visited in some
+//! order, and every location has a member (more where one UAV cannot give all it requires).
+//! Each UAV's arrivals at its locations, in order, are a chain: its first coalition from its
+//! start pose, then one leg per later coalition, each at least the [`LegBounds`] leg between
+//! the heading intervals the UAV actually arrives in. Synchronisation only delays arrivals, so
+//! the mission time T is at least every UAV's chain, whatever its coalitions' other members do.
+//!
+//! - **routes** (exact, small instances): R_k(S), the least chain over the orders of S and the
+//!   heading states, by a Held–Karp recursion over (visited set, last location, state).
+//!   T ≥ the least t for which sets S_k with R_k(S_k) ≤ t cover every location. Any mission's own
+//!   sets are such a cover at t = T, so the least such t is a bound. Covers are checked exactly
+//!   (a subset recursion, no LP), on the superset minimum of R_k (a set inside a feasible one
+//!   is covered by it), and t is bisected over the finitely many values of R.
+//! - **walks** (polynomial, every size): W_k(q), the least chain of q arrivals, consecutive ones
+//!   distinct and never straight back to the stop before (i → j → i; a route of q locations is
+//!   such a walk, so W_k(q) ≤ R_k(S) for |S| = q; the recursion keeps, per location and heading
+//!   state, the two least chains with different previous stops), nondecreasing in q. Location j needs at least n_j members,
+//!   the fewest UAVs whose largest capacities of some required type reach its requirement; so
+//!   Σ_k |S_k| ≥ Σ_j n_j, and T ≥ the least t with Σ_k max{q ≤ M : W_k(q) ≤ t} ≥ Σ_j n_j;
+//!   and, for that t, an LP must find memberships y_kj ∈ [0, 1]
+//!   with Σ_j y_kj ≤ the stops k can make, Σ_k y_kj ≥ 1, and flows f_kjc ≤ min(capacity,
+//!   requirement)·y_kj that meet every requirement within every capacity (a mission's own
+//!   memberships are such a point). Both tests are monotone in t and t is bisected over the
+//!   walk values; the LP (clarabel) is read as infeasible only when its least shortfall is at
+//!   least 10⁻³, far above its tolerances, so rounding can only lower the bound.
+//!
+//! A plan may make a UAV a member where it gives nothing, so every UAV's chain may visit every
+//! location (S_k and the walks range over all of them). The routes are decided on the legs'
+//! values exactly (comparisons, sums and integer flows), the walks' counts too and their
+//! memberships by the LP; the sums are shaded past their rounding.
+
+mod cover;
+mod walks;
+
+pub use cover::MAX_COVER_LEAVES;
+
+use cover::covers;
+use uav_coalitions::legs::LegBounds;
+use uav_coalitions::reach::shaded;
+use uav_coalitions::{Scenario, SolveError};
+use walks::{members_needed, stops_feasible, walk_times};
+
+/// Locations beyond which the exact `routes` part is not attempted (its recursion grows as
+/// 2^M · M² · S², S the heading states).
+pub const MAX_ROUTE_LOCATIONS: usize = 12;
+
+/// UAVs beyond which the exact `routes` part is not attempted: its cover search branches on
+/// every UAV's sets, and where UAVs are many each serves few locations and the routes add
+/// little to the reach times.
+pub const MAX_ROUTE_UAVS: usize = 6;
+
+/// What the two relaxations proved, seconds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RouteBounds {
+    /// `None` where the instance is too large for the exact part.
+    pub routes: Option<f64>,
+    pub walks: f64,
+}
+
+/// R_k(S) for every subset S of `serves` (bit s for `serves[s]`); R(∅) = 0.
+fn route_times(legs: &LegBounds, k: usize, serves: &[usize]) -> Vec<f64> {
+    let n = legs.states();
+    let u = serves.len();
+    let states = u * n;
+    let mut chain = vec![f64::INFINITY; (1usize << u) * states];
+    for a in 0..u {
+        for to in 0..n {
+            chain[(1 << a) * states + a * n + to] = legs.first_time(k, serves[a], to);
+        }
+    }
+    // Sets in increasing order of their masks: every chain into a set comes from a subset.
+    for mask in 1usize..1 << u {
+        let row = mask * states;
+        for s in 0..states {
+            let value = chain[row + s];
+            if !value.is_finite() {
+                continue;
+            }
+            let (a, from) = (s / n, s % n);
+            for b in (0..u).filter(|&b| mask & (1 << b) == 0) {
+                let target = (mask | (1 << b)) * states + b * n;
+                for to in 0..n {
+                    let t = value + legs.leg_time(serves[a], from, serves[b], to);
+                    if t < chain[target + to] {
+                        chain[target + to] = t;
+                    }
+                }
+            }
+        }
+    }
+    let mut best: Vec<f64> = chain
+        .chunks(states.max(1))
+        .map(|row| row.iter().copied().fold(f64::INFINITY, f64::min))
+        .collect();
+    best.resize(1 << u, f64::INFINITY);
+    best[0] = 0.0;
+    best
+}
+
+/// Both relaxations on `legs`. `None` when the locations never get their members.
+///
+/// A plan may make a UAV a member where it gives nothing (the plan's check asks only that the
+/// coalition covers the requirement), and such a stop breaks a leg in two, so every UAV's
+/// chain may visit every location; what each location receives is checked on capacities.
+pub fn route_bounds(
+    scenario: &Scenario,
+    legs: &LegBounds,
+) -> Result<Option<RouteBounds>, SolveError> {
+    let m = scenario.locations.len();
+    let serves: Vec<Vec<usize>> = scenario.uavs.iter().map(|_| (0..m).collect()).collect();
+    let Some(members) = (0..m)
+        .map(|j| members_needed(scenario, j))
+        .sum::<Option<usize>>()
+    else {
+        return Ok(None);
+    };
+    // Walks.
+    let walks: Vec<Vec<f64>> = serves
+        .iter()
+        .enumerate()
+        .map(|(k, s)| walk_times(legs, k, s))
+        .collect();
+    let mut candidates: Vec<f64> = walks.iter().flatten().copied().collect();
+    candidates.sort_by(f64::total_cmp);
+    candidates.dedup();
+    let stops_at = |t: f64| -> Vec<usize> {
+        walks
+            .iter()
+            .map(|w| w.iter().take_while(|&&value| value <= t).count())
+            .collect()
+    };
+    // Both tests are monotone in t (more stops only help): the count, then the LP.
+    let counted = |t: f64| stops_at(t).iter().sum::<usize>() >= members;
+    let Some(first) = candidates.iter().position(|&t| counted(t)) else {
+        return Ok(None);
+    };
+    let last = candidates.len() - 1;
+    if !stops_feasible(scenario, &stops_at(candidates[last]))? {
+        return Ok(None);
+    }
+    // Invariant: no t below `candidates[low]` passes, `candidates[high]` does.
+    let (mut low, mut high) = (first, last);
+    while low < high {
+        let mid = (low + high) / 2;
+        if stops_feasible(scenario, &stops_at(candidates[mid]))? {
+            high = mid;
+        } else {
+            low = mid + 1;
+        }
+    }
+    let walk = candidates[high];
+    // Routes, exactly, where small.
+    let routes = (m <= MAX_ROUTE_LOCATIONS && scenario.uavs.len() <= MAX_ROUTE_UAVS)
+        .then(|| {
+            let within: Vec<Vec<f64>> = serves
+                .iter()
+                .enumerate()
+                .map(|(k, s)| {
+                    let mut least = route_times(legs, k, s);
+                    // Superset minimum: a set inside a feasible one is served by it.
+                    for bit in 0..s.len() {
+                        for mask in 0..least.len() {
+                            if mask & (1 << bit) == 0 {
+                                least[mask] = least[mask].min(least[mask | (1 << bit)]);
+                            }
+                        }
+                    }
+                    // By global location mask.
+                    let mut global = vec![f64::INFINITY; 1 << m];
+                    for (mask, &value) in least.iter().enumerate() {
+                        let g: usize = (0..s.len())
+                            .filter(|&bit| mask & (1 << bit) != 0)
+                            .map(|bit| 1 << s[bit])
+                            .sum();
+                        global[g] = value;
+                    }
+                    global
+                })
+                .collect();
+            let mut values: Vec<f64> = within
+                .iter()
+                .flatten()
+                .copied()
+                .filter(|v| v.is_finite())
+                .collect();
+            values.sort_by(f64::total_cmp);
+            values.dedup();
+            if !covers(scenario, &within, &serves, *values.last()?) {
+                return None;
+            }
+            // Invariant: no cover below `values[low]` (or low = 0), a cover at `values[high]`.
+            let (mut low, mut high) = (0, values.len() - 1);
+            while low < high {
+                let mid = (low + high) / 2;
+                if covers(scenario, &within, &serves, values[mid]) {
+                    high = mid;
+                } else {
+                    low = mid + 1;
+                }
+            }
+            Some(shaded(values[high]))
+        })
+        .flatten();
+    Ok(Some(RouteBounds {
+        routes,
+        walks: shaded(walk),
+    }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::cover::resources_suffice;
+    use super::*;
+    use nalgebra::Point2;
+    use uav_coalitions::geometry::Pose;
+    use uav_coalitions::legs::HeadingIntervals;
+    use uav_coalitions::{Location, Uav};
+
+    fn scenario(capacities: &[&[u32]], requirements: &[&[u32]]) -> Scenario {
+        let s = Scenario {
+            side: 1000.0,
+            margin: 100.0,
+            speed: 10.0,
+            min_turn_radius: 50.0,
+            sensor_range: 5000.0,
+            uavs: capacities
+                .iter()
+                .enumerate()
+                .map(|(k, c)| Uav {
+                    pose: Pose::new(200.0 + 100.0 * k as f64, 200.0, 0.5),
+                    capacity: c.to_vec(),
+                })
+                .collect(),
+            locations: requirements
+                .iter()
+                .enumerate()
+                .map(|(j, r)| Location {
+                    position: Point2::new(300.0 + 150.0 * j as f64, 600.0 - 60.0 * j as f64),
+                    requirement: r.to_vec(),
+                })
+                .collect(),
+        };
+        s.validate().unwrap();
+        s
+    }
+
+    #[test]
+    fn resources_are_checked_by_flow_over_the_members_only() {
+        // Location 0 needs 2 of type 0; each UAV holds 1: both must be its members.
+        let s = scenario(&[&[1, 1], &[1, 0]], &[&[2, 0], &[0, 1]]);
+        assert!(!resources_suffice(&s, &[0b11, 0b00]));
+        assert!(!resources_suffice(&s, &[0b01, 0b01]));
+        assert!(resources_suffice(&s, &[0b11, 0b01]));
+        // UAV 0 cannot give its one unit of type 0 to both locations at once.
+        let s = scenario(&[&[1], &[1]], &[&[1], &[1]]);
+        assert!(!resources_suffice(&s, &[0b11, 0b00]));
+        assert!(resources_suffice(&s, &[0b01, 0b10]));
+        assert!(resources_suffice(&s, &[0b11, 0b11]));
+    }
+
+    #[test]
+    fn members_needed_counts_the_largest_capacities() {
+        let s = scenario(
+            &[&[2, 0], &[1, 1], &[1, 1]],
+            &[&[3, 0], &[0, 2], &[0, 0], &[4, 0]],
+        );
+        assert_eq!(members_needed(&s, 0), Some(2));
+        assert_eq!(members_needed(&s, 1), Some(2));
+        assert_eq!(members_needed(&s, 2), Some(1));
+        assert_eq!(members_needed(&s, 3), Some(3));
+    }
+
+    #[test]
+    fn one_uav_flies_every_leg_and_no_cover_without_capacity() {
+        let s = scenario(&[&[3]], &[&[1], &[1], &[1]]);
+        let legs = LegBounds::new(&s, HeadingIntervals::new(8).unwrap()).unwrap();
+        let bounds = route_bounds(&s, &legs).unwrap().unwrap();
+        let routes = bounds.routes.unwrap();
+        // One UAV serves all three: the routes and the walks are both chains of three arrivals,
+        // the routes at least the walks.
+        assert!(routes >= bounds.walks, "{bounds:?}");
+        let single: f64 = (0..legs.states())
+            .map(|b| legs.first_time(0, 0, b))
+            .fold(f64::INFINITY, f64::min);
+        assert!(bounds.walks > single);
+        // With nothing to give, no cover exists.
+        let empty = scenario(&[&[0]], &[&[1], &[1], &[1]]);
+        let legs = LegBounds::new(&empty, HeadingIntervals::new(8).unwrap()).unwrap();
+        assert!(route_bounds(&empty, &legs).unwrap().is_none());
+    }
+}

@@ -1,0 +1,151 @@
+//! The walks part of the route relaxations: each UAV's least chains of q arrivals
+//! ([`walk_times`]), the members the locations need ([`members_needed`]) and the membership LP
+//! ([`stops_feasible`]); the argument is in the parent module's docs.
+
+use crate::bound::backend;
+use good_lp::{constraint, variable, Expression, ProblemVariables, Solution, SolverModel};
+use uav_coalitions::legs::LegBounds;
+use uav_coalitions::{Scenario, SolveError};
+
+/// The least total shortfall of the stops LP that counts as infeasible: far above clarabel's
+/// tolerances (about 10⁻⁸ on data of order 1–10), so a feasible LP is never read as
+/// infeasible; reading a barely infeasible one as feasible only lowers the bound.
+const SHORTFALL: f64 = 1e-3;
+
+/// Whether UAVs that can make `stops[k]` stops each can be members where needed and give what
+/// every location requires: the LP relaxation (module docs, walks) with membership
+/// y_kj ∈ [0, 1], Σ_j y_kj ≤ stops[k], Σ_k y_kj ≥ 1, flows f_kjc ≤ min(capacity, requirement)·y_kj
+/// within capacities and meeting requirements; least total shortfall below [`SHORTFALL`].
+pub(super) fn stops_feasible(scenario: &Scenario, stops: &[usize]) -> Result<bool, SolveError> {
+    let m = scenario.locations.len();
+    let mut vars = ProblemVariables::new();
+    let mut rows = Vec::new();
+    let mut members: Vec<Expression> = vec![Expression::default(); m];
+    let mut supply: Vec<Vec<Expression>> = scenario
+        .locations
+        .iter()
+        .map(|l| vec![Expression::default(); l.requirement.len()])
+        .collect();
+    for (k, u) in scenario.uavs.iter().enumerate() {
+        let mut visits = Expression::default();
+        let mut usage: Vec<Expression> = vec![Expression::default(); u.capacity.len()];
+        for (j, l) in scenario.locations.iter().enumerate() {
+            let y = vars.add(variable().min(0.0).max(1.0));
+            visits += y;
+            members[j] += y;
+            for (c, (&r, &cap)) in l.requirement.iter().zip(&u.capacity).enumerate() {
+                if r > 0 && cap > 0 {
+                    let most = f64::from(r.min(cap));
+                    let f = vars.add(variable().min(0.0));
+                    rows.push(constraint!(f <= most * y));
+                    supply[j][c] += f;
+                    usage[c] += f;
+                }
+            }
+        }
+        rows.push(constraint!(visits <= stops[k] as f64));
+        for (c, used) in usage.into_iter().enumerate() {
+            rows.push(constraint!(used <= f64::from(u.capacity[c])));
+        }
+    }
+    let mut shortfall = Expression::default();
+    for (j, l) in scenario.locations.iter().enumerate() {
+        let s = vars.add(variable().min(0.0));
+        shortfall += s;
+        rows.push(constraint!(members[j].clone() + s >= 1.0));
+        for (c, &r) in l.requirement.iter().enumerate() {
+            if r > 0 {
+                let s = vars.add(variable().min(0.0));
+                shortfall += s;
+                rows.push(constraint!(supply[j][c].clone() + s >= f64::from(r)));
+            }
+        }
+    }
+    let mut model = vars.minimise(shortfall.clone()).using(good_lp::clarabel);
+    for row in rows {
+        model = model.with(row);
+    }
+    let solution = model.solve().map_err(backend)?;
+    Ok(solution.eval(&shortfall) < SHORTFALL)
+}
+
+/// The least number of members location j needs: for each type it requires, the fewest UAVs
+/// whose largest capacities of that type reach the requirement (1 for a location requiring
+/// nothing); `None` when all the UAVs together cannot.
+pub(super) fn members_needed(scenario: &Scenario, j: usize) -> Option<usize> {
+    let requirement = &scenario.locations[j].requirement;
+    let mut needed = 1;
+    for (c, &r) in requirement.iter().enumerate() {
+        if r == 0 {
+            continue;
+        }
+        let mut capacities: Vec<u64> = scenario
+            .uavs
+            .iter()
+            .map(|u| u64::from(u.capacity[c]))
+            .collect();
+        capacities.sort_unstable_by(|a, b| b.cmp(a));
+        let mut sum = 0;
+        let count = capacities.iter().position(|&capacity| {
+            sum += capacity;
+            sum >= u64::from(r)
+        })?;
+        needed = needed.max(count + 1);
+    }
+    Some(needed)
+}
+
+/// Least chain of `q` arrivals, q = 1..=|U_k|, over walks of locations in `serves`.
+pub(super) fn walk_times(legs: &LegBounds, k: usize, serves: &[usize]) -> Vec<f64> {
+    let n = legs.states();
+    let u = serves.len();
+    // Per (location, state): the two least chains ending there whose previous stops differ
+    // (value, previous stop; `u` for none), so a walk never returns at once to where it was.
+    let mut current: Vec<[(f64, usize); 2]> = (0..u * n)
+        .map(|s| {
+            [
+                (legs.first_time(k, serves[s / n], s % n), u),
+                (f64::INFINITY, u),
+            ]
+        })
+        .collect();
+    let mut times = Vec::with_capacity(u);
+    let mut floor = f64::NEG_INFINITY;
+    for step in 0..u {
+        let least = current.iter().map(|c| c[0].0).fold(f64::INFINITY, f64::min);
+        floor = floor.max(least);
+        times.push(floor);
+        if step + 1 == u {
+            break;
+        }
+        let mut next = vec![[(f64::INFINITY, u); 2]; u * n];
+        for (s, chains) in current.iter().enumerate() {
+            let (a, from) = (s / n, s % n);
+            for b in (0..u).filter(|&b| b != a) {
+                // The best chain into a that did not come from b.
+                let value = if chains[0].1 != b {
+                    chains[0].0
+                } else {
+                    chains[1].0
+                };
+                if !value.is_finite() {
+                    continue;
+                }
+                for to in 0..n {
+                    let t = value + legs.leg_time(serves[a], from, serves[b], to);
+                    let slot = &mut next[b * n + to];
+                    if t < slot[0].0 {
+                        if slot[0].1 != a {
+                            slot[1] = slot[0];
+                        }
+                        slot[0] = (t, a);
+                    } else if t < slot[1].0 && slot[0].1 != a {
+                        slot[1] = (t, a);
+                    }
+                }
+            }
+        }
+        current = next;
+    }
+    times
+}

@@ -1,0 +1,227 @@
+//! The leg tables of a scenario by heading state ([`LegBounds`]), built level by level so that
+//! refining the intervals never lowers an entry.
+
+use super::{
+    contains, contains_within, departure, exit_detour, first_piece_region, landing, leg_floor,
+    pointing_margin, position_scale, stretch_floor, Departure, HeadingIntervals, Landing,
+    BOUNDARY_MARGIN,
+};
+use crate::flight::SearchRule;
+use crate::geometry::{angle_of, shortest_distance_to_point, GeometryError};
+use crate::reach::{earliest_arrival_bound, loop_length, shaded};
+use crate::Scenario;
+use nalgebra::Point2;
+use std::f64::consts::PI;
+
+/// Every leg bound of a scenario, in seconds, by heading state.
+///
+/// A UAV at location i is in one of S = N + M − 1 heading states: state q < N holds the
+/// headings of interval q except those within the rounding margin of a bearing from i to
+/// another location; state N + t holds the headings within that margin of the bearing to the
+/// t-th other location (in index order). Every heading is in some state, so a mission's route
+/// is a path through the states. A leg that departs from an interval state never points at its
+/// target (those headings are in the exact states), so it cannot fly straight; one that
+/// departs from an exact state can, towards that location only.
+#[derive(Debug, Clone)]
+pub struct LegBounds {
+    intervals: HeadingIntervals,
+    locations: usize,
+    /// Legs by `[((i·S + a)·M + j)·S + b]`.
+    legs: Vec<f64>,
+    /// First legs by `[(k·M + j)·S + b]`.
+    first: Vec<f64>,
+}
+
+/// The headings of state `state` at location `i` (module docs of [`LegBounds`]), and whether
+/// it is an exact bearing.
+fn state_headings(
+    scenario: &Scenario,
+    level: HeadingIntervals,
+    i: usize,
+    state: usize,
+) -> ((f64, f64), bool) {
+    let n = level.count();
+    if state < n {
+        return (level.interval(state), false);
+    }
+    let t = state - n;
+    let other = if t < i { t } else { t + 1 };
+    let (from, to) = (
+        scenario.locations[i].position,
+        scenario.locations[other].position,
+    );
+    let bearing = angle_of(to - from);
+    let search = SearchRule::for_scenario(scenario);
+    let margin = pointing_margin(position_scale(&search, &from, &to), (to - from).norm());
+    ((bearing - margin.min(PI), bearing + margin.min(PI)), true)
+}
+
+impl LegBounds {
+    /// The tables of `scenario` (validated by the caller) with `intervals` heading intervals,
+    /// built one level after another from a single interval; each entry is the largest of its
+    /// own floor and its coarser parent's (module docs), so refining never lowers one.
+    pub fn new(scenario: &Scenario, intervals: HeadingIntervals) -> Result<Self, GeometryError> {
+        let m = scenario.locations.len();
+        let k = scenario.uavs.len();
+        let mut legs: Vec<f64> = Vec::new();
+        let mut first: Vec<f64> = vec![f64::NEG_INFINITY; k * m * m];
+        let mut count = 1;
+        loop {
+            let level = HeadingIntervals::new(count)?;
+            let (next_legs, next_first) = level_tables(scenario, level, &legs, &first)?;
+            legs = next_legs;
+            first = next_first;
+            if count == intervals.count() {
+                break;
+            }
+            count *= 2;
+        }
+        Ok(LegBounds {
+            intervals,
+            locations: m,
+            legs,
+            first,
+        })
+    }
+
+    pub fn intervals(&self) -> HeadingIntervals {
+        self.intervals
+    }
+
+    /// Heading states per location: the intervals, then one exact bearing per other location.
+    pub fn states(&self) -> usize {
+        self.intervals.count() + self.locations.saturating_sub(1)
+    }
+
+    /// The state a UAV at location `i` with `heading` is in.
+    pub fn state_of(&self, scenario: &Scenario, i: usize, heading: f64) -> usize {
+        let n = self.intervals.count();
+        for t in 0..self.locations.saturating_sub(1) {
+            let (bearing, _) = state_headings(scenario, self.intervals, i, n + t);
+            if contains(bearing, heading) {
+                return n + t;
+            }
+        }
+        self.intervals.index_of(heading)
+    }
+
+    /// Seconds at least, from a release at location `i` in heading state `from` to an arrival
+    /// at location `j` in heading state `to` (`i ≠ j`).
+    pub fn leg_time(&self, i: usize, from: usize, j: usize, to: usize) -> f64 {
+        let (s, m) = (self.states(), self.locations);
+        self.legs[((i * s + from) * m + j) * s + to]
+    }
+
+    /// Seconds at least, from UAV `k`'s start to its first coalition's arrival at location `j`
+    /// in heading state `to`.
+    pub fn first_time(&self, k: usize, j: usize, to: usize) -> f64 {
+        self.first[(k * self.locations + j) * self.states() + to]
+    }
+}
+
+/// One level's leg and first-leg tables (seconds), each entry at least its parent's in the
+/// previous level's tables (`legs`, `first`, at half the intervals; `legs` empty at the first
+/// level).
+fn level_tables(
+    scenario: &Scenario,
+    level: HeadingIntervals,
+    legs: &[f64],
+    first: &[f64],
+) -> Result<(Vec<f64>, Vec<f64>), GeometryError> {
+    let search = SearchRule::for_scenario(scenario);
+    let radius = scenario.min_turn_radius;
+    let speed = scenario.speed;
+    let m = scenario.locations.len();
+    let n = level.count();
+    let states = n + m.saturating_sub(1);
+    let parent_n = (n / 2).max(1);
+    let parent_states = parent_n + m.saturating_sub(1);
+    let parent = |state: usize| {
+        if state < n {
+            state / 2
+        } else {
+            state - n + parent_n
+        }
+    };
+    let position = |j: usize| scenario.locations[j].position;
+    let headings = |i: usize, state: usize| state_headings(scenario, level, i, state);
+    let mut table = vec![0.0; m * states * m * states];
+    for i in 0..m {
+        let regions: Vec<Option<Vec<Point2<f64>>>> = (0..states)
+            .map(|a| first_piece_region(&search, &position(i), headings(i, a).0))
+            .collect();
+        for j in (0..m).filter(|&j| j != i) {
+            let (from, to) = (position(i), position(j));
+            let departures: Vec<Departure> = (0..states)
+                .map(|a| {
+                    let (interval, exact) = headings(i, a);
+                    let mut side = departure(&search, &from, interval, &to, radius)?;
+                    // An interval state holds no heading that points at a location.
+                    side.pointing &= exact;
+                    Ok(side)
+                })
+                .collect::<Result<_, GeometryError>>()?;
+            let landings: Vec<Landing> = (0..states)
+                .map(|b| landing(&search, &from, &to, headings(j, b).0, radius))
+                .collect::<Result<_, _>>()?;
+            for a in 0..states {
+                for b in 0..states {
+                    let arrival = headings(j, b).0;
+                    let stretch = regions[a]
+                        .as_deref()
+                        .map_or(0.0, |region| stretch_floor(region, &to, arrival, radius));
+                    let floor = shaded(leg_floor(&departures[a], &landings[b], stretch) / speed);
+                    let coarser = if legs.is_empty() {
+                        f64::NEG_INFINITY
+                    } else {
+                        legs[((i * parent_states + parent(a)) * m + j) * parent_states + parent(b)]
+                    };
+                    table[((i * states + a) * m + j) * states + b] = floor.max(coarser);
+                }
+            }
+        }
+    }
+    let mut firsts = Vec::with_capacity(scenario.uavs.len() * m * states);
+    for (k, uav) in scenario.uavs.iter().enumerate() {
+        let start = uav.pose;
+        let heading = (start.heading, start.heading);
+        let region = first_piece_region(&search, &start.position, heading);
+        for j in 0..m {
+            let to = position(j);
+            let d = (to - start.position).norm();
+            let reach = earliest_arrival_bound(&search, &start, 0.0, &to, radius)?.time;
+            let shortest = shaded(shortest_distance_to_point(&start, &to, radius)? / speed);
+            // Formed on the first search piece at a non-pointing instant: a turning-away path
+            // no shorter than L̃ at the start (F̃ never decreases), stretched to land as it
+            // does; pointing at the start: straight, landing along the start heading; later: at
+            // least the exit detour.
+            let coupled = region.as_deref().map(|region| {
+                let loop_length = loop_length(&start, &to, radius).unwrap_or(d);
+                let margin = pointing_margin(position_scale(&search, &start.position, &to), d);
+                let pointing = contains_within(heading, angle_of(to - start.position), margin);
+                let detour = exit_detour(&search, &start.position, heading, &to)
+                    .map_or(d, |v| v - BOUNDARY_MARGIN);
+                (region, loop_length, pointing, detour)
+            });
+            for b in 0..states {
+                let arrival = headings(j, b).0;
+                let landed = landing(&search, &start.position, &to, arrival, radius)?;
+                let mut value = reach.max(shortest).max(shaded(landed.free / speed));
+                if let Some((region, loop_length, pointing, detour)) = &coupled {
+                    let straight = if *pointing && contains(arrival, start.heading) {
+                        d
+                    } else {
+                        f64::INFINITY
+                    };
+                    let stretch = stretch_floor(region, &to, arrival, radius);
+                    let turning = (shaded(*loop_length) + stretch).max(landed.turn_floor);
+                    let least = straight.min(turning).min(*detour).max(d);
+                    value = value.max(shaded(least / speed));
+                }
+                let coarser = first[(k * m + j) * parent_states + parent(b)];
+                firsts.push(value.max(coarser));
+            }
+        }
+    }
+    Ok((table, firsts))
+}
