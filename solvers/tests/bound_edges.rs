@@ -216,3 +216,37 @@ fn routes_through_collinear_locations_and_locations_on_or_beyond_the_edge() {
     }
     assert_eq!(cases, 25);
 }
+
+/// Large, exactly tight requirements: the sequencing MILP's solver fails on one (a singular
+/// matrix) and its part is left out, named; the cover search on the other is bounded in time.
+/// Both bounds stay at or below a complete mission.
+#[test]
+fn badly_scaled_and_tight_instances_still_get_a_bound() {
+    for (file, solver) in [
+        ("milp_singular.json", &Oracle::default() as &dyn Solver),
+        ("tight_cover_6x12.json", &Alns::default()),
+    ] {
+        let path = format!("{}/tests/data/{file}", env!("CARGO_MANIFEST_DIR"));
+        let s = Scenario::from_json(&std::fs::read_to_string(path).unwrap()).unwrap();
+        let started = std::time::Instant::now();
+        let bound = lower_bound(&s, BoundMethod::DlpRoute).unwrap();
+        assert!(
+            started.elapsed().as_secs_f64() < 60.0,
+            "{file}: the bound took too long"
+        );
+        let mission = solver
+            .solve(&s, &SolveContext::new(Objective::MissionTime))
+            .unwrap();
+        assert!(mission.unserved.is_empty(), "{file}");
+        let value = bound.mission_time.unwrap();
+        assert!(
+            value <= mission.mission_time,
+            "{file}: {value} > {}",
+            mission.mission_time
+        );
+        if file == "milp_singular.json" {
+            assert!(bound.milp_failure.is_some(), "{bound:?}");
+            assert!(bound.parts.iter().all(|(p, _)| p.as_str() != "sequencing"));
+        }
+    }
+}

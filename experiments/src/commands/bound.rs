@@ -61,6 +61,7 @@ pub fn run(args: BoundArgs) -> anyhow::Result<()> {
             "milp_binaries": bound.milp_binaries,
             "milp_nodes": bound.milp_nodes,
             "milp_optimal": bound.milp_optimal,
+            "milp_failure": bound.milp_failure,
             "binding_part": bound.binding_part().map(|p| p.as_str()),
             "parts": bound
                 .parts
@@ -96,7 +97,9 @@ pub fn run(args: BoundArgs) -> anyhow::Result<()> {
         bound.lp_solves,
         bound.candidates
     );
-    if let Some(binaries) = bound.milp_binaries {
+    if let (Some(binaries), Some(reason)) = (bound.milp_binaries, &bound.milp_failure) {
+        outln!("  sequencing MILP   {binaries} binaries, its solver failed ({reason}): not used");
+    } else if let Some(binaries) = bound.milp_binaries {
         outln!(
             "  sequencing MILP   {binaries} binaries, {} nodes, {}",
             bound.milp_nodes,

@@ -21,8 +21,9 @@
 //!   each UAV's route on heading-aware legs ([`route`] module, on
 //!   [`uav_coalitions::legs::LegBounds`] with [`BoundOptions::intervals`] heading intervals):
 //!   exact route covers where the instance has at most [`MAX_ROUTE_LOCATIONS`] locations and
-//!   [`MAX_ROUTE_UAVS`] UAVs, and, at every size, walks whose stops must give every location its
-//!   members and resources. It is the largest of its parts, so never below `dlp-sequencing`.
+//!   [`MAX_ROUTE_UAVS`] UAVs, and, up to [`MAX_WALK_LOCATIONS`] locations, walks whose stops must
+//!   give every location its members and resources. It is the largest of its parts, so never
+//!   below `dlp-sequencing`.
 //!
 //! For a given T the relaxation asks for flows f_kjc ≥ 0 of each type c from UAVs that reach j
 //! by T that meet every requirement without exceeding any capacity, and one such UAV for every
@@ -39,7 +40,7 @@
 
 pub mod route;
 pub mod sequencing;
-pub use route::{RouteBounds, MAX_ROUTE_LOCATIONS, MAX_ROUTE_UAVS};
+pub use route::{RouteBounds, MAX_ROUTE_LOCATIONS, MAX_ROUTE_UAVS, MAX_WALK_LOCATIONS};
 pub use sequencing::{MAX_BINARIES, NODE_LIMIT};
 
 use good_lp::{constraint, variable, Expression, ProblemVariables, Solution, SolverModel};
@@ -86,7 +87,7 @@ bound_methods! {
     DlpSequencing = "dlp-sequencing", "dlp-transport, raised by a MILP with shared arrival times and each UAV's coalitions in sequence where it is small";
     /// `dlp-sequencing`, and the route relaxations on heading-aware legs.
     #[default]
-    DlpRoute = "dlp-route", "dlp-sequencing, raised by each UAV's route on heading-aware legs (exact route covers where small, walks at every size)";
+    DlpRoute = "dlp-route", "dlp-sequencing, raised by each UAV's route on heading-aware legs (exact route covers where small, walks up to 24 locations)";
 }
 
 /// Settings of the bound methods.
@@ -148,6 +149,9 @@ pub struct LowerBound {
     /// best proven bound was used).
     pub milp_nodes: u64,
     pub milp_optimal: bool,
+    /// Why the sequencing MILP's solver gave no answer, when it failed (its part is then left
+    /// out: it proves nothing).
+    pub milp_failure: Option<String>,
     pub compute_ms: f64,
     /// Each part's own proven bound, in the order they are combined: the transportation
     /// bound over reach times, then the sequencing MILP's where it ran. `mission_time` is the
@@ -184,6 +188,18 @@ impl LowerBound {
     pub fn binding_part(&self) -> Option<BoundPart> {
         let best = self.mission_time?;
         self.parts.iter().find(|(_, v)| *v >= best).map(|(p, _)| *p)
+    }
+}
+
+/// A detected contradiction between the proven terms and a real mission: an error that says
+/// so, never a silent fallback to a weaker bound.
+pub(crate) fn contradiction(detail: impl Into<String>) -> SolveError {
+    SolveError::Backend {
+        solver: "bound".into(),
+        reason: format!(
+            "contradiction, the bound would not be proven: {}",
+            detail.into()
+        ),
     }
 }
 
@@ -315,7 +331,11 @@ pub fn lower_bound_with(
     method: BoundMethod,
     options: &BoundOptions,
 ) -> Result<LowerBound, SolveError> {
-    let intervals = HeadingIntervals::new(options.intervals).map_err(backend)?;
+    let intervals =
+        HeadingIntervals::new(options.intervals).map_err(|e| SolveError::InvalidParameter {
+            parameter: "intervals".into(),
+            reason: e.to_string(),
+        })?;
     scenario.validate()?;
     crate::check_planner_size("the lower bound", scenario)?;
     let started = Instant::now();
@@ -342,6 +362,7 @@ pub fn lower_bound_with(
         milp_binaries,
         milp_nodes: 0,
         milp_optimal: false,
+        milp_failure: None,
         compute_ms: started.elapsed().as_secs_f64() * 1e3,
         parts: Vec::new(),
     };
@@ -368,15 +389,18 @@ pub fn lower_bound_with(
             bound.milp_binaries = Some(sequencing::binaries(scenario));
             bound.milp_nodes = milp.nodes;
             bound.milp_optimal = milp.optimal;
-            bound.parts.push((BoundPart::Sequencing, value));
+            match milp.failure {
+                Some(reason) => bound.milp_failure = Some(reason),
+                None => bound.parts.push((BoundPart::Sequencing, value)),
+            }
         }
     }
-    if method == BoundMethod::DlpRoute {
+    if method == BoundMethod::DlpRoute && scenario.locations.len() <= MAX_WALK_LOCATIONS {
         let legs = LegBounds::new(scenario, intervals).map_err(backend)?;
         // The transportation relaxation found a feasible point, so every location has members
         // to give it what it needs: no route cover is a broken proof.
         let routes = route::route_bounds(scenario, &legs)?.ok_or_else(|| {
-            sequencing::contradiction(
+            contradiction(
                 "no UAVs' routes cover the locations, yet the transportation relaxation is feasible",
             )
         })?;

@@ -14,7 +14,7 @@
 //!   sets are such a cover at t = T, so the least such t is a bound. Covers are checked exactly
 //!   (a subset recursion, no LP), on the superset minimum of R_k (a set inside a feasible one
 //!   is covered by it), and t is bisected over the finitely many values of R.
-//! - **walks** (polynomial, every size): W_k(q), the least chain of q arrivals, consecutive ones
+//! - **walks** (polynomial, up to [`MAX_WALK_LOCATIONS`] locations): W_k(q), the least chain of q arrivals, consecutive ones
 //!   distinct and never straight back to the stop before (i → j → i; a route of q locations is
 //!   such a walk, so W_k(q) ≤ R_k(S) for |S| = q; the recursion keeps, per location and heading
 //!   state, the two least chains with different previous stops), nondecreasing in q. Location j needs at least n_j members,
@@ -35,13 +35,20 @@
 mod cover;
 mod walks;
 
-pub use cover::MAX_COVER_LEAVES;
+pub use cover::MAX_COVER_NODES;
 
+use crate::bound::contradiction;
 use cover::covers;
 use uav_coalitions::legs::LegBounds;
 use uav_coalitions::reach::shaded;
 use uav_coalitions::{Scenario, SolveError};
 use walks::{members_needed, stops_feasible, walk_times};
+
+/// Locations beyond which neither route part is attempted: the leg tables hold M² · S² entries
+/// (S = N + M − 1 heading states) and the walks take about M³ · S² steps per UAV, so at 24
+/// locations and 16 intervals about 1.3 million entries and 2 s; beyond, the bound is
+/// `dlp-sequencing`'s.
+pub const MAX_WALK_LOCATIONS: usize = 24;
 
 /// Locations beyond which the exact `routes` part is not attempted (its recursion grows as
 /// 2^M · M² · S², S the heading states).
@@ -138,14 +145,16 @@ pub fn route_bounds(
         return Ok(None);
     };
     let last = candidates.len() - 1;
-    if !stops_feasible(scenario, &stops_at(candidates[last]))? {
-        return Ok(None);
+    if !stops_feasible(scenario, &stops_at(candidates[last])) {
+        return Err(contradiction(
+            "the memberships LP is infeasible with every stop allowed, yet the transportation relaxation is feasible",
+        ));
     }
     // Invariant: no t below `candidates[low]` passes, `candidates[high]` does.
     let (mut low, mut high) = (first, last);
     while low < high {
         let mid = (low + high) / 2;
-        if stops_feasible(scenario, &stops_at(candidates[mid]))? {
+        if stops_feasible(scenario, &stops_at(candidates[mid])) {
             high = mid;
         } else {
             low = mid + 1;
@@ -189,7 +198,9 @@ pub fn route_bounds(
             values.sort_by(f64::total_cmp);
             values.dedup();
             if !covers(scenario, &within, &serves, *values.last()?) {
-                return None;
+                return Some(Err(contradiction(
+                    "no cover by every UAV's whole route, yet the transportation relaxation is feasible",
+                )));
             }
             // Invariant: no cover below `values[low]` (or low = 0), a cover at `values[high]`.
             let (mut low, mut high) = (0, values.len() - 1);
@@ -201,9 +212,10 @@ pub fn route_bounds(
                     low = mid + 1;
                 }
             }
-            Some(shaded(values[high]))
+            Some(Ok(shaded(values[high])))
         })
-        .flatten();
+        .flatten()
+        .transpose()?;
     Ok(Some(RouteBounds {
         routes,
         walks: shaded(walk),

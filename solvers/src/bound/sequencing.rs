@@ -20,7 +20,7 @@
 //! bound it has proven (any node's LP relaxation bounds the MILP, so either is a bound on every
 //! mission). Instances with more than [`MAX_BINARIES`] binaries are left to `dlp-transport`.
 
-use super::backend;
+use super::contradiction;
 use crate::Ptcfa;
 use good_lp::{constraint, variable, Expression, ProblemVariables, SolverModel};
 use uav_coalitions::reach::shaded;
@@ -34,13 +34,16 @@ pub const MAX_BINARIES: usize = 130;
 pub const NODE_LIMIT: u64 = 1000;
 
 /// What the MILP proved.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct SequencingBound {
     /// Seconds: the MILP's optimum, or its best proven bound when the node budget ran out.
     pub value: f64,
     /// Whether the MILP was solved to optimality.
     pub optimal: bool,
     pub nodes: u64,
+    /// Why the solver gave no answer (a numerical failure, e.g. on badly scaled data): the MILP
+    /// then proves nothing and the bound does without it.
+    pub failure: Option<String>,
 }
 
 /// Whether UAV k can hand location j something it requires (any UAV, for a location that
@@ -76,18 +79,6 @@ pub fn binaries(scenario: &Scenario) -> usize {
             n + n * n.saturating_sub(1) / 2
         })
         .sum()
-}
-
-/// A detected contradiction between the proven terms and a real mission: an error that says
-/// so, never a silent fallback to a weaker bound.
-pub(super) fn contradiction(detail: impl Into<String>) -> SolveError {
-    SolveError::Backend {
-        solver: "bound (dlp-sequencing)".into(),
-        reason: format!(
-            "contradiction, the bound would not be proven: {}",
-            detail.into()
-        ),
-    }
 }
 
 /// The MILP's optimum, or `None` when it is too large or PTCFA's mission leaves locations
@@ -214,7 +205,14 @@ pub fn sequencing_bound(
                 "the sequencing MILP is infeasible, yet PTCFA's complete mission satisfies it",
             ))
         }
-        Err(e) => return Err(backend(e)),
+        Err(e) => {
+            return Ok(Some(SequencingBound {
+                value: f64::NEG_INFINITY,
+                optimal: false,
+                nodes: 0,
+                failure: Some(e.to_string()),
+            }))
+        }
     };
     let stats = outcome.stats();
     let optimal = outcome.termination_reason() == microlp::TerminationReason::ProvenOptimal;
@@ -230,5 +228,6 @@ pub fn sequencing_bound(
         value,
         optimal,
         nodes: stats.nodes_solved,
+        failure: None,
     }))
 }

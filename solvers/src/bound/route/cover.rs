@@ -3,9 +3,9 @@
 
 use uav_coalitions::Scenario;
 
-/// Leaves a cover search may examine before it takes the cover as found (which can only lower
-/// the bound, never make it unsound).
-pub const MAX_COVER_LEAVES: usize = 20_000;
+/// Nodes a cover search may visit, pruned ones included, before it takes the cover as found
+/// (which can only lower the bound, never make it unsound): it bounds the search's time.
+pub const MAX_COVER_NODES: usize = 500_000;
 
 /// Whether the UAVs, each a member at the locations of its set (bit j for location j), can
 /// give every location what it requires within their capacities: per type, a transportation
@@ -80,10 +80,6 @@ pub(super) fn covers(
     // UAVs with fewer choices first; `order[i]` is the UAV decided i-th.
     let mut order: Vec<usize> = (0..maximal.len()).collect();
     order.sort_by_key(|&k| (maximal[k].len(), k));
-    let mut reachable = vec![0usize; order.len() + 1];
-    for i in (0..order.len()).rev() {
-        reachable[i] = reachable[i + 1] | maximal[order[i]].iter().fold(0, |a, &g| a | g);
-    }
     let types = scenario.resource_types();
     let required: Vec<Vec<u64>> = scenario
         .locations
@@ -103,14 +99,25 @@ pub(super) fn covers(
             }
         }
     }
+    let mut reachable = vec![0usize; order.len() + 1];
+    let mut room = vec![0usize; order.len() + 1];
+    for i in (0..order.len()).rev() {
+        reachable[i] = reachable[i + 1] | maximal[order[i]].iter().fold(0, |a, &g| a | g);
+        let largest = maximal[order[i]]
+            .iter()
+            .map(|g| g.count_ones() as usize)
+            .max();
+        room[i] = room[i + 1] + largest.unwrap_or(0);
+    }
     Cover {
         scenario,
         maximal: &maximal,
         order,
         reachable,
+        room,
         full,
         chosen: vec![0; maximal.len()],
-        leaves: 0,
+        nodes: 0,
         required,
         held: vec![vec![0; types]; m],
         open,
@@ -127,10 +134,12 @@ struct Cover<'a> {
     order: Vec<usize>,
     /// What the UAVs from the i-th decided on could cover at most.
     reachable: Vec<usize>,
+    /// How many locations they could take at most: the sum of their largest sets' sizes.
+    room: Vec<usize>,
     full: usize,
     /// The set taken by each UAV (by UAV index; 0 while undecided).
     chosen: Vec<usize>,
-    leaves: usize,
+    nodes: usize,
     /// Requirements by location and type.
     required: Vec<Vec<u64>>,
     /// What the chosen members of each location hold, by type.
@@ -175,13 +184,20 @@ impl Cover<'_> {
     }
 
     fn search(&mut self, decided: usize, union: usize) -> bool {
-        if union | self.reachable[decided] != self.full || !self.can_still_give(decided) {
+        // Past the budget the search takes a cover as found: that can only lower the bound.
+        self.nodes += 1;
+        if self.nodes > MAX_COVER_NODES {
+            return true;
+        }
+        let uncovered = (self.full & !union).count_ones() as usize;
+        if union | self.reachable[decided] != self.full
+            || uncovered > self.room[decided]
+            || !self.can_still_give(decided)
+        {
             return false;
         }
         if decided == self.order.len() {
-            self.leaves += 1;
-            return self.leaves > MAX_COVER_LEAVES
-                || resources_suffice(self.scenario, &self.chosen);
+            return resources_suffice(self.scenario, &self.chosen);
         }
         let k = self.order[decided];
         let count = self.maximal[k].len();

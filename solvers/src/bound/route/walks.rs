@@ -2,21 +2,24 @@
 //! ([`walk_times`]), the members the locations need ([`members_needed`]) and the membership LP
 //! ([`stops_feasible`]); the argument is in the parent module's docs.
 
-use crate::bound::backend;
 use good_lp::{constraint, variable, Expression, ProblemVariables, Solution, SolverModel};
 use uav_coalitions::legs::LegBounds;
-use uav_coalitions::{Scenario, SolveError};
+use uav_coalitions::Scenario;
 
-/// The least total shortfall of the stops LP that counts as infeasible: far above clarabel's
-/// tolerances (about 10⁻⁸ on data of order 1–10), so a feasible LP is never read as
-/// infeasible; reading a barely infeasible one as feasible only lowers the bound.
+/// The least total shortfall of the stops LP that counts as infeasible. Its data are scaled
+/// to order one (each flow as a share of its requirement, each capacity row by its capacity),
+/// so this is far above clarabel's tolerances (10⁻⁸ relative; an "almost solved" 5 · 10⁻⁵): a
+/// feasible LP is never read as infeasible, and reading a barely infeasible one as feasible
+/// only lowers the bound.
 const SHORTFALL: f64 = 1e-3;
 
 /// Whether UAVs that can make `stops[k]` stops each can be members where needed and give what
 /// every location requires: the LP relaxation (module docs, walks) with membership
-/// y_kj ∈ [0, 1], Σ_j y_kj ≤ stops[k], Σ_k y_kj ≥ 1, flows f_kjc ≤ min(capacity, requirement)·y_kj
-/// within capacities and meeting requirements; least total shortfall below [`SHORTFALL`].
-pub(super) fn stops_feasible(scenario: &Scenario, stops: &[usize]) -> Result<bool, SolveError> {
+/// y_kj ∈ [0, 1], Σ_j y_kj ≤ stops[k], Σ_k y_kj ≥ 1, and shares g_kjc = f_kjc / r_jc of each
+/// requirement with g_kjc ≤ min(capacity, requirement) / r_jc · y_kj, Σ_j r_jc / capacity ·
+/// g_kjc ≤ 1 and Σ_k g_kjc ≥ 1; least total shortfall below [`SHORTFALL`]. An LP the solver
+/// does not finish proves nothing, so it counts as feasible (the bound then does not use it).
+pub(super) fn stops_feasible(scenario: &Scenario, stops: &[usize]) -> bool {
     let m = scenario.locations.len();
     let mut vars = ProblemVariables::new();
     let mut rows = Vec::new();
@@ -35,17 +38,19 @@ pub(super) fn stops_feasible(scenario: &Scenario, stops: &[usize]) -> Result<boo
             members[j] += y;
             for (c, (&r, &cap)) in l.requirement.iter().zip(&u.capacity).enumerate() {
                 if r > 0 && cap > 0 {
-                    let most = f64::from(r.min(cap));
-                    let f = vars.add(variable().min(0.0));
-                    rows.push(constraint!(f <= most * y));
-                    supply[j][c] += f;
-                    usage[c] += f;
+                    let (r, cap) = (f64::from(r), f64::from(cap));
+                    let share = vars.add(variable().min(0.0).max(1.0));
+                    rows.push(constraint!(share <= (r.min(cap) / r) * y));
+                    supply[j][c] += share;
+                    usage[c] += (r / cap) * share;
                 }
             }
         }
         rows.push(constraint!(visits <= stops[k] as f64));
         for (c, used) in usage.into_iter().enumerate() {
-            rows.push(constraint!(used <= f64::from(u.capacity[c])));
+            if u.capacity[c] > 0 {
+                rows.push(constraint!(used <= 1.0));
+            }
         }
     }
     let mut shortfall = Expression::default();
@@ -57,7 +62,7 @@ pub(super) fn stops_feasible(scenario: &Scenario, stops: &[usize]) -> Result<boo
             if r > 0 {
                 let s = vars.add(variable().min(0.0));
                 shortfall += s;
-                rows.push(constraint!(supply[j][c].clone() + s >= f64::from(r)));
+                rows.push(constraint!(supply[j][c].clone() + s >= 1.0));
             }
         }
     }
@@ -65,8 +70,10 @@ pub(super) fn stops_feasible(scenario: &Scenario, stops: &[usize]) -> Result<boo
     for row in rows {
         model = model.with(row);
     }
-    let solution = model.solve().map_err(backend)?;
-    Ok(solution.eval(&shortfall) < SHORTFALL)
+    match model.solve() {
+        Ok(solution) => solution.eval(&shortfall) < SHORTFALL,
+        Err(_) => true,
+    }
 }
 
 /// The least number of members location j needs: for each type it requires, the fewest UAVs
