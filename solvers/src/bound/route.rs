@@ -5,32 +5,37 @@
 //! order, and every location has a member (more where one UAV cannot give all it requires).
 //! Each UAV's arrivals at its locations, in order, are a chain: its first coalition from its
 //! start pose, then one leg per later coalition, each at least the [`LegBounds`] leg between
-//! the heading intervals the UAV actually arrives in. Synchronisation only delays arrivals, so
-//! the mission time T is at least every UAV's chain, whatever its coalitions' other members do.
+//! the heading states the UAV actually is in. Synchronisation only delays arrivals, so the
+//! mission time T is at least every UAV's chain, whatever its coalitions' other members do.
+//! A plan may make a UAV a member where it gives nothing, so every chain may visit every
+//! location.
 //!
-//! - **routes** (exact, small instances): R_k(S), the least chain over the orders of S and the
-//!   heading states, by a Held–Karp recursion over (visited set, last location, state).
-//!   T ≥ the least t for which sets S_k with R_k(S_k) ≤ t cover every location. Any mission's own
-//!   sets are such a cover at t = T, so the least such t is a bound. Covers are checked exactly
-//!   (a subset recursion, no LP), on the superset minimum of R_k (a set inside a feasible one
-//!   is covered by it), and t is bisected over the finitely many values of R.
-//! - **walks** (polynomial, up to [`MAX_WALK_LOCATIONS`] locations): W_k(q), the least chain of q arrivals, consecutive ones
-//!   distinct and never straight back to the stop before (i → j → i; a route of q locations is
-//!   such a walk, so W_k(q) ≤ R_k(S) for |S| = q; the recursion keeps, per location and heading
-//!   state, the two least chains with different previous stops), nondecreasing in q. Location j needs at least n_j members,
-//!   the fewest UAVs whose largest capacities of some required type reach its requirement; so
-//!   Σ_k |S_k| ≥ Σ_j n_j, and T ≥ the least t with Σ_k max{q ≤ M : W_k(q) ≤ t} ≥ Σ_j n_j;
-//!   and, for that t, an LP must find memberships y_kj ∈ [0, 1]
-//!   with Σ_j y_kj ≤ the stops k can make, Σ_k y_kj ≥ 1, and flows f_kjc ≤ min(capacity,
-//!   requirement)·y_kj that meet every requirement within every capacity (a mission's own
-//!   memberships are such a point). Both tests are monotone in t and t is bisected over the
-//!   walk values; the LP (clarabel) is read as infeasible only when its least shortfall is at
-//!   least 10⁻³, far above its tolerances, so rounding can only lower the bound.
+//! - **routes** (exact, at most [`MAX_ROUTE_LOCATIONS`] locations and [`MAX_ROUTE_UAVS`]
+//!   UAVs): R_k(S), the least chain over the orders of S and the heading states, by a
+//!   Held–Karp recursion over (visited set, last location, state). T ≥ the least t for which
+//!   sets S_k with R_k(S_k) ≤ t cover every location and let the UAVs give every location what
+//!   it requires within their capacities (a mission's own sets do at t = T). On the superset
+//!   minimum of R_k a set inside a feasible one is served by it, so each UAV takes one of its
+//!   maximal sets; a depth-first search over them, pruned by what the UAVs left could still
+//!   cover and give, checks capacities per type by an integer maximum flow. After
+//!   [`MAX_COVER_NODES`] nodes it takes the cover as found, which can only lower the bound;
+//!   t is bisected over the finitely many values of R.
+//! - **walks** (up to [`MAX_WALK_LOCATIONS`] locations): W_k(q), the least chain of q
+//!   arrivals, consecutive ones distinct and never straight back to the stop before
+//!   (i → j → i). A route of q locations is such a walk, so W_k(q) ≤ R_k(S) for |S| = q; the
+//!   recursion keeps, per location and heading state, the two least chains with different
+//!   previous stops; W_k is nondecreasing in q. Location j needs at least n_j members, the
+//!   fewest UAVs whose largest capacities of some required type reach its requirement, so
+//!   Σ_k |S_k| ≥ Σ_j n_j, and T ≥ the least t with Σ_k max{q ≤ M : W_k(q) ≤ t} ≥ Σ_j n_j at
+//!   which an LP also finds memberships y_kj ∈ [0, 1] with Σ_j y_kj ≤ the stops k can make,
+//!   Σ_k y_kj ≥ 1, and shares of each requirement within the capacities (a mission's own
+//!   memberships are such a point; the LP is in `walks`). Both tests are monotone in t, which
+//!   is bisected over the walk values.
 //!
-//! A plan may make a UAV a member where it gives nothing, so every UAV's chain may visit every
-//! location (S_k and the walks range over all of them). The routes are decided on the legs'
-//! values exactly (comparisons, sums and integer flows), the walks' counts too and their
-//! memberships by the LP; the sums are shaded past their rounding.
+//! The routes are decided on the legs' values exactly (comparisons, sums and integer flows),
+//! the walks' counts too, and their memberships by the LP, read as infeasible only far above
+//! its tolerances; the sums are shaded past their rounding. A test that fails with every stop
+//! allowed contradicts the transportation relaxation and is an error.
 
 mod cover;
 mod walks;
