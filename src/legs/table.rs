@@ -65,10 +65,24 @@ impl LegBounds {
         let k = scenario.uavs.len();
         let mut legs: Vec<f64> = Vec::new();
         let mut first: Vec<f64> = vec![f64::NEG_INFINITY; k * m * m];
+        // The first legs' earliest arrival (with waiting) and free-heading distance, the same
+        // at every level, by `[k·M + j]`.
+        let search = SearchRule::for_scenario(scenario);
+        let (radius, speed) = (scenario.min_turn_radius, scenario.speed);
+        let mut first_floors = Vec::with_capacity(k * m);
+        for uav in &scenario.uavs {
+            for l in &scenario.locations {
+                let to = l.position;
+                let reach = earliest_arrival_bound(&search, &uav.pose, 0.0, &to, radius)?.time;
+                let shortest = shaded(shortest_distance_to_point(&uav.pose, &to, radius)? / speed);
+                first_floors.push(reach.max(shortest));
+            }
+        }
         let mut count = 1;
         loop {
             let level = HeadingIntervals::new(count)?;
-            let (next_legs, next_first) = level_tables(scenario, level, &legs, &first)?;
+            let (next_legs, next_first) =
+                level_tables(scenario, level, &legs, &first, &first_floors)?;
             legs = next_legs;
             first = next_first;
             if count == intervals.count() {
@@ -127,6 +141,7 @@ fn level_tables(
     level: HeadingIntervals,
     legs: &[f64],
     first: &[f64],
+    first_floors: &[f64],
 ) -> Result<(Vec<f64>, Vec<f64>), GeometryError> {
     let search = SearchRule::for_scenario(scenario);
     let radius = scenario.min_turn_radius;
@@ -144,7 +159,15 @@ fn level_tables(
         }
     };
     let position = |j: usize| scenario.locations[j].position;
-    let headings = |i: usize, state: usize| state_headings(scenario, level, i, state);
+    // Every location's state headings at this level, computed once.
+    let table_of_headings: Vec<Vec<((f64, f64), bool)>> = (0..m)
+        .map(|i| {
+            (0..states)
+                .map(|a| state_headings(scenario, level, i, a))
+                .collect()
+        })
+        .collect();
+    let headings = |i: usize, state: usize| table_of_headings[i][state];
     let mut table = vec![0.0; m * states * m * states];
     for i in 0..m {
         let regions: Vec<Option<Vec<Point2<f64>>>> = (0..states)
@@ -189,8 +212,7 @@ fn level_tables(
         for j in 0..m {
             let to = position(j);
             let d = (to - start.position).norm();
-            let reach = earliest_arrival_bound(&search, &start, 0.0, &to, radius)?.time;
-            let shortest = shaded(shortest_distance_to_point(&start, &to, radius)? / speed);
+            let reach_or_shortest = first_floors[k * m + j];
             // Formed on the first search piece at a non-pointing instant: a turning-away path
             // no shorter than L̃ at the start (F̃ never decreases), stretched to land as it
             // does; pointing at the start: straight, landing along the start heading; later: at
@@ -206,7 +228,7 @@ fn level_tables(
             for b in 0..states {
                 let arrival = headings(j, b).0;
                 let landed = landing(&search, &start.position, &to, arrival, radius)?;
-                let mut value = reach.max(shortest).max(shaded(landed.free / speed));
+                let mut value = reach_or_shortest.max(shaded(landed.free / speed));
                 if let Some((region, loop_length, pointing, detour)) = &coupled {
                     let straight = if *pointing && contains(arrival, start.heading) {
                         d
