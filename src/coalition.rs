@@ -131,10 +131,23 @@ pub enum FormationError {
 
 /// Whether `resources` (summed per type over the given UAVs) covers `requirement`.
 pub fn covers<'a>(requirement: &[u32], resources: impl IntoIterator<Item = &'a [u32]>) -> bool {
-    let mut short: Vec<u64> = requirement.iter().map(|&r| r as u64).collect();
+    // What is still short per type, on the stack for the usual few types (this runs for every
+    // candidate coalition of the planners).
+    const ON_STACK: usize = 8;
+    let mut stack = [0u64; ON_STACK];
+    let mut heap = Vec::new();
+    let short: &mut [u64] = if requirement.len() <= ON_STACK {
+        &mut stack[..requirement.len()]
+    } else {
+        heap.resize(requirement.len(), 0);
+        &mut heap
+    };
+    for (s, &r) in short.iter_mut().zip(requirement) {
+        *s = u64::from(r);
+    }
     for r in resources {
         for (s, &have) in short.iter_mut().zip(r) {
-            *s = s.saturating_sub(have as u64);
+            *s = s.saturating_sub(u64::from(have));
         }
     }
     short.iter().all(|&s| s == 0)

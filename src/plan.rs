@@ -82,8 +82,9 @@ thread_local! {
     static KEY: std::cell::RefCell<Vec<u64>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
-/// A formation (or why it cannot form) as the cache shares it.
-type SharedFormation = Arc<Result<Formation, FormationError>>;
+/// A formation (or why it cannot form) as the cache shares it, and as
+/// [`PlanSimulator::push_shared`] hands it out: keeping one costs no copy.
+pub type SharedFormation = Arc<Result<Formation, FormationError>>;
 
 /// Formations already computed, shared by a simulator and its clones (opt-in, see
 /// [`PlanSimulator::with_formation_cache`]).
@@ -258,6 +259,17 @@ impl<'s> PlanSimulator<'s> {
         self.total_coalition_time = other.total_coalition_time;
     }
 
+    /// Make UAV `k`'s state (free time, pose, resources left) the one it has in `other`, a
+    /// simulator of the same scenario, and nothing else: a formation reads only its members'
+    /// states, so a scratch simulator can take just the members of the next coalition from
+    /// wherever their states are kept.
+    pub fn copy_uav_from(&mut self, other: &PlanSimulator<'s>, k: usize) {
+        debug_assert!(std::ptr::eq(self.scenario, other.scenario));
+        self.uavs[k] = other.uavs[k];
+        let resources = self.resources_of(k);
+        self.remaining[resources.clone()].copy_from_slice(&other.remaining[resources]);
+    }
+
     /// The coalitions pushed so far, in order (none in a [`scoring copy`](Self::scoring_copy)).
     pub fn records(&self) -> &[CoalitionRecord] {
         &self.records
@@ -377,15 +389,28 @@ impl<'s> PlanSimulator<'s> {
 
     /// Append a coalition to the plan and return its arrival instant. On error nothing changes.
     pub fn push(&mut self, location: usize, members: &[usize]) -> Result<f64, FormationError> {
-        let shared = self.shared_preview(location, members);
+        let shared = self.push_shared(location, members);
         let formation = shared.as_ref().as_ref().map_err(Clone::clone)?;
-        self.apply(formation);
         Ok(formation.arrival)
     }
 
-    /// Commit a formation obtained from [`PlanSimulator::preview`] on this same state.
-    pub fn commit(&mut self, formation: Formation) {
-        self.apply(&formation);
+    /// [`PlanSimulator::push`], handing out the formation it applied (or the reason it did not
+    /// form, when nothing changes), shared with the cache: a caller may keep it and
+    /// [`commit`](PlanSimulator::commit) it again wherever the members' states are the same.
+    pub fn push_shared(&mut self, location: usize, members: &[usize]) -> SharedFormation {
+        let shared = self.shared_preview(location, members);
+        if let Ok(formation) = shared.as_ref() {
+            self.apply(formation);
+        }
+        shared
+    }
+
+    /// Commit a formation obtained from [`PlanSimulator::preview`] or
+    /// [`PlanSimulator::push_shared`] on a state where each of its members had, bit for bit,
+    /// the free time, pose and resources it has in this one. A formation depends on nothing
+    /// else (see [`FormationCache`]), so it is exactly the formation this state would make.
+    pub fn commit(&mut self, formation: &Formation) {
+        self.apply(formation);
     }
 
     fn apply(&mut self, formation: &Formation) {

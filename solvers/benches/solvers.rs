@@ -5,22 +5,27 @@
 //!   and 300 m: median ≤ 1 ms (the paper's Table 1 reports 19–30 ms);
 //! - PSO on 20 × 20 with the default swarm (`pso_default_20x20`): ≤ 100 ms (the paper's
 //!   Table 1: 50–90 s). Measured 104–109 ms with pooled decoders that allocate nothing per
-//!   particle, 147–154 ms before: not yet met;
+//!   particle, 147–154 ms before; 140–160 ms on a slower day: not yet met (the formation
+//!   cache's lookups, dropping its entries at the end of a solve, and argmin's swarm);
 //! - the oracle on 4 × 4, proven optimal: ≤ 1 s;
 //! - ALNS on 20 × 20 with its default budget (500 000 coalitions formed): no slower than
-//!   PSO's default on the same instance, run in the same invocation (measured 62–66 ms against
-//!   PSO's 104–109 ms here; 136–140 ms against 147–154 ms before the allocation work), and
-//!   ≤ 250 ms;
+//!   PSO's default on the same instance, run in the same invocation, and ≤ 250 ms. Measured
+//!   64–67 ms against PSO's 149–152 ms with previews reusing the schedule's formations, on a
+//!   day when the code before took 86–115 ms (62–66 ms against PSO's 104–109 ms on a faster
+//!   day);
 //! - ALNS plan evaluations at 20 × 20 (insertions scored incrementally): ≥ 600 000 per second,
-//!   measured as one 10 000-evaluation search (≤ 16.7 ms). Measured 26.8–27.6 ms (about
-//!   367 000 per second) with states rebuilt in place, previews on one reused simulator and
-//!   route moves written into one buffer, 60.6–64.4 ms (about 160 000 per second) before: not
-//!   yet met (the formation cache's hashing and lookup is now the largest part, about a
-//!   quarter);
+//!   measured as one 10 000-evaluation search (≤ 16.7 ms). Measured 28.0–29.3 ms (about
+//!   346 000 per second) with previews that count an untouched coalition from the schedule's
+//!   kept formation and member sets decided on bit masks, 38.2–41.5 ms (about 250 000 per
+//!   second) for the code before on the same day (26.8–27.6 ms on a faster one): not yet met
+//!   (the formation cache's hashing and lookup and the route descent's plan copies are the
+//!   largest parts);
 //! - the default lower bound (`dlp-route`) on 20 × 20 (`bound_20x20`) and on 5 × 20
 //!   (`bound_5x20`, where each UAV serves several locations): ≤ 5 s per instance each.
-//!   Measured 1.28 s and 0.72 s (the leg tables and the walks; `dlp-sequencing` took about
-//!   0.02–0.1 s); the free-heading `transport` bound beside them (13 ms), no target;
+//!   Measured 1.04–1.23 s and 0.70–0.73 s with the exact states' sides computed once and the
+//!   walks grown only up to PTCFA's mission, 1.61–1.63 s and 1.01–1.23 s before on the same day
+//!   (the leg tables' landing floors and the walks; `dlp-sequencing` took about 0.02–0.1 s);
+//!   the free-heading `transport` bound beside them (13 ms), no target;
 //! - the oracle on 6 × 6, proven optimal: ≤ 10 s per instance (`oracle_6x6`, four instances in
 //!   turn; the mean is what the target is about).
 

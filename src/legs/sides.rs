@@ -99,7 +99,7 @@ pub fn exit_detour(
 
 /// What bounds a leg from its start: a release at a location with a heading in an interval
 /// (module docs, A). Metres.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Departure {
     /// The bearing of the target lies in the (widened) interval: the DLP may fly straight.
     pub pointing: bool,
@@ -189,7 +189,7 @@ pub fn departure_bound(
 
 /// What bounds a leg from where it lands: an arrival at a location with a heading in an
 /// interval, from a start position (module docs, B). Metres.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Landing {
     /// The bearing from the start lies in the (widened) interval: a straight flight may land so.
     pub pointing: bool,

@@ -78,11 +78,12 @@ impl LegBounds {
                 first_floors.push(reach.max(shortest));
             }
         }
+        let exact = ExactSides::new(scenario)?;
         let mut count = 1;
         loop {
             let level = HeadingIntervals::new(count)?;
             let (next_legs, next_first) =
-                level_tables(scenario, level, &legs, &first, &first_floors)?;
+                level_tables(scenario, level, &legs, &first, &first_floors, &exact)?;
             legs = next_legs;
             first = next_first;
             if count == intervals.count() {
@@ -133,6 +134,59 @@ impl LegBounds {
     }
 }
 
+/// The sides of the exact-bearing states, which hold the same headings at every level: the
+/// departure from location i in its t-th exact state towards j, and the landing at j from i in
+/// j's t-th exact state, by `[(i·M + j)·(M − 1) + t]`; and each location's first-piece regions
+/// of its exact states, by `[i·(M − 1) + t]`.
+///
+/// An entry between two exact states, or a first leg landing in one, is therefore the same
+/// floor at every level, and the largest of it and its parent's is the parent's: from the
+/// second level on it is copied, bit for bit what computing it again would give.
+struct ExactSides {
+    departures: Vec<Departure>,
+    landings: Vec<Landing>,
+    regions: Vec<Option<Vec<Point2<f64>>>>,
+}
+
+impl ExactSides {
+    fn new(scenario: &Scenario) -> Result<Self, GeometryError> {
+        let search = SearchRule::for_scenario(scenario);
+        let radius = scenario.min_turn_radius;
+        let m = scenario.locations.len();
+        let exact = m.saturating_sub(1);
+        // The exact states are the same at every level; the first level indexes them.
+        let level = HeadingIntervals::new(1)?;
+        let headings = |i: usize, t: usize| state_headings(scenario, level, i, 1 + t).0;
+        let position = |j: usize| scenario.locations[j].position;
+        let mut departures = Vec::with_capacity(m * m * exact);
+        let mut landings = Vec::with_capacity(m * m * exact);
+        for i in 0..m {
+            for j in 0..m {
+                for t in 0..exact {
+                    if i == j {
+                        // Never read: a leg joins two distinct locations.
+                        departures.push(Departure::default());
+                        landings.push(Landing::default());
+                        continue;
+                    }
+                    let (from, to) = (position(i), position(j));
+                    departures.push(departure(&search, &from, headings(i, t), &to, radius)?);
+                    landings.push(landing(&search, &from, &to, headings(j, t), radius)?);
+                }
+            }
+        }
+        let regions = (0..m)
+            .flat_map(|i| (0..exact).map(move |t| (i, t)))
+            .map(|(i, t)| first_piece_region(&search, &position(i), headings(i, t)))
+            .collect();
+        Ok(ExactSides {
+            departures,
+            landings,
+            regions,
+        })
+    }
+}
+
 /// One level's leg and first-leg tables (seconds), each entry at least its parent's in the
 /// previous level's tables (`legs`, `first`, at half the intervals; `legs` empty at the first
 /// level).
@@ -142,6 +196,7 @@ fn level_tables(
     legs: &[f64],
     first: &[f64],
     first_floors: &[f64],
+    exact: &ExactSides,
 ) -> Result<(Vec<f64>, Vec<f64>), GeometryError> {
     let search = SearchRule::for_scenario(scenario);
     let radius = scenario.min_turn_radius;
@@ -168,31 +223,53 @@ fn level_tables(
         })
         .collect();
     let headings = |i: usize, state: usize| table_of_headings[i][state];
+    let exacts = m.saturating_sub(1);
+    // Whether an entry between two exact states (or a first leg landing in one) is copied.
+    let copied = |a: usize, b: usize| !legs.is_empty() && a >= n && b >= n;
     let mut table = vec![0.0; m * states * m * states];
+    let mut regions: Vec<Option<Vec<Point2<f64>>>> = Vec::with_capacity(n);
     for i in 0..m {
-        let regions: Vec<Option<Vec<Point2<f64>>>> = (0..states)
-            .map(|a| first_piece_region(&search, &position(i), headings(i, a).0))
-            .collect();
+        regions.clear();
+        regions.extend((0..n).map(|a| first_piece_region(&search, &position(i), headings(i, a).0)));
+        let region = |a: usize| {
+            if a < n {
+                regions[a].as_deref()
+            } else {
+                exact.regions[i * exacts + a - n].as_deref()
+            }
+        };
         for j in (0..m).filter(|&j| j != i) {
             let (from, to) = (position(i), position(j));
+            let sides = (i * m + j) * exacts;
             let departures: Vec<Departure> = (0..states)
                 .map(|a| {
-                    let (interval, exact) = headings(i, a);
-                    let mut side = departure(&search, &from, interval, &to, radius)?;
+                    if a >= n {
+                        return Ok(exact.departures[sides + a - n]);
+                    }
+                    let mut side = departure(&search, &from, headings(i, a).0, &to, radius)?;
                     // An interval state holds no heading that points at a location.
-                    side.pointing &= exact;
+                    side.pointing = false;
                     Ok(side)
                 })
                 .collect::<Result<_, GeometryError>>()?;
             let landings: Vec<Landing> = (0..states)
-                .map(|b| landing(&search, &from, &to, headings(j, b).0, radius))
+                .map(|b| {
+                    if b >= n {
+                        return Ok(exact.landings[sides + b - n]);
+                    }
+                    landing(&search, &from, &to, headings(j, b).0, radius)
+                })
                 .collect::<Result<_, _>>()?;
             for a in 0..states {
                 for b in 0..states {
+                    if copied(a, b) {
+                        table[((i * states + a) * m + j) * states + b] = legs
+                            [((i * parent_states + parent(a)) * m + j) * parent_states + parent(b)];
+                        continue;
+                    }
                     let arrival = headings(j, b).0;
-                    let stretch = regions[a]
-                        .as_deref()
-                        .map_or(0.0, |region| stretch_floor(region, &to, arrival, radius));
+                    let stretch =
+                        region(a).map_or(0.0, |region| stretch_floor(region, &to, arrival, radius));
                     let floor = shaded(leg_floor(&departures[a], &landings[b], stretch) / speed);
                     let coarser = if legs.is_empty() {
                         f64::NEG_INFINITY
@@ -226,6 +303,10 @@ fn level_tables(
                 (region, loop_length, pointing, detour)
             });
             for b in 0..states {
+                if copied(n, b) {
+                    firsts.push(first[(k * m + j) * parent_states + parent(b)]);
+                    continue;
+                }
                 let arrival = headings(j, b).0;
                 let landed = landing(&search, &start.position, &to, arrival, radius)?;
                 let mut value = reach_or_shortest.max(shaded(landed.free / speed));

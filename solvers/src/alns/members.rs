@@ -34,10 +34,18 @@ pub fn member_options(
     let needs_any = requirement.iter().any(|&r| r > 0);
     let uavs = state.uavs();
     let flight_of = |k: usize| (uavs[k].pose.position - target).norm() / scenario.speed;
+    // Whether the UAVs of a bit mask over `ids` cover the location (no set is built for it).
+    let covered_mask = |ids: &[usize], mask: u32| {
+        covers(
+            requirement,
+            in_mask(ids, mask).map(|k| state.remaining(k)),
+        )
+    };
     if uavs.len() <= EXHAUSTIVE_UP_TO {
+        let ids: Vec<usize> = (0..uavs.len()).collect();
         return (1u32..(1u32 << uavs.len()))
-            .map(|mask| (0..uavs.len()).filter(|&k| mask & (1 << k) != 0).collect::<Vec<_>>())
-            .filter(|set| covers(requirement, set.iter().map(|&m| state.remaining(m))))
+            .filter(|&mask| covered_mask(&ids, mask))
+            .map(|mask| in_mask(&ids, mask).collect())
             .collect();
     }
     // (free time, flight time) of each candidate, noisy.
@@ -71,19 +79,19 @@ pub fn member_options(
         return sets;
     }
     if candidates.len() <= ENUMERATE_UP_TO {
+        // Each mask's cover decided once; a set is built only for a minimal one.
         let c = candidates.len();
+        let ids: Vec<usize> = candidates.iter().map(|candidate| candidate.2).collect();
+        let covering: Vec<bool> = (0..1u32 << c)
+            .map(|mask| mask != 0 && covered_mask(&ids, mask))
+            .collect();
         for mask in 1u32..(1u32 << c) {
-            let set: Vec<usize> = (0..c)
-                .filter(|&i| mask & (1 << i) != 0)
-                .map(|i| candidates[i].2)
-                .collect();
-            let minimal = covered(&set)
-                && (0..set.len()).all(|i| {
-                    let without: Vec<usize> = [&set[..i], &set[i + 1..]].concat();
-                    without.is_empty() || !covered(&without)
-                });
+            let minimal = covering[mask as usize]
+                && (0..c)
+                    .filter(|&i| mask & (1 << i) != 0)
+                    .all(|i| mask == 1 << i || !covering[(mask & !(1 << i)) as usize]);
             if minimal {
-                sets.push(set);
+                sets.push(in_mask(&ids, mask).collect());
             }
         }
     } else {
@@ -136,6 +144,14 @@ pub fn member_options(
         }
     }
     options
+}
+
+/// The ids at the set bits of `mask` (bit i for `ids[i]`), in order.
+fn in_mask(ids: &[usize], mask: u32) -> impl Iterator<Item = usize> + '_ {
+    ids.iter()
+        .enumerate()
+        .filter(move |&(i, _)| mask & (1 << i) != 0)
+        .map(|(_, &k)| k)
 }
 
 /// Members taken in `order` until `covered`, then each member whose removal still covers

@@ -2,9 +2,33 @@
 //! one location's coalition at every useful position (the repair operators' inner loop) or of
 //! replacing the plan's tail (the route moves).
 //!
-//! Inserting at position p only re-simulates the plan from p on, and the plan simulator's exact
-//! formation cache answers every later coalition whose members the insertion did not touch, so
-//! an insertion costs about as many fresh formations as coalitions it actually moves.
+//! Inserting at position p only re-simulates the plan from p on, and a later coalition whose
+//! members the change did not touch is not formed again: the schedule keeps each coalition's
+//! formation and counts it again (see [Reusing a formation](#reusing-a-formation)). The plan
+//! simulator's exact formation cache answers many of the others, so an insertion costs about as
+//! many fresh formations as coalitions it actually moves.
+//!
+//! # Reusing a formation
+//!
+//! A formation is a function of its location, its members in order and each member's state
+//! (free time, pose, resources), nothing else ([`PlanSimulator::commit`]). A preview tracks, for
+//! every UAV, where its current state is kept:
+//!
+//! - *untouched*: no coalition of the tail has moved it, so it is its state at the tail's start;
+//! - *after i*: the last coalition that moved it was the schedule's coalition i, counted again,
+//!   so it is its state in the schedule after coalition i;
+//! - *moved*: a coalition formed afresh moved it, and the preview's own simulator holds it.
+//!
+//! The schedule's coalition i finds its members, in the schedule, in the state after `prior`,
+//! the last coalition before i that each of them joins (or their start). A coalition of the tail
+//! with coalition i's location and members is therefore coalition i's formation again when each
+//! member is untouched and its `prior` lies before the tail (so the schedule moves it nowhere
+//! between the tail's start and i), or is after exactly its `prior`. Any other coalition is
+//! formed afresh on the preview's simulator, after its members' states are copied there from
+//! where they are kept. By induction over the tail every member state a formation reads is bit
+//! for bit the one a full re-simulation would have, and the cost's totals are summed in the same
+//! order as the simulator sums them ([`Totals`]), so the preview's outcome and counts are those
+//! of forming every coalition.
 //!
 //! # Pruning a preview
 //!
@@ -29,12 +53,13 @@
 
 use super::members::member_options;
 use super::members::EXHAUSTIVE_UP_TO;
-use crate::pso::{objective_value, Penalty, Shortfall};
+use crate::pso::{Penalty, Shortfall};
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use std::cell::{Cell, RefCell};
 use std::rc::Rc;
-use uav_coalitions::plan::{PlanSimulator, PlannedCoalition};
+use uav_coalitions::coalition::Formation;
+use uav_coalitions::plan::{PlanSimulator, PlannedCoalition, SharedFormation};
 use uav_coalitions::{Objective, Plan};
 
 /// Weight of the secondary criterion in the search cost: ties in the primary objective (many
@@ -53,24 +78,29 @@ pub struct Cost {
 impl Cost {
     pub fn of(sim: &PlanSimulator<'_>, objective: Objective) -> Cost {
         let arrivals: f64 = sim.records().iter().map(|r| r.arrival).sum();
-        Cost::from_parts(sim, objective, arrivals, &FinalShortfall::of_plan(sim))
+        Cost::from_parts(
+            &Totals::of(sim, arrivals),
+            sim.scenario().locations.len(),
+            objective,
+            &FinalShortfall::of_plan(sim),
+        )
     }
 
-    /// The cost with a given shortfall and sum of arrivals (in record order, from 0).
+    /// The cost of a plan with these totals over `locations` locations, and this shortfall.
     fn from_parts(
-        sim: &PlanSimulator<'_>,
+        totals: &Totals,
+        locations: usize,
         objective: Objective,
-        arrivals: f64,
         shortfall: &FinalShortfall,
     ) -> Cost {
-        let m = sim.scenario().locations.len().max(1) as f64;
-        let secondary = match objective {
+        let m = locations.max(1) as f64;
+        let (value, secondary) = match objective {
             // The mean arrival: how early the coalitions that do not set the makespan end.
-            Objective::MissionTime => arrivals / m,
-            Objective::CoalitionTime => sim.mission_time(),
+            Objective::MissionTime => (totals.mission_time, totals.arrivals / m),
+            Objective::CoalitionTime => (totals.coalition_time, totals.mission_time),
         };
         Cost {
-            primary: shortfall.fitness(objective_value(sim, objective)),
+            primary: shortfall.fitness(value),
             secondary,
         }
     }
@@ -85,6 +115,35 @@ impl Cost {
     pub fn better_than(&self, other: &Cost) -> bool {
         self.primary < other.primary
             || (self.primary == other.primary && self.secondary < other.secondary)
+    }
+}
+
+/// What a cost is made of, summed over a plan's coalitions in plan order exactly as the plan
+/// simulator sums them (so a preview that keeps them itself agrees with a simulator to the bit).
+#[derive(Debug, Clone, Copy)]
+struct Totals {
+    /// The sum of the arrivals (in plan order, from 0).
+    arrivals: f64,
+    /// The latest arrival ([`PlanSimulator::mission_time`]).
+    mission_time: f64,
+    /// The sum of the coalition times ([`PlanSimulator::total_coalition_time`]).
+    coalition_time: f64,
+}
+
+impl Totals {
+    fn of(sim: &PlanSimulator<'_>, arrivals: f64) -> Totals {
+        Totals {
+            arrivals,
+            mission_time: sim.mission_time(),
+            coalition_time: sim.total_coalition_time(),
+        }
+    }
+
+    /// After one more coalition, as [`PlanSimulator::commit`] adds it.
+    fn add(&mut self, formation: &Formation, speed: f64) {
+        self.arrivals += formation.arrival;
+        self.mission_time = self.mission_time.max(formation.arrival);
+        self.coalition_time += formation.common_length / speed;
     }
 }
 
@@ -150,9 +209,12 @@ pub struct Schedule<'s> {
     arrivals: Vec<f64>,
     /// `arrival_of[i]`: coalition i's arrival.
     arrival_of: Vec<f64>,
-    /// The simulator a preview runs on, reset to the state it starts from (shared by clones:
-    /// previews never overlap).
-    scratch: Rc<RefCell<Option<PlanSimulator<'s>>>>,
+    /// `formations[i]`: coalition i's formation, as it formed.
+    formations: Vec<SharedFormation>,
+    /// Where each coalition's members come from (see the module docs on reusing a formation).
+    origins: Origins,
+    /// What a preview runs on (shared by clones: previews never overlap).
+    scratch: Rc<RefCell<Scratch<'s>>>,
     /// Previews run by this schedule and every clone of it.
     previews: Rc<Cell<Previews>>,
     /// Member sets tried per insertion position (see [`member_options`]).
@@ -185,6 +247,8 @@ impl<'s> Schedule<'s> {
             coalitions,
             arrivals: vec![start.records().iter().map(|r| r.arrival).sum()],
             arrival_of: Vec::new(),
+            formations: Vec::new(),
+            origins: Origins::default(),
             scratch: Rc::default(),
             states: vec![start.scoring_copy()],
             previews: Rc::default(),
@@ -228,7 +292,12 @@ impl<'s> Schedule<'s> {
     pub fn cost(&self, objective: Objective) -> Cost {
         let last = self.last();
         let arrivals = *self.arrivals.last().expect("a schedule holds its start's sum");
-        Cost::from_parts(last, objective, arrivals, &FinalShortfall::of_plan(last))
+        Cost::from_parts(
+            &Totals::of(last, arrivals),
+            last.scenario().locations.len(),
+            objective,
+            &FinalShortfall::of_plan(last),
+        )
     }
 
     /// When the coalition for `location` arrives, if the plan serves it.
@@ -258,6 +327,7 @@ impl<'s> Schedule<'s> {
     fn rebuild_from(&mut self, from: usize) {
         self.arrivals.truncate(from + 1);
         self.arrival_of.truncate(from);
+        self.formations.truncate(from);
         let mut index = from;
         while index < self.coalitions.len() {
             if self.states.len() <= index + 1 {
@@ -268,15 +338,23 @@ impl<'s> Schedule<'s> {
                 rest[0].reset_to(&done[index]);
             }
             let c = &self.coalitions[index];
-            if let Ok(arrival) = self.states[index + 1].push(c.location, &c.members) {
-                self.arrivals.push(self.arrivals[index] + arrival);
-                self.arrival_of.push(arrival);
+            let formation = self.states[index + 1].push_shared(c.location, &c.members);
+            if let Ok(formed) = formation.as_ref() {
+                self.arrivals.push(self.arrivals[index] + formed.arrival);
+                self.arrival_of.push(formed.arrival);
+                self.formations.push(formation);
                 index += 1;
             } else {
                 self.coalitions.remove(index);
             }
         }
         self.states.truncate(self.coalitions.len() + 1);
+        let scenario = self.last().scenario();
+        self.origins.rebuild(
+            &self.coalitions,
+            scenario.uavs.len(),
+            scenario.locations.len(),
+        );
     }
 
     /// Take `locations` out of the plan. Members give in path-length order, so a member that
@@ -442,29 +520,49 @@ impl<'s> Schedule<'s> {
         threshold: Option<f64>,
     ) -> Option<Cost> {
         let mut counts = self.previews.get();
+        let start = &self.states[from];
+        let scenario = start.scenario();
+        let (locations, speed) = (scenario.locations.len(), scenario.speed);
         let mut scratch = self.scratch.borrow_mut();
-        let sim = match scratch.as_mut() {
-            Some(sim) => {
-                sim.reset_to(&self.states[from]);
-                sim
-            }
-            None => scratch.insert(self.states[from].scoring_copy()),
-        };
-        let mut arrivals = self.arrivals[from];
-        let reached = |sim: &PlanSimulator<'_>, arrivals: f64| {
+        let Scratch { sim, origin } = &mut *scratch;
+        // Only the members of a coalition formed afresh are read from it (see the module docs).
+        let sim = sim.get_or_insert_with(|| start.scoring_copy());
+        origin.clear();
+        origin.resize(start.uavs().len(), UNTOUCHED);
+        let mut totals = Totals::of(start, self.arrivals[from]);
+        let reached = |totals: &Totals| {
             threshold.is_some_and(|t| {
-                Cost::from_parts(sim, objective, arrivals, shortfall).search_value() >= t
+                Cost::from_parts(totals, locations, objective, shortfall).search_value() >= t
             })
         };
         for (location, members) in tail {
-            if self.prune && reached(sim, arrivals) {
+            if self.prune && reached(&totals) {
                 counts.pruned += 1;
                 self.previews.set(counts);
                 return None;
             }
             counts.formations += 1;
-            match sim.push(location, members) {
-                Ok(arrival) => arrivals += arrival,
+            if let Some(i) = self.origins.reusable(&self.coalitions, location, members, from, origin)
+            {
+                let formed = (*self.formations[i])
+                    .as_ref()
+                    .expect("a schedule keeps only the coalitions that formed");
+                totals.add(formed, speed);
+                for &k in members {
+                    origin[k] = i;
+                }
+                continue;
+            }
+            for &k in members {
+                match origin[k] {
+                    UNTOUCHED => sim.copy_uav_from(start, k),
+                    MOVED => {}
+                    after => sim.copy_uav_from(&self.states[after + 1], k),
+                }
+                origin[k] = MOVED;
+            }
+            match sim.push_shared(location, members).as_ref() {
+                Ok(formed) => totals.add(formed, speed),
                 Err(_) => {
                     counts.infeasible += 1;
                     self.previews.set(counts);
@@ -475,8 +573,81 @@ impl<'s> Schedule<'s> {
         counts.scored += 1;
         self.previews.set(counts);
         // The plan finished: it serves exactly what the shortfall assumed.
-        let cost = Cost::from_parts(sim, objective, arrivals, shortfall);
-        (!reached(sim, arrivals)).then_some(cost)
+        let cost = Cost::from_parts(&totals, locations, objective, shortfall);
+        (!reached(&totals)).then_some(cost)
+    }
+}
+
+/// A UAV in a preview whose state no coalition of the tail has changed.
+const UNTOUCHED: usize = usize::MAX;
+/// A UAV in a preview moved by a coalition formed afresh.
+const MOVED: usize = usize::MAX - 1;
+/// No earlier coalition: a member's `prior` where the coalition is its first.
+const NONE: usize = usize::MAX;
+
+/// What a preview runs on: a simulator that holds the true state of the UAVs a coalition formed
+/// afresh has moved ([`MOVED`]), and each UAV's origin ([`UNTOUCHED`], [`MOVED`] or the
+/// schedule's coalition whose state it has). A coalition formed afresh takes its other members'
+/// states from the schedule first; the rest of the simulator is never read.
+#[derive(Debug, Default)]
+struct Scratch<'s> {
+    sim: Option<PlanSimulator<'s>>,
+    origin: Vec<usize>,
+}
+
+/// For each coalition of a schedule, the last earlier coalition of each member (`prior`), and
+/// each location's coalition.
+#[derive(Debug, Clone, Default)]
+struct Origins {
+    /// `prior[start[i] + m]`: the last coalition before i that coalition i's m-th member joins,
+    /// or [`NONE`].
+    prior: Vec<usize>,
+    start: Vec<usize>,
+    /// `coalition_of[j]`: the coalition serving location j, or [`NONE`].
+    coalition_of: Vec<usize>,
+    /// Scratch: each UAV's last coalition so far.
+    last: Vec<usize>,
+}
+
+impl Origins {
+    fn rebuild(&mut self, coalitions: &[PlannedCoalition], uavs: usize, locations: usize) {
+        self.prior.clear();
+        self.start.clear();
+        self.last.clear();
+        self.last.resize(uavs, NONE);
+        self.coalition_of.clear();
+        self.coalition_of.resize(locations, NONE);
+        for (i, c) in coalitions.iter().enumerate() {
+            self.start.push(self.prior.len());
+            self.coalition_of[c.location] = i;
+            for &k in &c.members {
+                self.prior.push(self.last[k]);
+                self.last[k] = i;
+            }
+        }
+    }
+
+    /// The schedule's coalition whose formation a tail coalition (`location`, `members`) is
+    /// again, given each UAV's origin in a preview from position `from` (see the module docs).
+    fn reusable(
+        &self,
+        coalitions: &[PlannedCoalition],
+        location: usize,
+        members: &[usize],
+        from: usize,
+        origin: &[usize],
+    ) -> Option<usize> {
+        let i = *self.coalition_of.get(location)?;
+        if i == NONE || i < from || coalitions[i].members != members {
+            return None;
+        }
+        let priors = &self.prior[self.start[i]..self.start[i] + members.len()];
+        members.iter().zip(priors).all(|(&k, &prior)| match origin[k] {
+            UNTOUCHED => prior == NONE || prior < from,
+            MOVED => false,
+            after => after == prior,
+        })
+        .then_some(i)
     }
 }
 
@@ -657,5 +828,64 @@ mod tests {
             }
             None => assert_eq!(probe.coalitions(), schedule.coalitions()),
         }
+    }
+    /// Every changed tail of a plan (coalitions moved, swapped, members traded or added),
+    /// previewed with the schedule's formations reused, costs exactly what a schedule grown
+    /// afresh on the changed plan costs, and forms exactly when that plan forms whole; both
+    /// objectives, with and without a formation cache.
+    #[test]
+    fn a_preview_that_reuses_formations_equals_a_fresh_simulation() {
+        let mut compared = 0;
+        for (s, _) in scan_cases() {
+            for cached in [false, true] {
+                let plain = PlanSimulator::new(&s).unwrap();
+                let start = if cached { plain.with_formation_cache(10_000) } else { plain };
+                let mut schedule = Schedule::new(&start, Vec::new(), 4);
+                for j in 0..s.locations.len() {
+                    if let Some(best) = schedule.insertions(j, Objective::MissionTime, 1, None).first() {
+                        schedule.insert(&best.clone());
+                    }
+                }
+                let plan = schedule.coalitions().to_vec();
+                let n = plan.len();
+                let mut changed: Vec<(Vec<PlannedCoalition>, usize)> = Vec::new();
+                for a in 0..n {
+                    for b in a + 1..n {
+                        let mut swapped = plan.clone();
+                        swapped.swap(a, b);
+                        changed.push((swapped, a));
+                        let mut moved = plan.clone();
+                        let c = moved.remove(a);
+                        moved.insert(b, c);
+                        changed.push((moved, a));
+                    }
+                    for k in 0..s.uavs.len() {
+                        let mut traded = plan.clone();
+                        if traded[a].members.contains(&k) {
+                            continue;
+                        }
+                        traded[a].members.push(k);
+                        changed.push((traded.clone(), a));
+                        traded[a].members.swap_remove(0);
+                        changed.push((traded, a));
+                    }
+                }
+                for objective in [Objective::MissionTime, Objective::CoalitionTime] {
+                    for (tail, from) in &changed {
+                        let mut trial = schedule.clone();
+                        let previewed = trial.replace_if_below(tail, *from, objective, f64::INFINITY);
+                        let fresh = Schedule::new(&start.clone(), tail.clone(), 4);
+                        if fresh.coalitions().len() == tail.len() {
+                            assert_eq!(previewed, Some(fresh.cost(objective)), "{tail:?}");
+                            assert_eq!(trial.coalitions(), fresh.coalitions());
+                            compared += 1;
+                        } else {
+                            assert_eq!(previewed, None, "{tail:?}");
+                        }
+                    }
+                }
+            }
+        }
+        assert!(compared > 500, "{compared}");
     }
 }

@@ -43,6 +43,7 @@ pub mod sequencing;
 pub use route::{RouteBounds, MAX_ROUTE_LOCATIONS, MAX_ROUTE_UAVS, MAX_WALK_LOCATIONS};
 pub use sequencing::{MAX_BINARIES, NODE_LIMIT};
 
+use crate::Ptcfa;
 use good_lp::{constraint, variable, Expression, ProblemVariables, Solution, SolverModel};
 use std::fmt;
 use std::str::FromStr;
@@ -51,7 +52,7 @@ use uav_coalitions::flight::SearchRule;
 use uav_coalitions::geometry::shortest_distance_to_point;
 use uav_coalitions::legs::{HeadingIntervals, LegBounds};
 use uav_coalitions::reach::{earliest_arrival_bound, shaded};
-use uav_coalitions::{Scenario, SolveError};
+use uav_coalitions::{Objective, Scenario, SolveContext, SolveError, Solver};
 
 /// Declares the bound methods once: the enum, its names and its one-line descriptions.
 macro_rules! bound_methods {
@@ -201,6 +202,19 @@ pub(crate) fn contradiction(detail: impl Into<String>) -> SolveError {
             detail.into()
         ),
     }
+}
+
+/// PTCFA's mission time, padded past rounding, when it serves every location: a real
+/// mission, so the optimum and every arrival in it are at or below it (`None` when PTCFA
+/// leaves locations unserved: no upper bound).
+fn mission_upper_bound(scenario: &Scenario) -> Result<Option<f64>, SolveError> {
+    let upper = Ptcfa.solve(scenario, &SolveContext::new(Objective::MissionTime))?;
+    if !upper.unserved.is_empty() || !upper.mission_time.is_finite() {
+        return Ok(None);
+    }
+    // Padded so that PTCFA's own mission satisfies every row of the sequencing MILP, and a
+    // relaxation above it is a contradiction.
+    Ok(Some(upper.mission_time * (1.0 + 1e-9) + 1e-6))
 }
 
 pub(crate) fn backend(reason: impl ToString) -> SolveError {
@@ -382,8 +396,13 @@ pub fn lower_bound_with(
     let transport = candidates[high];
     let mut bound = found(None, None);
     bound.parts = vec![(BoundPart::Transport, transport)];
-    if matches!(method, BoundMethod::DlpSequencing | BoundMethod::DlpRoute) {
-        if let Some(milp) = sequencing::sequencing_bound(scenario, &times)? {
+    let upper = if matches!(method, BoundMethod::DlpSequencing | BoundMethod::DlpRoute) {
+        mission_upper_bound(scenario)?
+    } else {
+        None
+    };
+    if let Some(upper) = upper {
+        if let Some(milp) = sequencing::sequencing_bound(scenario, &times, upper)? {
             // Shaded by the LP solver's tolerances.
             let value = milp.value * (1.0 - 1e-9) - 1e-7;
             bound.milp_binaries = Some(sequencing::binaries(scenario));
@@ -399,7 +418,8 @@ pub fn lower_bound_with(
         let legs = LegBounds::new(scenario, intervals).map_err(backend)?;
         // The transportation relaxation found a feasible point, so every location has members
         // to give it what it needs: no route cover is a broken proof.
-        let routes = route::route_bounds(scenario, &legs)?.ok_or_else(|| {
+        let limit = upper.unwrap_or(f64::INFINITY);
+        let routes = route::route_bounds(scenario, &legs, limit)?.ok_or_else(|| {
             contradiction(
                 "no UAVs' routes cover the locations, yet the transportation relaxation is feasible",
             )

@@ -114,12 +114,18 @@ fn route_times(legs: &LegBounds, k: usize, serves: &[usize]) -> Vec<f64> {
 
 /// Both relaxations on `legs`. `None` when the locations never get their members.
 ///
+/// `limit` is a real mission's time (or infinity): the walks are grown only while their values
+/// stay at or below it. Every test at a time at or below `limit` counts the same stops as with
+/// the whole walks, and a mission's own stops pass at its time, so the least passing time is
+/// the same; a bound above `limit` would exceed a real mission, a contradiction (an error).
+///
 /// A plan may make a UAV a member where it gives nothing (the plan's check asks only that the
 /// coalition covers the requirement), and such a stop breaks a leg in two, so every UAV's
 /// chain may visit every location; what each location receives is checked on capacities.
 pub fn route_bounds(
     scenario: &Scenario,
     legs: &LegBounds,
+    limit: f64,
 ) -> Result<Option<RouteBounds>, SolveError> {
     let m = scenario.locations.len();
     let serves: Vec<Vec<usize>> = scenario.uavs.iter().map(|_| (0..m).collect()).collect();
@@ -133,7 +139,7 @@ pub fn route_bounds(
     let walks: Vec<Vec<f64>> = serves
         .iter()
         .enumerate()
-        .map(|(k, s)| walk_times(legs, k, s))
+        .map(|(k, s)| walk_times(legs, k, s, limit))
         .collect();
     let mut candidates: Vec<f64> = walks.iter().flatten().copied().collect();
     candidates.sort_by(f64::total_cmp);
@@ -166,6 +172,12 @@ pub fn route_bounds(
         }
     }
     let walk = candidates[high];
+    if shaded(walk) > limit {
+        return Err(contradiction(format!(
+            "the walks bound {} s exceeds a real mission's {limit} s",
+            shaded(walk)
+        )));
+    }
     // Routes, exactly, where small.
     let routes = (m <= MAX_ROUTE_LOCATIONS && scenario.uavs.len() <= MAX_ROUTE_UAVS)
         .then(|| {
@@ -294,7 +306,7 @@ mod tests {
     fn one_uav_flies_every_leg_and_no_cover_without_capacity() {
         let s = scenario(&[&[3]], &[&[1], &[1], &[1]]);
         let legs = LegBounds::new(&s, HeadingIntervals::new(8).unwrap()).unwrap();
-        let bounds = route_bounds(&s, &legs).unwrap().unwrap();
+        let bounds = route_bounds(&s, &legs, f64::INFINITY).unwrap().unwrap();
         let routes = bounds.routes.unwrap();
         // One UAV serves all three: the routes and the walks are both chains of three arrivals,
         // the routes at least the walks.
@@ -306,6 +318,32 @@ mod tests {
         // With nothing to give, no cover exists.
         let empty = scenario(&[&[0]], &[&[1], &[1], &[1]]);
         let legs = LegBounds::new(&empty, HeadingIntervals::new(8).unwrap()).unwrap();
-        assert!(route_bounds(&empty, &legs).unwrap().is_none());
+        assert!(route_bounds(&empty, &legs, f64::INFINITY)
+            .unwrap()
+            .is_none());
+    }
+    /// Walks grown only up to a real mission's time give the same bound as the whole walks,
+    /// and a limit below the bound is reported as the contradiction it would be.
+    #[test]
+    fn walks_cut_at_a_real_mission_give_the_same_bound() {
+        use crate::Ptcfa;
+        use uav_coalitions::{generate, GeneratorSettings, Objective, SolveContext, Solver};
+        for (uavs, locations, seed) in [(2, 6, 1), (3, 8, 2), (5, 10, 3), (8, 6, 4), (4, 12, 5)] {
+            let s = generate(&GeneratorSettings::new(uavs, locations).unwrap(), seed).unwrap();
+            let legs = LegBounds::new(&s, HeadingIntervals::new(4).unwrap()).unwrap();
+            let whole = route_bounds(&s, &legs, f64::INFINITY).unwrap().unwrap();
+            let mission = Ptcfa
+                .solve(&s, &SolveContext::new(Objective::MissionTime))
+                .unwrap()
+                .mission_time;
+            let cut = route_bounds(&s, &legs, mission).unwrap().unwrap();
+            assert_eq!(cut, whole, "{uavs} x {locations}");
+            assert!(whole.walks <= mission);
+            let below = whole.walks * (1.0 - 1e-6);
+            assert!(
+                route_bounds(&s, &legs, below).is_err(),
+                "{uavs} x {locations}"
+            );
+        }
     }
 }

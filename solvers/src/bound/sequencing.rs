@@ -21,10 +21,9 @@
 //! mission). Instances with more than [`MAX_BINARIES`] binaries are left to `dlp-transport`.
 
 use super::contradiction;
-use crate::Ptcfa;
 use good_lp::{constraint, variable, Expression, ProblemVariables, SolverModel};
 use uav_coalitions::reach::shaded;
-use uav_coalitions::{Objective, Scenario, SolveContext, SolveError, Solver};
+use uav_coalitions::{Scenario, SolveError};
 
 /// Binary variables (members and order bits) beyond which the MILP is not attempted.
 pub const MAX_BINARIES: usize = 130;
@@ -81,23 +80,17 @@ pub fn binaries(scenario: &Scenario) -> usize {
         .sum()
 }
 
-/// The MILP's optimum, or `None` when it is too large or PTCFA's mission leaves locations
-/// unserved (no upper bound). A reach above PTCFA's mission, or an infeasible MILP, contradicts
-/// the proofs and is an error.
+/// The MILP's optimum, or `None` when it is too large. `upper` is a real mission's time
+/// ([`mission_upper_bound`]). A reach above it, or an infeasible MILP, contradicts the proofs
+/// and is an error.
 pub fn sequencing_bound(
     scenario: &Scenario,
     reach: &[Vec<f64>],
+    upper: f64,
 ) -> Result<Option<SequencingBound>, SolveError> {
     if binaries(scenario) > MAX_BINARIES {
         return Ok(None);
     }
-    let upper = Ptcfa.solve(scenario, &SolveContext::new(Objective::MissionTime))?;
-    if !upper.unserved.is_empty() || !upper.mission_time.is_finite() {
-        return Ok(None);
-    }
-    // A real mission: every arrival of the optimum is at or below it. Padded past rounding so
-    // that PTCFA's own mission satisfies every row, and an infeasible MILP is a contradiction.
-    let upper = upper.mission_time * (1.0 + 1e-9) + 1e-6;
     let useful = useful(scenario);
     let v = scenario.speed;
     let m = scenario.locations.len();

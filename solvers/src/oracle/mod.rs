@@ -341,7 +341,7 @@ impl Search<'_> {
                     continue;
                 }
                 let mut child = sim.clone();
-                child.commit(formation);
+                child.commit(&formation);
                 let key = if prune {
                     let bound = self.completion.of(&child, self.objective, cutoff);
                     if bound >= cutoff {

@@ -102,8 +102,10 @@ pub(super) fn members_needed(scenario: &Scenario, j: usize) -> Option<usize> {
     Some(needed)
 }
 
-/// Least chain of `q` arrivals, q = 1..=|U_k|, over walks of locations in `serves`.
-pub(super) fn walk_times(legs: &LegBounds, k: usize, serves: &[usize]) -> Vec<f64> {
+/// Least chain of `q` arrivals, q = 1..=|U_k|, over walks of locations in `serves`, up to the
+/// first value above `limit` (the values never decrease, and legs are never negative, so a
+/// chain above `limit` is not extended: every value at or below it is exact).
+pub(super) fn walk_times(legs: &LegBounds, k: usize, serves: &[usize], limit: f64) -> Vec<f64> {
     let n = legs.states();
     let u = serves.len();
     // Per (location, state): the two least chains ending there whose previous stops differ
@@ -122,7 +124,7 @@ pub(super) fn walk_times(legs: &LegBounds, k: usize, serves: &[usize]) -> Vec<f6
         let least = current.iter().map(|c| c[0].0).fold(f64::INFINITY, f64::min);
         floor = floor.max(least);
         times.push(floor);
-        if step + 1 == u {
+        if step + 1 == u || floor > limit {
             break;
         }
         let mut next = vec![[(f64::INFINITY, u); 2]; u * n];
@@ -135,7 +137,7 @@ pub(super) fn walk_times(legs: &LegBounds, k: usize, serves: &[usize]) -> Vec<f6
                 } else {
                     chains[1].0
                 };
-                if !value.is_finite() {
+                if !value.is_finite() || value > limit {
                     continue;
                 }
                 for to in 0..n {
