@@ -396,12 +396,21 @@ pub fn lower_bound_with(
     let transport = candidates[high];
     let mut bound = found(None, None);
     bound.parts = vec![(BoundPart::Transport, transport)];
-    let upper = if matches!(method, BoundMethod::DlpSequencing | BoundMethod::DlpRoute) {
+    // PTCFA's mission, where a part uses it: the sequencing MILP (as big M; an engine error
+    // fails the bound, as it always has), and the walks (only a limit on how far they grow:
+    // without one they grow whole, to the same bound).
+    let sequencing_wanted = matches!(method, BoundMethod::DlpSequencing | BoundMethod::DlpRoute)
+        && sequencing::binaries(scenario) <= sequencing::MAX_BINARIES;
+    let routes_wanted =
+        method == BoundMethod::DlpRoute && scenario.locations.len() <= MAX_WALK_LOCATIONS;
+    let upper = if sequencing_wanted {
         mission_upper_bound(scenario)?
+    } else if routes_wanted {
+        mission_upper_bound(scenario).ok().flatten()
     } else {
         None
     };
-    if let Some(upper) = upper {
+    if let Some(upper) = upper.filter(|_| sequencing_wanted) {
         if let Some(milp) = sequencing::sequencing_bound(scenario, &times, upper)? {
             // Shaded by the LP solver's tolerances.
             let value = milp.value * (1.0 - 1e-9) - 1e-7;
@@ -414,7 +423,7 @@ pub fn lower_bound_with(
             }
         }
     }
-    if method == BoundMethod::DlpRoute && scenario.locations.len() <= MAX_WALK_LOCATIONS {
+    if routes_wanted {
         let legs = LegBounds::new(scenario, intervals).map_err(backend)?;
         // The transportation relaxation found a feasible point, so every location has members
         // to give it what it needs: no route cover is a broken proof.

@@ -115,9 +115,12 @@ fn route_times(legs: &LegBounds, k: usize, serves: &[usize]) -> Vec<f64> {
 /// Both relaxations on `legs`. `None` when the locations never get their members.
 ///
 /// `limit` is a real mission's time (or infinity): the walks are grown only while their values
-/// stay at or below it. Every test at a time at or below `limit` counts the same stops as with
-/// the whole walks, and a mission's own stops pass at its time, so the least passing time is
-/// the same; a bound above `limit` would exceed a real mission, a contradiction (an error).
+/// stay at or below it. The optimal mission's own chains are all kept (see `walk_times`), so
+/// its stops still pass at its time and the bound stays below it; a bound above `limit` would
+/// exceed a real mission, a contradiction (an error). Where the legs are non-negative (distinct
+/// locations) every count at a time at or below `limit` is the one the whole walks give, so the
+/// least passing time is the same whenever the membership test is monotone in t (the bisection
+/// may probe other times than with the whole walks).
 ///
 /// A plan may make a UAV a member where it gives nothing (the plan's check asks only that the
 /// coalition covers the requirement), and such a stop breaks a leg in two, so every UAV's
@@ -158,7 +161,7 @@ pub fn route_bounds(
     let last = candidates.len() - 1;
     if !stops_feasible(scenario, &stops_at(candidates[last])) {
         return Err(contradiction(
-            "the memberships LP is infeasible with every stop allowed, yet the transportation relaxation is feasible",
+            "the memberships LP is infeasible with every stop the walks reach (up to a real mission's time), yet the transportation relaxation is feasible",
         ));
     }
     // Invariant: no t below `candidates[low]` passes, `candidates[high]` does.

@@ -103,8 +103,11 @@ pub(super) fn members_needed(scenario: &Scenario, j: usize) -> Option<usize> {
 }
 
 /// Least chain of `q` arrivals, q = 1..=|U_k|, over walks of locations in `serves`, up to the
-/// first value above `limit` (the values never decrease, and legs are never negative, so a
-/// chain above `limit` is not extended: every value at or below it is exact).
+/// first value above `limit`; a chain above `limit` is not extended. That keeps every chain of
+/// a mission whose time is at most `limit`: each prefix of its route is a chain no longer than
+/// the arrival it ends at, so at most the mission's time (a leg's floor can be a rounding unit
+/// below zero between coincident locations, so a pruned chain's extension is not always above
+/// `limit`; the bound's proof needs only the mission's own chains).
 pub(super) fn walk_times(legs: &LegBounds, k: usize, serves: &[usize], limit: f64) -> Vec<f64> {
     let n = legs.states();
     let u = serves.len();
