@@ -197,9 +197,9 @@ impl Previews {
 /// An ordered plan and `states[i]`, the simulator after its first i coalitions.
 ///
 /// The states are [scoring copies](PlanSimulator::scoring_copy): they keep no per-coalition
-/// records (the schedule keeps the plan, each coalition's arrival and their running sum), so a
-/// state costs the same to copy wherever it is in the plan, and rebuilding the tail writes
-/// into the states it replaces instead of allocating new ones.
+/// records (the schedule keeps the plan, each coalition's formation and the running sum of
+/// the arrivals), so a state costs the same to copy wherever it is in the plan, and rebuilding
+/// the tail writes into the states it replaces instead of allocating new ones.
 #[derive(Debug, Clone)]
 pub struct Schedule<'s> {
     coalitions: Vec<PlannedCoalition>,
@@ -207,8 +207,6 @@ pub struct Schedule<'s> {
     /// `arrivals[i]`: the sum of the first i coalitions' arrivals, in plan order from 0 (as
     /// [`Cost::of`] adds them).
     arrivals: Vec<f64>,
-    /// `arrival_of[i]`: coalition i's arrival.
-    arrival_of: Vec<f64>,
     /// `formations[i]`: coalition i's formation, as it formed.
     formations: Vec<SharedFormation>,
     /// Where each coalition's members come from (see the module docs on reusing a formation).
@@ -246,7 +244,6 @@ impl<'s> Schedule<'s> {
         let mut schedule = Schedule {
             coalitions,
             arrivals: vec![start.records().iter().map(|r| r.arrival).sum()],
-            arrival_of: Vec::new(),
             formations: Vec::new(),
             origins: Origins::default(),
             scratch: Rc::default(),
@@ -305,7 +302,7 @@ impl<'s> Schedule<'s> {
         self.coalitions
             .iter()
             .position(|c| c.location == location)
-            .map(|i| self.arrival_of[i])
+            .map(|i| self.formed(i).arrival)
     }
 
     pub fn plan(&self) -> Plan {
@@ -326,7 +323,6 @@ impl<'s> Schedule<'s> {
     /// writing into the states already there.
     fn rebuild_from(&mut self, from: usize) {
         self.arrivals.truncate(from + 1);
-        self.arrival_of.truncate(from);
         self.formations.truncate(from);
         let mut index = from;
         while index < self.coalitions.len() {
@@ -341,7 +337,6 @@ impl<'s> Schedule<'s> {
             let formation = self.states[index + 1].push_shared(c.location, &c.members);
             if let Ok(formed) = formation.as_ref() {
                 self.arrivals.push(self.arrivals[index] + formed.arrival);
-                self.arrival_of.push(formed.arrival);
                 self.formations.push(formation);
                 index += 1;
             } else {
@@ -355,6 +350,13 @@ impl<'s> Schedule<'s> {
             scenario.uavs.len(),
             scenario.locations.len(),
         );
+    }
+
+    /// Coalition i's formation.
+    fn formed(&self, i: usize) -> &Formation {
+        (*self.formations[i])
+            .as_ref()
+            .expect("a schedule keeps only the coalitions that formed")
     }
 
     /// Take `locations` out of the plan. Members give in path-length order, so a member that
@@ -544,10 +546,7 @@ impl<'s> Schedule<'s> {
             counts.formations += 1;
             if let Some(i) = self.origins.reusable(&self.coalitions, location, members, from, origin)
             {
-                let formed = (*self.formations[i])
-                    .as_ref()
-                    .expect("a schedule keeps only the coalitions that formed");
-                totals.add(formed, speed);
+                totals.add(self.formed(i), speed);
                 for &k in members {
                     origin[k] = i;
                 }
