@@ -11,12 +11,33 @@ fn within(solver: &str, parameters: serde_json::Value, uavs: usize, locations: u
     within_on(solver, parameters, &scenario, limit);
 }
 
+/// [`within`] on a given scenario, for solves whose work far outlasts the limit or ends well
+/// before it; returns the status.
 fn within_on(
     solver: &str,
     parameters: serde_json::Value,
     scenario: &Scenario,
     limit: f64,
 ) -> Status {
+    let (status, took) = timed(solver, parameters, scenario, limit);
+    let (uavs, locations) = (scenario.uavs.len(), scenario.locations.len());
+    // A solve that ended before the limit may still be `heuristic`; one that reached it says so.
+    // (A solve that finishes on its own between two readings of the clock, just past the limit,
+    // is rightly `heuristic`: hence only for work far from the limit.)
+    assert!(
+        took < limit || status == Status::BudgetExceeded,
+        "{solver} {uavs}×{locations}: status {status} after {took:.2} s"
+    );
+    status
+}
+
+/// Solve with `limit`, check only the time it took, and return the status and that time.
+fn timed(
+    solver: &str,
+    parameters: serde_json::Value,
+    scenario: &Scenario,
+    limit: f64,
+) -> (Status, f64) {
     let (uavs, locations) = (scenario.uavs.len(), scenario.locations.len());
     let registry = Registry::builtin();
     let parameters = parameters.as_object().unwrap().clone();
@@ -30,13 +51,7 @@ fn within_on(
         took <= 1.1 * limit + 0.5,
         "{solver} {uavs}×{locations}: {took:.2} s against a limit of {limit} s"
     );
-    // A solve that ended before the limit may still be `heuristic`; one that reached it says so.
-    assert!(
-        took < limit || report.status == Status::BudgetExceeded,
-        "{solver} {uavs}×{locations}: status {} after {took:.2} s",
-        report.status
-    );
-    report.status
+    (report.status, took)
 }
 
 #[test]
@@ -100,8 +115,13 @@ fn the_oracle_with_its_own_limit_stops_there() {
 #[test]
 fn the_online_rules_at_the_largest_size_stay_within_the_limit() {
     let n = uav_coalitions::scenario::MAX_UAVS;
-    within("ocfa", serde_json::json!({}), n, n, 0.2);
-    within("ptcfa", serde_json::json!({}), n, n, 0.2);
+    // Their whole mission takes about as long as the limit here, so either status is right;
+    // the time is what is checked. The status is checked on the blind scenario below, where
+    // the limit always binds.
+    let largest = generate(&GeneratorSettings::new(n, n).unwrap(), 3).unwrap();
+    for solver in ["ocfa", "ptcfa"] {
+        timed(solver, serde_json::json!({}), &largest, 0.2);
+    }
     // Sensors of 1 m and a location in a corner of a wide margin, which no search flight comes
     // near: the search would fly on to the scenario's horizon, millions of events; the engine
     // reads the clock too.
