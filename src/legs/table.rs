@@ -224,8 +224,10 @@ fn level_tables(
         .collect();
     let headings = |i: usize, state: usize| table_of_headings[i][state];
     let exacts = m.saturating_sub(1);
-    // Whether an entry between two exact states (or a first leg landing in one) is copied.
-    let copied = |a: usize, b: usize| !legs.is_empty() && a >= n && b >= n;
+    // From the second level on, a first leg landing in an exact state, and an entry between
+    // two exact states, are copied from the parent level (see `ExactSides`).
+    let copied_landing = |b: usize| !legs.is_empty() && b >= n;
+    let copied = |a: usize, b: usize| a >= n && copied_landing(b);
     let mut table = vec![0.0; m * states * m * states];
     let mut regions: Vec<Option<Vec<Point2<f64>>>> = Vec::with_capacity(n);
     for i in 0..m {
@@ -303,7 +305,7 @@ fn level_tables(
                 (region, loop_length, pointing, detour)
             });
             for b in 0..states {
-                if copied(n, b) {
+                if copied_landing(b) {
                     firsts.push(first[(k * m + j) * parent_states + parent(b)]);
                     continue;
                 }
