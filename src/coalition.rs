@@ -153,6 +153,33 @@ pub fn covers<'a>(requirement: &[u32], resources: impl IntoIterator<Item = &'a [
     short.iter().all(|&s| s == 0)
 }
 
+/// The fewest UAVs whose `holdings` (each UAV's amounts per type) can cover `requirement`: for
+/// each type it requires, the fewest whose largest amounts of that type reach it, the largest
+/// over the types (1 for a requirement of nothing, since a coalition has a member); `None` when
+/// all of them together cannot. A lower bound on the size of every covering coalition.
+pub fn fewest_members<'a>(
+    requirement: &[u32],
+    holdings: impl IntoIterator<Item = &'a [u32]> + Clone,
+) -> Option<usize> {
+    let mut needed = 1;
+    let mut amounts: Vec<u64> = Vec::new();
+    for (c, &r) in requirement.iter().enumerate() {
+        if r == 0 {
+            continue;
+        }
+        amounts.clear();
+        amounts.extend(holdings.clone().into_iter().map(|h| u64::from(h[c])));
+        amounts.sort_unstable_by(|a, b| b.cmp(a));
+        let mut sum = 0;
+        let count = amounts.iter().position(|&amount| {
+            sum += amount;
+            sum >= u64::from(r)
+        })?;
+        needed = needed.max(count + 1);
+    }
+    Some(needed)
+}
+
 /// The common length every member can fly: max over members of L(r_min), raised past the gap of
 /// any member whose target is exactly ahead (it can fly straight or a full loop, nothing
 /// between). Iterates to a fixed point; D* only grows and each member can raise it once.

@@ -74,6 +74,8 @@ pub struct PlannedUav {
     pub free_at: f64,
     /// Its pose then.
     pub pose: Pose,
+    /// The location of its last coalition (none before any): where it was released.
+    pub last_location: Option<usize>,
 }
 
 thread_local! {
@@ -157,6 +159,7 @@ impl<'s> PlanSimulator<'s> {
                 .map(|u| PlannedUav {
                     free_at: 0.0,
                     pose: u.pose,
+                    last_location: None,
                 })
                 .collect(),
             remaining: scenario
@@ -423,6 +426,7 @@ impl<'s> PlanSimulator<'s> {
             let u = &mut self.uavs[k];
             u.free_at = formation.arrival;
             u.pose = release.pose;
+            u.last_location = Some(location);
         }
         self.served[location] = true;
         self.mission_time = self.mission_time.max(formation.arrival);

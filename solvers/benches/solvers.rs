@@ -27,7 +27,11 @@
 //!   (the leg tables' landing floors and the walks; `dlp-sequencing` took about 0.02–0.1 s);
 //!   the free-heading `transport` bound beside them (13 ms), no target;
 //! - the oracle on 6 × 6, proven optimal: ≤ 10 s per instance (`oracle_6x6`, four instances in
-//!   turn; the mean is what the target is about).
+//!   turn; the mean is what the target is about);
+//! - the oracle where UAVs serve locations in turn, on one instance each (seed 77), proven
+//!   optimal: 5 × 8 and 3 × 10 ≤ 10 s each (`oracle_in_turn`). Measured 2.15–2.46 s and
+//!   6.30–6.71 s with the stops bound and the route tables in the completion bound, 9.3 s and
+//!   19.4 s (single runs of `uavc solve`) before on the same day.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
@@ -155,6 +159,22 @@ fn bench(c: &mut Criterion) {
             r.mission_time
         })
     });
+    group.finish();
+    // Each of these takes seconds: ten samples each.
+    let mut group = c.benchmark_group("oracle_in_turn");
+    group.sample_size(10);
+    for (uavs, locations) in [(5, 8), (3, 10)] {
+        let s = generate(&GeneratorSettings::new(uavs, locations).unwrap(), 77).unwrap();
+        group.bench_function(format!("oracle_{uavs}x{locations}_seed77"), |b| {
+            b.iter(|| {
+                let r = Oracle::default()
+                    .solve(black_box(&s), &SolveContext::new(Objective::MissionTime))
+                    .unwrap();
+                assert_eq!(r.status.as_str(), "optimal");
+                r.mission_time
+            })
+        });
+    }
     group.finish();
 }
 

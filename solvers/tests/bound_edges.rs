@@ -2,7 +2,8 @@
 //! hand-built edge cases: UAVs outside the fly zone, on its edge heading out, or a hair inside
 //! it; targets dead ahead, dead behind and a few rounding units to either side of the heading
 //! line. Every method must be at most the optimum, and at most every complete mission a solver
-//! flies on the same scenario.
+//! flies on the same scenario; the pruned oracle (its route tables used from the first node)
+//! must find the optimum.
 
 use nalgebra::Point2;
 use uav_coalitions::geometry::Pose;
@@ -49,6 +50,20 @@ fn check(s: &Scenario, label: &str) {
     .search(s, Objective::MissionTime, None)
     .unwrap();
     assert!(plain.finished, "{label}: plain enumeration unfinished");
+    // The pruned oracle, with its route tables from the first node, finds the same optimum.
+    let pruned = Oracle::new(OracleOptions {
+        routes_after: Some(0),
+        ..OracleOptions::default()
+    })
+    .unwrap()
+    .search(s, Objective::MissionTime, None)
+    .unwrap();
+    assert!(
+        pruned.finished && (pruned.value - plain.value).abs() <= 1e-9 * plain.value,
+        "{label}: pruned oracle {} vs plain {}",
+        pruned.value,
+        plain.value
+    );
     let mut missions = vec![("oracle (plain)", plain.value)];
     let solvers: [(&str, &dyn Solver); 4] = [
         ("ptcfa", &Ptcfa),

@@ -1,7 +1,7 @@
 //! Every bound method at most the oracle's proven optimum on instances across the generator's
 //! settings: turning radius 5–400 m, speed 3–40 m/s, 1–5 resource types, areas from 600 m to
-//! 5 km, shapes from 2 × 8 to 6 × 5; and the pruned oracle equal to plain enumeration wherever
-//! the latter finishes within its budget.
+//! 5 km, shapes from 2 × 8 to 6 × 5; and the pruned oracle (with its route tables from the first
+//! node) equal to plain enumeration wherever the latter finishes within its budget.
 
 use uav_coalitions::{generate, GeneratorSettings, Objective, SolveContext, Solver, Status};
 use uav_coalitions_solvers::{lower_bound, BoundMethod, Oracle, OracleOptions};
@@ -34,6 +34,7 @@ fn every_method_is_at_most_the_proven_optimum_across_settings() {
         (3, 4, 80),
         (4, 3, 60),
         (2, 5, 40),
+        (2, 6, 10),
         (2, 8, 6),
         (3, 6, 6),
         (6, 5, 4),
@@ -47,9 +48,14 @@ fn every_method_is_at_most_the_proven_optimum_across_settings() {
                 1000 * shape as u64 + index as u64,
             )
             .unwrap();
-            let r = Oracle::default()
-                .solve(&s, &SolveContext::new(Objective::MissionTime))
-                .unwrap();
+            // Its route tables from the first node, so plain enumeration checks them too.
+            let r = Oracle::new(OracleOptions {
+                routes_after: Some(0),
+                ..OracleOptions::default()
+            })
+            .unwrap()
+            .solve(&s, &SolveContext::new(Objective::MissionTime))
+            .unwrap();
             assert_eq!(r.status, Status::Optimal, "{uavs}x{locations} #{index}");
             let mut previous = f64::NEG_INFINITY;
             for &method in BoundMethod::ALL {
@@ -87,7 +93,7 @@ fn every_method_is_at_most_the_proven_optimum_across_settings() {
             checked += 1;
         }
     }
-    assert_eq!(checked, 516);
+    assert_eq!(checked, 526);
     assert!(
         plain_checked >= 300,
         "plain enumeration finished on {plain_checked}"

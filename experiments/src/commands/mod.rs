@@ -289,8 +289,12 @@ pub struct SolverArgs {
     oracle_seconds: Option<f64>,
 }
 
-/// A `--set` value: JSON when it parses (numbers, true, false, null), else a string.
+/// A `--set` value: `none` as null (the word `uavc solvers` shows for an optional parameter
+/// without a value), else JSON when it parses (numbers, true, false, null), else a string.
 fn parse_value(text: &str) -> serde_json::Value {
+    if text == "none" {
+        return serde_json::Value::Null;
+    }
     serde_json::from_str(text).unwrap_or_else(|_| serde_json::Value::String(text.to_string()))
 }
 
@@ -415,6 +419,8 @@ mod tests {
         assert_eq!(parse_value("0.5"), serde_json::json!(0.5));
         assert_eq!(parse_value("true"), serde_json::json!(true));
         assert_eq!(parse_value("fast"), serde_json::json!("fast"));
+        assert_eq!(parse_value("none"), serde_json::Value::Null);
+        assert_eq!(parse_value("null"), serde_json::Value::Null);
     }
 
     #[test]

@@ -81,8 +81,9 @@ pub fn run(args: SolversArgs, registry: &Registry) -> anyhow::Result<()> {
     }
     outln!();
     outln!(
-        "Set a parameter with --set SOLVER.PARAM=VALUE, in a manifest's [solver.NAME] table, or \
-         sweep it as NAME.PARAM; results store it as the column NAME_PARAM."
+        "Set a parameter with --set SOLVER.PARAM=VALUE (VALUE none leaves an optional one \
+         without a value), in a manifest's [solver.NAME] table, or sweep it as NAME.PARAM; \
+         results store it as the column NAME_PARAM."
     );
     Ok(())
 }

@@ -17,7 +17,8 @@
 //!   it requires within their capacities (a mission's own sets do at t = T). On the superset
 //!   minimum of R_k a set inside a feasible one is served by it, so each UAV takes one of its
 //!   maximal sets; a depth-first search over them, pruned by what the UAVs left could still
-//!   cover and give, checks capacities per type by an integer maximum flow. After
+//!   cover and give, checks capacities per type as a transportation problem, exactly (Gale's
+//!   condition, the max-flow min-cut theorem). After
 //!   [`MAX_COVER_NODES`] nodes it takes the cover as found, which can only lower the bound;
 //!   t is bisected over the finitely many values of R.
 //! - **walks** (up to [`MAX_WALK_LOCATIONS`] locations): W_k(q), the least chain of q
@@ -37,13 +38,13 @@
 //! its tolerances; the sums are shaded past their rounding. A test that fails with every stop
 //! allowed contradicts the transportation relaxation and is an error.
 
-mod cover;
+pub(crate) mod cover;
 mod walks;
 
 pub use cover::MAX_COVER_NODES;
 
 use crate::bound::contradiction;
-use cover::covers;
+use cover::{covers, Demand};
 use uav_coalitions::legs::LegBounds;
 use uav_coalitions::reach::shaded;
 use uav_coalitions::{Scenario, SolveError};
@@ -182,6 +183,7 @@ pub fn route_bounds(
         )));
     }
     // Routes, exactly, where small.
+    let demand = Demand::of_scenario(scenario);
     let routes = (m <= MAX_ROUTE_LOCATIONS && scenario.uavs.len() <= MAX_ROUTE_UAVS)
         .then(|| {
             let within: Vec<Vec<f64>> = serves
@@ -217,7 +219,7 @@ pub fn route_bounds(
                 .collect();
             values.sort_by(f64::total_cmp);
             values.dedup();
-            if !covers(scenario, &within, &serves, *values.last()?) {
+            if !covers(&demand, &within, &serves, *values.last()?, MAX_COVER_NODES) {
                 return Some(Err(contradiction(
                     "no cover by every UAV's whole route, yet the transportation relaxation is feasible",
                 )));
@@ -226,7 +228,7 @@ pub fn route_bounds(
             let (mut low, mut high) = (0, values.len() - 1);
             while low < high {
                 let mid = (low + high) / 2;
-                if covers(scenario, &within, &serves, values[mid]) {
+                if covers(&demand, &within, &serves, values[mid], MAX_COVER_NODES) {
                     high = mid;
                 } else {
                     low = mid + 1;
@@ -244,7 +246,7 @@ pub fn route_bounds(
 
 #[cfg(test)]
 mod tests {
-    use super::cover::resources_suffice;
+    use super::cover::{resources_suffice, Demand};
     use super::*;
     use nalgebra::Point2;
     use uav_coalitions::geometry::Pose;
@@ -280,17 +282,17 @@ mod tests {
     }
 
     #[test]
-    fn resources_are_checked_by_flow_over_the_members_only() {
+    fn resources_are_checked_over_the_members_only() {
         // Location 0 needs 2 of type 0; each UAV holds 1: both must be its members.
         let s = scenario(&[&[1, 1], &[1, 0]], &[&[2, 0], &[0, 1]]);
-        assert!(!resources_suffice(&s, &[0b11, 0b00]));
-        assert!(!resources_suffice(&s, &[0b01, 0b01]));
-        assert!(resources_suffice(&s, &[0b11, 0b01]));
+        assert!(!resources_suffice(&Demand::of_scenario(&s), &[0b11, 0b00]));
+        assert!(!resources_suffice(&Demand::of_scenario(&s), &[0b01, 0b01]));
+        assert!(resources_suffice(&Demand::of_scenario(&s), &[0b11, 0b01]));
         // UAV 0 cannot give its one unit of type 0 to both locations at once.
         let s = scenario(&[&[1], &[1]], &[&[1], &[1]]);
-        assert!(!resources_suffice(&s, &[0b11, 0b00]));
-        assert!(resources_suffice(&s, &[0b01, 0b10]));
-        assert!(resources_suffice(&s, &[0b11, 0b11]));
+        assert!(!resources_suffice(&Demand::of_scenario(&s), &[0b11, 0b00]));
+        assert!(resources_suffice(&Demand::of_scenario(&s), &[0b01, 0b10]));
+        assert!(resources_suffice(&Demand::of_scenario(&s), &[0b11, 0b11]));
     }
 
     #[test]

@@ -12,12 +12,33 @@
 //! its members there: a lower bound on j's arrival (a bottleneck cover). The completion's
 //! mission time is at least the prefix's and every such instant.
 //!
+//! A *stops* bound adds that each UAV serves its locations in turn. Every unserved location j
+//! needs at least m_j members ([`fewest_members`] of what is left), each of whom gives it
+//! something (the members that give nothing can be left out and the rest still cover j), so the
+//! completion makes at least N = Σ_j m_j such stops. UAV k can give at j only if it still holds
+//! a type j requires, and it gives at least one unit at each of them, so it makes at most as many
+//! stops as it holds units of the types still required. Its d-th stop is no earlier than W_k(d),
+//! the least chain of d stops at distinct-in-turn locations it can give to (its reach of the
+//! first, then |ab| / v per leg, each sum [`shaded`]) and no earlier than its (d − 1)-th, so the
+//! running maximum of W_k is a bound too. Every stop is at most the mission time T, so at least
+//! N of the values W_k(d) are at most T: T is at least their N-th smallest. A UAV's chains are
+//! not grown once its running maximum reaches the incumbent (no later stop can count below
+//! it), and too few values below the incumbent prove the completion no better than it.
+//!
+//! Where the cheaper bounds leave a completion below the incumbent, the route tables
+//! ([`RouteTables`]) test whether the UAVs' remaining routes, on heading-aware legs, can cover
+//! the unserved locations before it. They are built once the cheaper bounds have left
+//! [`routes_after`](crate::OracleOptions::routes_after) completions below the incumbent, so
+//! small searches do not pay for them; building them is not interrupted by a time limit (about
+//! a second at 12 locations, milliseconds at 8).
+//!
 //! For the coalition-time objective only the prefix's sum is used (a waiting UAV moves, so its
 //! coalition's length has no simple bound).
 
-use std::cell::RefCell;
+use super::routes::RouteTables;
+use std::cell::{Cell, OnceCell, RefCell};
 use rustc_hash::FxHashMap;
-use uav_coalitions::coalition::covers;
+use uav_coalitions::coalition::{covers, fewest_members};
 use uav_coalitions::flight::SearchRule;
 use uav_coalitions::geometry::shortest_distance_to_point;
 use uav_coalitions::plan::{PlanSimulator, PlannedUav};
@@ -45,14 +66,36 @@ pub struct CompletionBound<'s> {
     scenario: &'s Scenario,
     search: SearchRule,
     arrivals: RefCell<FxHashMap<ArrivalKey, Arrival>>,
+    /// `straight[a · M + b]`: |ab| / v, the least flight from a coalition at a to one at b.
+    straight: Vec<f64>,
+    /// Completions the cheaper parts left below the incumbent so far, and how many before the
+    /// route tables are built.
+    evaluations: Cell<u64>,
+    routes_after: u64,
+    routes: OnceCell<Option<RouteTables>>,
 }
 
 impl<'s> CompletionBound<'s> {
-    pub fn new(scenario: &'s Scenario) -> Self {
+    /// The route tables are built once the cheaper parts have left `routes_after` completions
+    /// below the incumbent (none for never).
+    pub fn new(scenario: &'s Scenario, routes_after: Option<u64>) -> Self {
         CompletionBound {
+            evaluations: Cell::new(0),
+            routes_after: routes_after.unwrap_or(u64::MAX),
+            routes: OnceCell::new(),
             scenario,
             search: SearchRule::for_scenario(scenario),
             arrivals: RefCell::new(FxHashMap::default()),
+            straight: scenario
+                .locations
+                .iter()
+                .flat_map(|a| {
+                    scenario
+                        .locations
+                        .iter()
+                        .map(move |b| (a.position - b.position).norm() / scenario.speed)
+                })
+                .collect(),
         }
     }
 
@@ -101,8 +144,10 @@ impl<'s> CompletionBound<'s> {
     }
 
     /// A lower bound on the objective of every completion of `sim`; infinity when no
-    /// completion can cover the unserved locations. Once the quick bound (free-heading reach)
-    /// reaches `cutoff`, it is returned without the Dubins-longest-path reach.
+    /// completion can cover the unserved locations. Once a part reaches `cutoff` it is
+    /// returned without the parts after it (the quick free-heading reach first, then the
+    /// Dubins-longest-path reach, the stops and the routes); the stops and the routes may
+    /// return `cutoff` itself, meaning "at least `cutoff`".
     pub fn of(&self, sim: &PlanSimulator<'_>, objective: Objective, cutoff: f64) -> f64 {
         let scenario = self.scenario;
         let types = scenario.resource_types();
@@ -124,19 +169,36 @@ impl<'s> CompletionBound<'s> {
             Objective::MissionTime => sim.mission_time(),
             Objective::CoalitionTime => return sim.total_coalition_time(),
         };
-        let quick = self.cover_bound(sim, &unserved, prefix, false);
+        let quick = self.cover_bound(sim, &unserved, &self.reach(sim, &unserved, false), prefix);
         if quick >= cutoff {
             return quick;
         }
-        self.cover_bound(sim, &unserved, prefix, true).max(quick)
+        let reach = self.reach(sim, &unserved, true);
+        let cover = self.cover_bound(sim, &unserved, &reach, prefix).max(quick);
+        if cover >= cutoff {
+            return cover;
+        }
+        let stops = self.stops_bound(sim, &unserved, &reach, cutoff).max(cover);
+        if stops >= cutoff {
+            return stops;
+        }
+        let done = self.evaluations.get();
+        self.evaluations.set(done + 1);
+        if done < self.routes_after {
+            return stops;
+        }
+        match self.routes.get_or_init(|| RouteTables::new(self.scenario)) {
+            Some(routes) if !routes.cover_possible(sim, cutoff) => cutoff,
+            _ => stops,
+        }
     }
 
-    /// The bottleneck-cover bound of the module docs, with or without the DLP reach.
-    fn cover_bound(&self, sim: &PlanSimulator<'_>, unserved: &[usize], prefix: f64, dlp: bool) -> f64 {
+    /// reach[k][a]: UAV k at unserved location a, by a first coalition or after another one
+    /// (module docs), with or without the DLP reach.
+    fn reach(&self, sim: &PlanSimulator<'_>, unserved: &[usize], dlp: bool) -> Vec<Vec<f64>> {
         let scenario = self.scenario;
         let v = scenario.speed;
-        // reach[k][a]: UAV k at unserved location a, by a first coalition or after another one.
-        let reach: Vec<Vec<f64>> = sim
+        sim
             .uavs()
             .iter()
             .map(|u| {
@@ -159,7 +221,18 @@ impl<'s> CompletionBound<'s> {
                     })
                     .collect()
             })
-            .collect();
+            .collect()
+    }
+
+    /// The bottleneck-cover bound of the module docs on `reach` (of [`Self::reach`]).
+    fn cover_bound(
+        &self,
+        sim: &PlanSimulator<'_>,
+        unserved: &[usize],
+        reach: &[Vec<f64>],
+        prefix: f64,
+    ) -> f64 {
+        let scenario = self.scenario;
         let mut bound = prefix;
         let mut order: Vec<usize> = Vec::with_capacity(sim.uavs().len());
         for (a, &j) in unserved.iter().enumerate() {
@@ -187,6 +260,86 @@ impl<'s> CompletionBound<'s> {
         }
         bound
     }
+
+    /// The stops bound of the module docs on the DLP `reach`; `cutoff` when at most N − 1 stops
+    /// can come before it.
+    fn stops_bound(
+        &self,
+        sim: &PlanSimulator<'_>,
+        unserved: &[usize],
+        reach: &[Vec<f64>],
+        cutoff: f64,
+    ) -> f64 {
+        let scenario = self.scenario;
+        let m = scenario.locations.len();
+        let holdings = (0..sim.uavs().len()).map(|k| sim.remaining(k));
+        let mut needed = 0;
+        for &j in unserved {
+            match fewest_members(&scenario.locations[j].requirement, holdings.clone()) {
+                Some(members) => needed += members,
+                None => return f64::INFINITY,
+            }
+        }
+        let requirements: Vec<&[u32]> = unserved
+            .iter()
+            .map(|&j| scenario.locations[j].requirement.as_slice())
+            .collect();
+        let types = scenario.resource_types();
+        let required: Vec<bool> = (0..types)
+            .map(|t| requirements.iter().any(|r| r[t] > 0))
+            .collect();
+        let free_stops = requirements.iter().filter(|r| r.iter().all(|&x| x == 0)).count();
+        if needed == 0 {
+            return f64::NEG_INFINITY; // nothing left to serve
+        }
+        let mut stops: Vec<f64> = Vec::new();
+        let (mut chains, mut next, mut serves) = (Vec::new(), Vec::new(), Vec::new());
+        for (k, reach) in reach.iter().enumerate() {
+            let held = sim.remaining(k);
+            serves.clear();
+            serves.extend((0..unserved.len()).filter(|&a| {
+                requirements[a].iter().all(|&r| r == 0)
+                    || requirements[a].iter().zip(held).any(|(&r, &h)| r > 0 && h > 0)
+            }));
+            let units: u64 = (0..types)
+                .filter(|&t| required[t])
+                .map(|t| u64::from(held[t]))
+                .sum();
+            let most = serves.len().min((units as usize).saturating_add(free_stops));
+            chains.clear();
+            chains.extend(serves.iter().map(|&a| reach[a]));
+            // chains[i]: W at this step ending at serves[i]; the running maximum is W_k(d).
+            let mut floor = f64::NEG_INFINITY;
+            for step in 0..most {
+                let least = chains.iter().copied().fold(f64::INFINITY, f64::min);
+                floor = floor.max(least);
+                if floor >= cutoff {
+                    break; // this and every later stop are at or above the incumbent
+                }
+                stops.push(floor);
+                if step + 1 == most {
+                    break;
+                }
+                next.clear();
+                next.extend(serves.iter().enumerate().map(|(bi, &b)| {
+                    serves
+                        .iter()
+                        .enumerate()
+                        .filter(|&(ai, _)| ai != bi)
+                        .fold(f64::INFINITY, |best, (ai, &a)| {
+                            let leg = self.straight[unserved[a] * m + unserved[b]];
+                            best.min(shaded(chains[ai] + leg))
+                        })
+                }));
+                std::mem::swap(&mut chains, &mut next);
+            }
+        }
+        if stops.len() < needed {
+            return cutoff; // the N-th least stop is at or above the incumbent
+        }
+        let (_, nth, _) = stops.select_nth_unstable_by(needed - 1, f64::total_cmp);
+        *nth
+    }
 }
 
 #[cfg(test)]
@@ -210,7 +363,7 @@ mod tests {
             let s = generate(&GeneratorSettings::new(n, m).unwrap(), seed).unwrap();
             let result = plain.search(&s, Objective::MissionTime, None).unwrap();
             let plan = result.plan.unwrap();
-            let bound = CompletionBound::new(&s);
+            let bound = CompletionBound::new(&s, Some(0));
             let mut sim = PlanSimulator::new(&s).unwrap();
             assert!(bound.of(&sim, Objective::MissionTime, f64::INFINITY) <= result.value + 1e-9);
             for c in &plan.coalitions {

@@ -8,8 +8,10 @@
 //!   with the smaller location first is explored;
 //! - **branch and bound** ([`CompletionBound`]): a prefix's arrivals are final, and every
 //!   unserved location still needs a covering coalition whose members can be there no earlier
-//!   than their Dubins-longest-path reach (mission-time objective; for coalition time only the
-//!   prefix's sum is used, since waiting UAVs move);
+//!   than their Dubins-longest-path reach; the UAVs can make only so many stops in turn before
+//!   the incumbent, and their remaining routes on heading-aware legs must cover the rest
+//!   (mission-time objective; for coalition time only the prefix's sum is used, since waiting
+//!   UAVs move);
 //! - **a warm start**: the plan of a short ALNS run ([`WARM_START_FORMATIONS`]) is the first
 //!   incumbent (only a value to beat; the search still proves it or finds better), and with the
 //!   mission-time objective the search stops at once when the incumbent meets the model-aware
@@ -24,6 +26,7 @@
 //! beat the oracle (a negative gap). The lower bounds of [`crate::bound`] hold for every mission.
 
 mod completion;
+mod routes;
 pub use completion::CompletionBound;
 
 use crate::bound::{lower_bound, BoundMethod};
@@ -49,6 +52,10 @@ crate::solver_options! {
         pub prune: bool = true,
         /// Start from ALNS's plan as the incumbent (with `prune`); off only to check it.
         pub warm_start: bool = true,
+        /// Completions the cheaper bounds leave below the incumbent before the route tables are
+        /// built (with `prune`; they cost about 2^M · M² · S² steps once, S = M + 15 heading
+        /// states, and up to about 21 MB at 12 locations); none for never.
+        pub routes_after: Option<u64> = Some(5_000),
     }
 }
 
@@ -144,7 +151,7 @@ impl Oracle {
             interrupted: false,
             context,
             started: Instant::now(),
-            completion: CompletionBound::new(scenario),
+            completion: CompletionBound::new(scenario, self.options.routes_after),
         };
         if self.options.prune && self.options.warm_start {
             let incumbent = Alns::new(AlnsOptions {

@@ -3,6 +3,7 @@
 //! ([`stops_feasible`]); the argument is in the parent module's docs.
 
 use good_lp::{constraint, variable, Expression, ProblemVariables, Solution, SolverModel};
+use uav_coalitions::coalition::fewest_members;
 use uav_coalitions::legs::LegBounds;
 use uav_coalitions::Scenario;
 
@@ -80,26 +81,10 @@ pub(super) fn stops_feasible(scenario: &Scenario, stops: &[usize]) -> bool {
 /// whose largest capacities of that type reach the requirement (1 for a location requiring
 /// nothing); `None` when all the UAVs together cannot.
 pub(super) fn members_needed(scenario: &Scenario, j: usize) -> Option<usize> {
-    let requirement = &scenario.locations[j].requirement;
-    let mut needed = 1;
-    for (c, &r) in requirement.iter().enumerate() {
-        if r == 0 {
-            continue;
-        }
-        let mut capacities: Vec<u64> = scenario
-            .uavs
-            .iter()
-            .map(|u| u64::from(u.capacity[c]))
-            .collect();
-        capacities.sort_unstable_by(|a, b| b.cmp(a));
-        let mut sum = 0;
-        let count = capacities.iter().position(|&capacity| {
-            sum += capacity;
-            sum >= u64::from(r)
-        })?;
-        needed = needed.max(count + 1);
-    }
-    Some(needed)
+    fewest_members(
+        &scenario.locations[j].requirement,
+        scenario.uavs.iter().map(|u| u.capacity.as_slice()),
+    )
 }
 
 /// Least chain of `q` arrivals, q = 1..=|U_k|, over walks of locations in `serves`, up to the
