@@ -237,15 +237,8 @@ impl<'s> CompletionBound<'s> {
         let mut order: Vec<usize> = Vec::with_capacity(sim.uavs().len());
         for (a, &j) in unserved.iter().enumerate() {
             let requirement = &scenario.locations[j].requirement;
-            let needs_any = requirement.iter().any(|&r| r > 0);
             order.clear();
-            order.extend((0..sim.uavs().len()).filter(|&k| {
-                !needs_any
-                    || requirement
-                        .iter()
-                        .zip(sim.remaining(k).iter())
-                        .any(|(&r, &h)| r > 0 && h > 0)
-            }));
+            order.extend((0..sim.uavs().len()).filter(|&k| can_give(requirement, sim.remaining(k))));
             order.sort_by(|&x, &y| reach[x][a].total_cmp(&reach[y][a]));
             // The first prefix of that order that covers j: its last member's reach.
             let mut earliest = f64::INFINITY;
@@ -297,10 +290,7 @@ impl<'s> CompletionBound<'s> {
         for (k, reach) in reach.iter().enumerate() {
             let held = sim.remaining(k);
             serves.clear();
-            serves.extend((0..unserved.len()).filter(|&a| {
-                requirements[a].iter().all(|&r| r == 0)
-                    || requirements[a].iter().zip(held).any(|(&r, &h)| r > 0 && h > 0)
-            }));
+            serves.extend((0..unserved.len()).filter(|&a| can_give(requirements[a], held)));
             let units: u64 = (0..types)
                 .filter(|&t| required[t])
                 .map(|t| u64::from(held[t]))
@@ -340,6 +330,13 @@ impl<'s> CompletionBound<'s> {
         let (_, nth, _) = stops.select_nth_unstable_by(needed - 1, f64::total_cmp);
         *nth
     }
+}
+
+/// Whether a UAV holding `held` can be a member that gives something where `requirement` is
+/// asked (any member can where nothing is).
+fn can_give(requirement: &[u32], held: &[u32]) -> bool {
+    requirement.iter().all(|&r| r == 0)
+        || requirement.iter().zip(held).any(|(&r, &h)| r > 0 && h > 0)
 }
 
 #[cfg(test)]
