@@ -30,6 +30,9 @@ pub struct LegBounds {
     legs: Vec<f64>,
     /// First legs by `[(k·M + j)·S + b]`.
     first: Vec<f64>,
+    /// The headings of each location's exact states, by `[i·(M − 1) + t]` (the same at every
+    /// level), so that [`LegBounds::state_of`] computes no bearing.
+    exact_headings: Vec<(f64, f64)>,
 }
 
 /// The headings of state `state` at location `i` (module docs of [`LegBounds`]), and whether
@@ -91,11 +94,16 @@ impl LegBounds {
             }
             count *= 2;
         }
+        let exact_headings = (0..m)
+            .flat_map(|i| (0..m.saturating_sub(1)).map(move |t| (i, t)))
+            .map(|(i, t)| state_headings(scenario, intervals, i, intervals.count() + t).0)
+            .collect();
         Ok(LegBounds {
             intervals,
             locations: m,
             legs,
             first,
+            exact_headings,
         })
     }
 
@@ -108,16 +116,16 @@ impl LegBounds {
         self.intervals.count() + self.locations.saturating_sub(1)
     }
 
-    /// The state a UAV at location `i` with `heading` is in.
-    pub fn state_of(&self, scenario: &Scenario, i: usize, heading: f64) -> usize {
+    /// The state a UAV at location `i` with `heading` is in: the first exact state whose
+    /// headings hold it, else its interval.
+    pub fn state_of(&self, i: usize, heading: f64) -> usize {
         let n = self.intervals.count();
-        for t in 0..self.locations.saturating_sub(1) {
-            let (bearing, _) = state_headings(scenario, self.intervals, i, n + t);
-            if contains(bearing, heading) {
-                return n + t;
-            }
+        let others = self.locations.saturating_sub(1);
+        let exact = &self.exact_headings[i * others..(i + 1) * others];
+        match exact.iter().position(|&bearing| contains(bearing, heading)) {
+            Some(t) => n + t,
+            None => self.intervals.index_of(heading),
         }
-        self.intervals.index_of(heading)
     }
 
     /// Seconds at least, from a release at location `i` in heading state `from` to an arrival

@@ -1,5 +1,7 @@
 use super::*;
-use crate::geometry::{dubins_longest_path, dubins_shortest_path, stretch_to_length, Pose};
+use crate::geometry::{
+    angle_of, dubins_longest_path, dubins_shortest_path, stretch_to_length, Pose,
+};
 use crate::{generate, GeneratorSettings};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -248,6 +250,41 @@ fn refining_the_intervals_never_lowers_a_leg() {
                         assert!(fine.first_time(k, j, a) >= coarse.first_time(k, j, parent(a)));
                     }
                 }
+            }
+        }
+    }
+}
+
+#[test]
+fn a_heading_at_a_bearing_is_in_its_exact_state_and_others_in_their_interval() {
+    let scenario = generate(&GeneratorSettings::new(2, 5).unwrap(), 11).unwrap();
+    let legs = LegBounds::new(&scenario, HeadingIntervals::new(16).unwrap()).unwrap();
+    let n = legs.intervals().count();
+    for i in 0..5 {
+        let from = scenario.locations[i].position;
+        for (t, other) in (0..5).filter(|&j| j != i).enumerate() {
+            let bearing = angle_of(scenario.locations[other].position - from);
+            let state = legs.state_of(i, bearing);
+            // The bearing's own exact state, or an earlier one at the same bearing (collinear).
+            assert!(state >= n && state <= n + t, "{i} → {other}: state {state}");
+            // A rounding unit either side stays within the exact state's margin.
+            for near in [bearing.next_up(), bearing.next_down()] {
+                assert!(legs.state_of(i, near) >= n, "{i} → {other} at {near}");
+            }
+        }
+        // The middle of each interval, if it points at no location, is in that interval.
+        for q in 0..n {
+            let (low, high) = legs.intervals().interval(q);
+            let middle = 0.5 * (low + high);
+            let points = (0..5).filter(|&j| j != i).any(|j| {
+                let bearing = angle_of(scenario.locations[j].position - from);
+                (bearing - middle)
+                    .rem_euclid(2.0 * PI)
+                    .min((middle - bearing).rem_euclid(2.0 * PI))
+                    < 1e-6
+            });
+            if !points {
+                assert_eq!(legs.state_of(i, middle), q, "{i}: interval {q}");
             }
         }
     }

@@ -30,7 +30,8 @@
 //! the unserved locations before it. They are built once the cheaper bounds have left
 //! [`routes_after`](crate::OracleOptions::routes_after) completions below the incumbent, so
 //! small searches do not pay for them; building them is not interrupted by a time limit (about
-//! a second at 12 locations, milliseconds at 8).
+//! about 1.1 s at 12 locations, 0.35 s at 10 and 0.25 s at 8 on
+//! this project's machine).
 //!
 //! For the coalition-time objective only the prefix's sum is used (a waiting UAV moves, so its
 //! coalition's length has no simple bound).
@@ -49,15 +50,17 @@ use uav_coalitions::{Objective, Scenario};
 /// looser, and it is computed for every new UAV state the search creates.
 const ARRIVAL_INTERVALS: usize = 16;
 
-/// UAV states × locations remembered (about 80 bytes each).
+/// UAV states × locations remembered (about 40 bytes each, in rows of one UAV state).
 const MEMO_ENTRIES: usize = 2_000_000;
 
-/// A UAV state and a location: free time, pose (bit patterns) and the location's index.
-type ArrivalKey = (u64, u64, u64, u64, usize);
+/// A UAV state: free time and pose (bit patterns).
+type StateKey = (u64, u64, u64, u64);
 
-/// The memo of one UAV state and location: the quick reach, and the DLP reach once computed.
+/// The memo of one UAV state and location: the quick reach and the DLP reach, each once
+/// computed.
+#[derive(Debug, Clone, Copy, Default)]
 struct Arrival {
-    shortest: f64,
+    shortest: Option<f64>,
     dlp: Option<f64>,
 }
 
@@ -65,7 +68,8 @@ struct Arrival {
 pub struct CompletionBound<'s> {
     scenario: &'s Scenario,
     search: SearchRule,
-    arrivals: RefCell<FxHashMap<ArrivalKey, Arrival>>,
+    /// By UAV state, one entry per location.
+    arrivals: RefCell<FxHashMap<StateKey, Vec<Arrival>>>,
     /// `straight[a · M + b]`: |ab| / v, the least flight from a coalition at a to one at b.
     straight: Vec<f64>,
     /// Completions the cheaper parts left below the incumbent so far, and how many before the
@@ -103,32 +107,56 @@ impl<'s> CompletionBound<'s> {
     /// state; module docs): the free-heading shortest flight without `dlp`, the larger of that
     /// and the Dubins-longest-path reach with it.
     pub(super) fn first_arrival(&self, u: &PlannedUav, j: usize, dlp: bool) -> f64 {
-        let s = self.scenario;
+        self.with_arrivals(u, |row| self.arrival_in(row, u, j, dlp))
+    }
+
+    /// [`Self::first_arrival`] of `u` at every location in `locations`, into `out`.
+    pub(super) fn first_arrivals(
+        &self,
+        u: &PlannedUav,
+        locations: &[usize],
+        dlp: bool,
+        out: &mut Vec<f64>,
+    ) {
+        self.with_arrivals(u, |row| {
+            out.clear();
+            out.extend(locations.iter().map(|&j| self.arrival_in(row, u, j, dlp)));
+        });
+    }
+
+    /// Calls `f` with the memo row of `u`'s state (one lookup for every location).
+    fn with_arrivals<R>(&self, u: &PlannedUav, f: impl FnOnce(&mut [Arrival]) -> R) -> R {
         let p = &u.pose;
-        let target = &s.locations[j].position;
         let key = (
             u.free_at.to_bits(),
             p.position.x.to_bits(),
             p.position.y.to_bits(),
             p.heading.to_bits(),
-            j,
         );
+        let m = self.scenario.locations.len();
         let mut memo = self.arrivals.borrow_mut();
-        if memo.len() >= MEMO_ENTRIES {
+        if memo.len() * m >= MEMO_ENTRIES {
             memo.clear(); // bounded memory; the values are recomputed on demand
         }
-        let entry = memo.entry(key).or_insert_with(|| Arrival {
-            shortest: shaded(
+        f(memo.entry(key).or_insert_with(|| vec![Arrival::default(); m]))
+    }
+
+    /// The entry of [`Self::first_arrival`] in `u`'s memo row, computed once.
+    fn arrival_in(&self, row: &mut [Arrival], u: &PlannedUav, j: usize, dlp: bool) -> f64 {
+        let s = self.scenario;
+        let p = &u.pose;
+        let target = &s.locations[j].position;
+        let entry = &mut row[j];
+        let shortest = *entry.shortest.get_or_insert_with(|| {
+            shaded(
                 u.free_at
                     + shortest_distance_to_point(p, target, s.min_turn_radius).unwrap_or(0.0)
                         / s.speed,
-            ),
-            dlp: None,
+            )
         });
         if !dlp {
-            return entry.shortest;
+            return shortest;
         }
-        let shortest = entry.shortest;
         *entry.dlp.get_or_insert_with(|| {
             earliest_arrival_bound_within(
                 &self.search,
@@ -202,8 +230,8 @@ impl<'s> CompletionBound<'s> {
             .uavs()
             .iter()
             .map(|u| {
-                let first: Vec<f64> =
-                    unserved.iter().map(|&j| self.first_arrival(u, j, dlp)).collect();
+                let mut first = Vec::with_capacity(unserved.len());
+                self.first_arrivals(u, unserved, dlp, &mut first);
                 if !dlp {
                     // The free-heading reach needs no chains: a flight via another location is a
                     // flight from the same pose, no shorter than the shortest one.

@@ -53,8 +53,8 @@ crate::solver_options! {
         /// Start from ALNS's plan as the incumbent (with `prune`); off only to check it.
         pub warm_start: bool = true,
         /// Completions the cheaper bounds leave below the incumbent before the route tables are
-        /// built (with `prune`; they cost about 2^M · M² · S² steps once, S = M + 15 heading
-        /// states, and up to about 21 MB at 12 locations); none for never.
+        /// built (with `prune`; they cost about 2^M · M² · S² steps once, S = M + 31 heading
+        /// states, and up to about 35 MB at 12 locations); none for never.
         pub routes_after: Option<u64> = Some(5_000),
     }
 }
@@ -305,10 +305,21 @@ impl Search<'_> {
         let prune = self.options.prune;
         let mission_time = self.objective == Objective::MissionTime;
         let mut children = Vec::new();
+        // The incumbent does not change while children are generated.
+        let cutoff = self.best_value - TIE;
         for (j, l) in scenario.locations.iter().enumerate() {
             if sim.is_served(j) {
                 continue;
             }
+            // The UAVs that cannot be at j in time: no coalition with one of them need form.
+            let late: u32 = if prune && mission_time {
+                (0..n)
+                    .filter(|&k| self.completion.first_arrival(&sim.uavs()[k], j, true) >= cutoff)
+                    .map(|k| 1u32 << k)
+                    .sum()
+            } else {
+                0
+            };
             for mask in 1u32..(1u32 << n) {
                 if self.out_of_time() {
                     return;
@@ -327,14 +338,7 @@ impl Search<'_> {
                 ) {
                     continue;
                 }
-                // The incumbent does not change while children are generated.
-                let cutoff = self.best_value - TIE;
-                if prune
-                    && mission_time
-                    && members.iter().any(|&k| {
-                        self.completion.first_arrival(&sim.uavs()[k], j, true) >= cutoff
-                    })
-                {
+                if mask & late != 0 {
                     continue; // a member cannot be there in time: no need to form it
                 }
                 if self.out_of_budget() {
