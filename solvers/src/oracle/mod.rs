@@ -3,9 +3,13 @@
 //! resources left by the coalitions before it), for small full-knowledge instances.
 //!
 //! Depth-first search with prunings that keep it exact:
-//! - **partial-order reduction**: adjacent coalitions with disjoint members commute (their
-//!   formation instants depend only on their own members), so of the two orders only the one
-//!   with the smaller location first is explored;
+//! - **partial-order reduction**: coalitions with disjoint members commute (their formations
+//!   depend only on their own members' states), so the plans that differ only by such swaps
+//!   are one trace, and only its lexicographic normal form (by location) is explored: a
+//!   coalition never follows one at a larger location when every coalition from that one on
+//!   has members disjoint from its own (the normal form of Anisimov and Knuth, unique for
+//!   every trace; the swap to the front gives a plan smaller in that order, so the plan
+//!   explored instead);
 //! - **branch and bound** ([`CompletionBound`]): a prefix's arrivals are final, and every
 //!   unserved location still needs a covering coalition whose members can be there no earlier
 //!   than their Dubins-longest-path reach; the UAVs can make only so many stops in turn before
@@ -15,7 +19,9 @@
 //! - **a warm start**: the plan of a short ALNS run ([`WARM_START_FORMATIONS`]) is the first
 //!   incumbent (only a value to beat; the search still proves it or finds better), and with the
 //!   mission-time objective the search stops at once when the incumbent meets the model-aware
-//!   lower bound ([`crate::bound`]).
+//!   lower bound ([`crate::bound`]); a long search runs it again with the next seed each time
+//!   the coalitions previewed double from [`RESTART_AFTER`], and a better plan becomes the
+//!   incumbent.
 //!
 //! A budget of previewed coalitions (and optionally seconds) turns an unfinished search into
 //! `budget-exceeded` with the best plan found.
@@ -84,20 +90,38 @@ pub struct OracleResult {
     pub interrupted: bool,
     /// Coalitions previewed.
     pub plans: u64,
+    /// ALNS runs whose plans were offered as incumbents (the warm start and its restarts).
+    pub warm_starts: u64,
 }
 
 /// The oracle as a [`Solver`]. Needs full knowledge.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct Oracle {
     options: OracleOptions,
+    /// [`RESTART_AFTER`], but for tests that make every search restart.
+    restart_after: u64,
+}
+
+impl Default for Oracle {
+    fn default() -> Self {
+        Oracle::with(OracleOptions::default())
+    }
 }
 
 impl Oracle {
     pub const NAME: &'static str = "oracle";
 
+    /// The oracle with `options` (checked by the caller).
+    fn with(options: OracleOptions) -> Self {
+        Oracle {
+            options,
+            restart_after: RESTART_AFTER,
+        }
+    }
+
     pub fn new(options: OracleOptions) -> Result<Self, ParameterError> {
         options.validate()?;
-        Ok(Oracle { options })
+        Ok(Oracle::with(options))
     }
 
     /// Search the plan space, within the options' budget and `time_limit`.
@@ -152,30 +176,13 @@ impl Oracle {
             context,
             started: Instant::now(),
             completion: CompletionBound::new(scenario, self.options.routes_after),
+            next_restart: self.restart_after,
+            warm_starts: 0,
+            failure: None,
         };
         if self.options.prune && self.options.warm_start {
-            let incumbent = Alns::new(AlnsOptions {
-                formations: WARM_START_FORMATIONS,
-                ..AlnsOptions::default()
-            })
-            .map_err(|e| SolveError::InvalidParameter {
-                parameter: format!("warm start: alns.{}", e.parameter),
-                reason: e.reason,
-            })?
-            // Within the oracle's own limit, on the oracle's clock (started above).
-            .search_in(
-                scenario,
-                &SolveContext {
-                    progress: None,
-                    ..context.with_time_limit(search.time_limit).with_seed(0)
-                },
-            )?;
-            if incumbent.plan.coalitions.len() == scenario.locations.len() {
-                search.best_value = incumbent.value;
-                search.best_plan = Some(incumbent.plan);
-                // The warm start is the first incumbent: a trace starts with it.
-                search.progress(search.started.elapsed(), true);
-            }
+            // The warm start is the first incumbent: a trace starts with it.
+            search.warm_start(scenario, 0)?;
         }
         let proven_at_root = self.options.prune
             && objective == Objective::MissionTime
@@ -188,7 +195,10 @@ impl Oracle {
                 .mission_time
                 .is_some_and(|b| search.best_value <= b + TIE);
         if !proven_at_root {
-            search.dfs(&start, None);
+            search.dfs(&start, &mut Vec::new());
+            if let Some(error) = search.failure.take() {
+                return Err(error);
+            }
         }
         Ok(OracleResult {
             plan: search.best_plan,
@@ -196,6 +206,7 @@ impl Oracle {
             finished: !search.exhausted,
             interrupted: search.interrupted,
             plans: search.plans,
+            warm_starts: search.warm_starts,
         })
     }
 }
@@ -216,6 +227,12 @@ struct Search<'o> {
     context: &'o SolveContext,
     started: Instant,
     completion: CompletionBound<'o>,
+    /// Coalitions previewed at which the next warm start runs ([`RESTART_AFTER`]), and how
+    /// many have run.
+    next_restart: u64,
+    warm_starts: u64,
+    /// An error of a warm start during the search (which then stops and returns it).
+    failure: Option<SolveError>,
 }
 
 /// Most UAVs the oracle accepts: it enumerates member subsets (2^N per location and node), and
@@ -225,6 +242,12 @@ pub const MAX_UAVS: usize = 24;
 /// The warm start's ALNS budget in coalitions formed: a tenth of ALNS's default, since the
 /// incumbent only has to be good enough to prune, and the search proves the rest.
 pub const WARM_START_FORMATIONS: u64 = 50_000;
+
+/// Coalitions previewed before the search runs the warm start again with the next seed, and
+/// again each time that count doubles: a long search is one whose incumbent prunes too little,
+/// and ALNS's runs differ by seed (each takes a fraction of a second; the plan is only a value
+/// to beat).
+pub const RESTART_AFTER: u64 = 100_000;
 
 /// Formations remembered across the search: the same coalition from the same member states recurs
 /// in many branches (the cache is exact, see [`PlanSimulator::with_formation_cache`]).
@@ -289,8 +312,42 @@ impl Search<'_> {
         });
     }
 
-    /// `last`: the location and member mask of the plan's last coalition.
-    fn dfs(&mut self, sim: &PlanSimulator<'_>, last: Option<(usize, u32)>) {
+    /// A short ALNS run ([`WARM_START_FORMATIONS`]) with `seed`, within what is left of the
+    /// oracle's limit: its plan becomes the incumbent if it is complete and better.
+    fn warm_start(&mut self, scenario: &Scenario, seed: u64) -> Result<(), SolveError> {
+        let elapsed = self.started.elapsed();
+        let left = self.time_limit.map(|limit| limit.saturating_sub(elapsed));
+        if left.is_some_and(|left| left.is_zero()) {
+            return Ok(());
+        }
+        self.warm_starts += 1;
+        let incumbent = Alns::new(AlnsOptions {
+            formations: WARM_START_FORMATIONS,
+            ..AlnsOptions::default()
+        })
+        .map_err(|e| SolveError::InvalidParameter {
+            parameter: format!("warm start: alns.{}", e.parameter),
+            reason: e.reason,
+        })?
+        .search_in(
+            scenario,
+            &SolveContext {
+                progress: None,
+                ..self.context.with_time_limit(left).with_seed(seed)
+            },
+        )?;
+        if incumbent.plan.coalitions.len() == scenario.locations.len()
+            && (self.best_plan.is_none() || incumbent.value < self.best_value - TIE)
+        {
+            self.best_value = incumbent.value;
+            self.best_plan = Some(incumbent.plan);
+            self.progress(self.started.elapsed(), true);
+        }
+        Ok(())
+    }
+
+    /// `history`: the location and member mask of each coalition of the plan, in order.
+    fn dfs(&mut self, sim: &PlanSimulator<'_>, history: &mut Vec<(usize, u32)>) {
         if sim.all_served() {
             let value = objective_value(sim, self.objective);
             if value < self.best_value - TIE || self.best_plan.is_none() {
@@ -303,6 +360,14 @@ impl Search<'_> {
         let scenario = sim.scenario();
         let n = scenario.uavs.len();
         let prune = self.options.prune;
+        if prune && self.options.warm_start && self.plans >= self.next_restart {
+            self.next_restart = self.next_restart.saturating_mul(2);
+            if let Err(error) = self.warm_start(scenario, self.warm_starts) {
+                self.failure = Some(error);
+                self.exhausted = true;
+                return;
+            }
+        }
         let mission_time = self.objective == Objective::MissionTime;
         let mut children = Vec::new();
         // The incumbent does not change while children are generated.
@@ -324,12 +389,14 @@ impl Search<'_> {
                 if self.out_of_time() {
                     return;
                 }
-                if prune {
-                    if let Some((last_location, last_mask)) = last {
-                        if mask & last_mask == 0 && j < last_location {
-                            continue; // the commuted order is explored instead
-                        }
-                    }
+                if prune
+                    && history
+                        .iter()
+                        .rev()
+                        .take_while(|&&(_, earlier)| earlier & mask == 0)
+                        .any(|&(location, _)| j < location)
+                {
+                    continue; // the order with j earlier is explored instead (module docs)
                 }
                 let members: Vec<usize> = (0..n).filter(|&k| mask & (1 << k) != 0).collect();
                 if !covers(
@@ -373,7 +440,9 @@ impl Search<'_> {
             if prune && key >= self.best_value - TIE {
                 continue;
             }
-            self.dfs(&child, Some((j, mask)));
+            history.push((j, mask));
+            self.dfs(&child, history);
+            history.pop();
             if self.exhausted {
                 return;
             }
@@ -391,7 +460,7 @@ pub fn descriptor() -> SolverDescriptor {
             needs_full_knowledge: true,
             seeded: false,
         },
-        |options: OracleOptions| Box::new(Oracle { options }),
+        |options: OracleOptions| Box::new(Oracle::with(options)),
     )
 }
 
@@ -480,6 +549,44 @@ mod tests {
                     cold.value
                 );
             }
+        }
+    }
+
+    #[test]
+    fn warm_starts_at_every_node_change_the_work_not_the_optimum() {
+        let plain = Oracle::new(OracleOptions {
+            prune: false,
+            max_plans: None,
+            ..OracleOptions::default()
+        })
+        .unwrap();
+        for seed in 0..12 {
+            let (n, m) = [(2, 4), (2, 5), (3, 4)][(seed % 3) as usize];
+            let s = generate(&GeneratorSettings::new(n, m).unwrap(), 40 + seed).unwrap();
+            let optimum = plain.search(&s, Objective::MissionTime, None).unwrap();
+            // From the second node on, a run with the next seed at every node.
+            let restarting = Oracle {
+                restart_after: 1,
+                ..Oracle::default()
+            };
+            let found = restarting.search(&s, Objective::MissionTime, None).unwrap();
+            assert!(found.finished);
+            assert!(
+                (found.value - optimum.value).abs() <= 1e-9 * optimum.value,
+                "seed {seed}: {} vs plain {}",
+                found.value,
+                optimum.value
+            );
+            // One run per doubling of the coalitions previewed, from the first.
+            let doublings = u64::BITS - found.plans.leading_zeros();
+            assert!(
+                found.warm_starts >= 2 && found.warm_starts <= 1 + u64::from(doublings),
+                "seed {seed}: {} warm starts after {} plans",
+                found.warm_starts,
+                found.plans
+            );
+            let once = Oracle::default().search(&s, Objective::MissionTime, None).unwrap();
+            assert_eq!(once.warm_starts, 1, "seed {seed}: a small search restarts no ALNS");
         }
     }
 
