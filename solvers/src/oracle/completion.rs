@@ -370,19 +370,13 @@ fn can_give(requirement: &[u32], held: &[u32]) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{Oracle, OracleOptions};
     use uav_coalitions::{generate, GeneratorSettings};
 
     /// Along the optimal plan of plain enumeration (no pruning), every prefix's completion bound
     /// is at most the optimum, and the full plan's bound is its value.
     #[test]
     fn never_above_the_optimum_along_the_optimal_plan() {
-        let plain = Oracle::new(OracleOptions {
-            prune: false,
-            max_plans: None,
-            ..OracleOptions::default()
-        })
-        .unwrap();
+        let plain = crate::oracle::plain_enumeration();
         for seed in 0..60 {
             let (n, m) = [(3, 3), (4, 3), (3, 4)][(seed % 3) as usize];
             let s = generate(&GeneratorSettings::new(n, m).unwrap(), seed).unwrap();

@@ -102,6 +102,17 @@ pub struct Oracle {
     restart_after: u64,
 }
 
+/// Plain enumeration (no pruning, no plan budget): the reference the tests hold the pruned
+/// search to.
+#[cfg(test)]
+pub(crate) fn plain_enumeration() -> Oracle {
+    Oracle::with(OracleOptions {
+        prune: false,
+        max_plans: None,
+        ..OracleOptions::default()
+    })
+}
+
 impl Default for Oracle {
     fn default() -> Self {
         Oracle::with(OracleOptions::default())
@@ -505,13 +516,8 @@ mod tests {
             let s = generate(&settings, seed).unwrap();
             for objective in Objective::ALL {
                 let pruned = Oracle::default().search(&s, objective, None).unwrap();
-                let plain = Oracle::new(OracleOptions {
-                    prune: false,
-                    max_plans: None,
-                    ..OracleOptions::default()
-                })
-                .unwrap()
-                .search(&s, objective, None)
+                let plain = plain_enumeration()
+                    .search(&s, objective, None)
                 .unwrap();
                 assert!(pruned.finished && plain.finished);
                 assert_eq!(pruned.plan.is_some(), plain.plan.is_some(), "seed {seed}");
@@ -554,12 +560,7 @@ mod tests {
 
     #[test]
     fn warm_starts_at_every_node_change_the_work_not_the_optimum() {
-        let plain = Oracle::new(OracleOptions {
-            prune: false,
-            max_plans: None,
-            ..OracleOptions::default()
-        })
-        .unwrap();
+        let plain = plain_enumeration();
         for seed in 0..12 {
             let (n, m) = [(2, 4), (2, 5), (3, 4)][(seed % 3) as usize];
             let s = generate(&GeneratorSettings::new(n, m).unwrap(), 40 + seed).unwrap();

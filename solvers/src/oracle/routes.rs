@@ -204,13 +204,8 @@ mod tests {
     use uav_coalitions::{generate, GeneratorSettings, Objective};
 
     fn plain(s: &Scenario) -> crate::oracle::OracleResult {
-        Oracle::new(OracleOptions {
-            prune: false,
-            max_plans: None,
-            ..OracleOptions::default()
-        })
-        .unwrap()
-        .search(s, Objective::MissionTime, None)
+        crate::oracle::plain_enumeration()
+            .search(s, Objective::MissionTime, None)
         .unwrap()
     }
 
