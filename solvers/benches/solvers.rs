@@ -29,11 +29,12 @@
 //! - the oracle on 6 × 6, proven optimal: ≤ 10 s per instance (`oracle_6x6`, four instances in
 //!   turn; the mean is what the target is about);
 //! - the oracle where UAVs serve locations in turn, on one instance each (seed 77), proven
-//!   optimal: 5 × 8 and 3 × 10 ≤ 10 s each (`oracle_in_turn`). Measured 1.94–2.03 s and
-//!   5.08–5.44 s with the stops bound and the route tables in the completion bound, 9.3 s and
-//!   19.4 s (single runs of `uavc solve`) before on the same day. On seeds 1–6 (`uavc solve`,
-//!   single runs) 5 × 8 takes 0.6–7.1 s, but 3 × 10 takes 3.2–20.4 s and exceeds the target on
-//!   four of the six (11.7, 11.8, 18.8 and 20.4 s).
+//!   optimal: 5 × 8 and 3 × 10 ≤ 10 s each (`oracle_in_turn`). Measured 1.72–1.92 s and
+//!   3.59–4.40 s with the stops bound and the route tables in the completion bound, the
+//!   lexicographic normal form of commuting coalitions and the warm start run again as a
+//!   search grows; 9.3 s and 19.4 s (single runs of `uavc solve`) before on the same day. On
+//!   seeds 1–8 (`uavc solve`, single runs) 5 × 8 takes 0.6–6.8 s, and 3 × 10 takes 2.2–12.8 s,
+//!   above the target on two of the eight (10.7 and 12.8 s).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
