@@ -18,20 +18,20 @@
 //! completion makes at least N = Σ_j m_j such stops. UAV k can give at j only if it still holds
 //! a type j requires, and it gives at least one unit at each of them, so it makes at most as many
 //! stops as it holds units of the types still required. Its d-th stop is no earlier than W_k(d),
-//! the least chain of d stops at distinct-in-turn locations it can give to (its reach of the
-//! first, then |ab| / v per leg, each sum [`shaded`]) and no earlier than its (d − 1)-th, so the
-//! running maximum of W_k is a bound too. Every stop is at most the mission time T, so at least
-//! N of the values W_k(d) are at most T: T is at least their N-th smallest. A UAV's chains are
-//! not grown once its running maximum reaches the incumbent (no later stop can count below
-//! it), and too few values below the incumbent prove the completion no better than it.
+//! the least chain of d stops at locations it can give to, consecutive ones distinct (its
+//! reach of the first, then |ab| / v per leg, each sum [`shaded`]), and no earlier than its
+//! (d − 1)-th, so the running maximum of W_k is a bound too. Every stop is at most the mission
+//! time T, so at least N of the values W_k(d) are at most T: T is at least their N-th smallest.
+//! A UAV's chains are not grown once its running maximum reaches the incumbent (no later stop
+//! can count below it), and too few values below the incumbent prove the completion no better
+//! than it.
 //!
 //! Where the cheaper bounds leave a completion below the incumbent, the route tables
 //! ([`RouteTables`]) test whether the UAVs' remaining routes, on heading-aware legs, can cover
 //! the unserved locations before it. They are built once the cheaper bounds have left
 //! [`routes_after`](crate::OracleOptions::routes_after) completions below the incumbent, so
 //! small searches do not pay for them; building them is not interrupted by a time limit (about
-//! about 1.1 s at 12 locations, 0.35 s at 10 and 0.25 s at 8 on
-//! this project's machine).
+//! 1.1 s at 12 locations, 0.35 s at 10 and 0.25 s at 8 on this project's machine).
 //!
 //! For the coalition-time objective only the prefix's sum is used (a waiting UAV moves, so its
 //! coalition's length has no simple bound).
