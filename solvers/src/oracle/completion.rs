@@ -301,6 +301,9 @@ impl<'s> CompletionBound<'s> {
                 None => return f64::INFINITY,
             }
         }
+        if needed == 0 {
+            return f64::NEG_INFINITY; // nothing left to serve
+        }
         let requirements: Vec<&[u32]> = unserved
             .iter()
             .map(|&j| scenario.locations[j].requirement.as_slice())
@@ -310,9 +313,6 @@ impl<'s> CompletionBound<'s> {
             .map(|t| requirements.iter().any(|r| r[t] > 0))
             .collect();
         let free_stops = requirements.iter().filter(|r| r.iter().all(|&x| x == 0)).count();
-        if needed == 0 {
-            return f64::NEG_INFINITY; // nothing left to serve
-        }
         let mut stops: Vec<f64> = Vec::new();
         let (mut chains, mut next, mut serves) = (Vec::new(), Vec::new(), Vec::new());
         for (k, reach) in reach.iter().enumerate() {

@@ -559,7 +559,7 @@ mod tests {
     }
 
     #[test]
-    fn warm_starts_at_every_node_change_the_work_not_the_optimum() {
+    fn warm_starts_rerun_as_a_search_grows_and_keep_the_optimum() {
         let plain = plain_enumeration();
         for seed in 0..12 {
             let (n, m) = [(2, 4), (2, 5), (3, 4)][(seed % 3) as usize];

@@ -24,7 +24,7 @@
 //! from c). Sums of at most M + 1 legs are exact to far below [`shaded`]'s margin, which is
 //! applied to each C_k once, after its free time is added.
 
-use crate::bound::route::cover::{covers, Demand};
+use crate::bound::route::cover::{covers, submasks, Demand};
 use std::cell::RefCell;
 use uav_coalitions::legs::{HeadingIntervals, LegBounds};
 use uav_coalitions::plan::PlanSimulator;
@@ -112,13 +112,10 @@ impl RouteTables {
     /// Whether the unserved locations of `sim` can be covered by routes whose every chain is
     /// below `cutoff` (module docs); `false` proves every completion at least `cutoff`.
     pub fn cover_possible(&self, sim: &PlanSimulator<'_>, cutoff: f64) -> bool {
-        let scenario = sim.scenario();
         let m = self.locations;
         let sets = 1usize << m;
-        let open: usize = (0..m)
-            .filter(|&j| !sim.is_served(j))
-            .map(|j| 1usize << j)
-            .sum();
+        let demand = Demand::of_plan(sim);
+        let open = demand.open;
         if open == 0 {
             return true;
         }
@@ -133,39 +130,21 @@ impl RouteTables {
                 }
             };
             let row = &self.chains[origin * sets..(origin + 1) * sets];
-            // The subsets of `open`, then the superset minimum within it.
-            for_each_subset(open, |set| least[set] = shaded(offset + row[set]));
+            // The subsets of `open`, then the superset minimum within it (per bit, in any
+            // order: a pass reads only sets with the bit and writes only sets without it).
+            for set in submasks(open) {
+                least[set] = shaded(offset + row[set]);
+            }
             for bit in (0..m).filter(|&j| open & (1 << j) != 0) {
-                for_each_subset(open & !(1 << bit), |set| {
+                for set in submasks(open & !(1 << bit)) {
                     least[set] = least[set].min(least[set | (1 << bit)]);
-                });
+                }
             }
         }
         let locations: Vec<usize> = (0..m).filter(|&j| open & (1 << j) != 0).collect();
         let serves = vec![locations; self.uavs];
-        let demand = Demand {
-            requirements: scenario
-                .locations
-                .iter()
-                .map(|l| l.requirement.as_slice())
-                .collect(),
-            holdings: (0..self.uavs).map(|k| sim.remaining(k)).collect(),
-            open,
-        };
         // Below the cutoff: at most its predecessor.
         covers(&demand, &within, &serves, cutoff.next_down(), COVER_NODES)
-    }
-}
-
-/// Calls `f` with every subset of `all`.
-fn for_each_subset(all: usize, mut f: impl FnMut(usize)) {
-    let mut set = all;
-    loop {
-        f(set);
-        if set == 0 {
-            return;
-        }
-        set = (set - 1) & all;
     }
 }
 

@@ -1,9 +1,10 @@
 //! The exact route covers' search: each UAV one of its maximal sets of chain at most t
 //! ([`covers`]), the capacities checked exactly as a transportation problem
-//! ([`resources_suffice`]), on
-//! what is to be covered and what the UAVs hold ([`Demand`]: a whole scenario for the bound, a
-//! partial plan's unserved locations and resources left for the oracle).
+//! ([`resources_suffice`]), on what is to be covered and what the UAVs hold ([`Demand`]: a
+//! whole scenario for the bound, a partial plan's unserved locations and resources left for the
+//! oracle).
 
+use uav_coalitions::plan::PlanSimulator;
 use uav_coalitions::Scenario;
 
 /// What a cover must serve and what the UAVs can give: `requirements[j]` of each location,
@@ -31,6 +32,19 @@ impl<'a> Demand<'a> {
                 .map(|u| u.capacity.as_slice())
                 .collect(),
             open: (1usize << scenario.locations.len()) - 1,
+        }
+    }
+
+    /// The unserved locations of `sim`, with the resources its UAVs have left.
+    pub fn of_plan(sim: &'a PlanSimulator<'_>) -> Self {
+        let scenario = sim.scenario();
+        Demand {
+            open: (0..scenario.locations.len())
+                .filter(|&j| !sim.is_served(j))
+                .map(|j| 1usize << j)
+                .sum(),
+            holdings: (0..scenario.uavs.len()).map(|k| sim.remaining(k)).collect(),
+            ..Demand::of_scenario(scenario)
         }
     }
 
@@ -205,7 +219,7 @@ pub(crate) fn covers(
 }
 
 /// The subsets of `all`, in increasing order of their masks.
-fn submasks(all: usize) -> impl Iterator<Item = usize> {
+pub(crate) fn submasks(all: usize) -> impl Iterator<Item = usize> {
     // Each step takes the next larger mask within `all`.
     std::iter::successors(Some(0usize), move |&g| {
         (g != all).then(|| (g.wrapping_sub(all)) & all)
