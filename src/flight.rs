@@ -277,7 +277,13 @@ impl SearchRule {
         let center = Point2::new(pose.position.x - r * sin, pose.position.y + r * cos);
         let start_angle = angle_of(pose.position - center);
         let sweep = self.reentry_angle(&center, start_angle);
-        Piece {
+        // On a wall, heading out along it, the crossing test can lose a re-entry to rounding
+        // (`wall_reentry`); the sweep the geometry gives there stands in for it.
+        let sweep = match self.wall_reentry(pose) {
+            Some((exact, slack)) if sweep.is_none_or(|a| a > exact + slack) => Some(exact),
+            _ => sweep,
+        };
+        let arc = Piece {
             motion: Motion::Arc {
                 center,
                 radius: r,
@@ -288,7 +294,80 @@ impl SearchRule {
             start_time: t,
             end_time: sweep.map_or(f64::INFINITY, |a| t + a * r / self.speed),
             speed: self.speed,
+        };
+        // A turn too short to take any time at `t` would end where it starts, and the flight
+        // would stall there; it turns in no time (by less than a rounding unit of `t` times
+        // speed / r) and flies on along the line it ends on.
+        if let Some(a) = sweep.filter(|_| arc.end_time == t) {
+            let end = arc.motion.pose_after(a * r);
+            if self.inside(&end.position) {
+                let exit = self.exit_distance(&end);
+                if exit > BOUNDARY_TOLERANCE {
+                    return Piece {
+                        motion: Motion::Line {
+                            start: end.position,
+                            heading: end.heading,
+                        },
+                        start_pose: end,
+                        start_time: t,
+                        end_time: t + exit / self.speed,
+                        speed: self.speed,
+                    };
+                }
+            }
         }
+        arc
+    }
+
+    /// The re-entry sweep of the counter-clockwise turn from a UAV on a wall heading out of the
+    /// zone by an angle α, with the slack within which the crossing test's own sweep agrees with
+    /// it; `None` where no wall is so. The turn's circle crosses the wall again after a sweep of
+    /// 2α when it turns back in and 2π − 2α when it turns further out, at the point 2r·sin α
+    /// along the wall ahead of or behind the UAV, and enters the zone there when that point lies
+    /// on the wall (a UAV within the boundary tolerance counts as on it, as everywhere in this
+    /// rule). Taken from the pose, it keeps the crossing that the test computed from the turning
+    /// circle's centre misses when α is small: the centre rounds onto the line r from the wall,
+    /// the crossing becomes a tangency, and the turn would circle for ever, inside the zone when
+    /// it turns back in.
+    fn wall_reentry(&self, pose: &Pose) -> Option<(f64, f64)> {
+        let u = pose.direction();
+        let p = pose.position;
+        let r = self.turn_radius;
+        let walls = [
+            (p.x, self.low, Vector2::new(-1.0, 0.0)),
+            (p.x, self.high, Vector2::new(1.0, 0.0)),
+            (p.y, self.low, Vector2::new(0.0, -1.0)),
+            (p.y, self.high, Vector2::new(0.0, 1.0)),
+        ];
+        let mut best: Option<(f64, f64)> = None;
+        for (coordinate, wall, outward) in walls {
+            let out = u.dot(&outward);
+            if (coordinate - wall).abs() > BOUNDARY_TOLERANCE || out <= 0.0 || out >= 1.0 {
+                continue;
+            }
+            let tangent = u - out * outward;
+            let length = tangent.norm();
+            if length == 0.0 {
+                continue;
+            }
+            let tangent = tangent / length;
+            let turning_in = Vector2::new(-u.y, u.x).dot(&outward) < 0.0;
+            let half = out.asin();
+            let (exact, ahead) = if turning_in {
+                (2.0 * half, 1.0)
+            } else {
+                (TAU - 2.0 * half, -1.0)
+            };
+            let crossing = p + ahead * 2.0 * r * out * tangent;
+            let along = crossing.coords.dot(&tangent.abs());
+            if along < self.low - BOUNDARY_TOLERANCE || along > self.high + BOUNDARY_TOLERANCE {
+                continue;
+            }
+            if best.is_none_or(|(sweep, _)| exact < sweep) {
+                best = Some((exact, half + 1e-12));
+            }
+        }
+        best
     }
 
     /// Distance along the heading to the boundary of the zone, from a point inside it.
@@ -381,74 +460,4 @@ impl SearchRule {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn rule() -> SearchRule {
-        SearchRule {
-            low: 100.0,
-            high: 900.0,
-            turn_radius: 50.0,
-            speed: 10.0,
-        }
-    }
-
-    #[test]
-    fn straight_until_the_boundary_then_turn_back_in() {
-        let r = rule();
-        let p = r.piece_from(&Pose::new(500.0, 500.0, 0.0), 0.0);
-        assert!((p.duration() - 40.0).abs() < 1e-9);
-        let arc = r.piece_from(&p.end_pose(), p.end_time());
-        assert!(matches!(arc.motion, Motion::Arc { .. }));
-        // Heading +x at x = 900 turning left: a half circle brings it back to x = 900 heading −x.
-        assert!(
-            (arc.duration() - PI * 50.0 / 10.0).abs() < 1e-6,
-            "{}",
-            arc.duration()
-        );
-        let back = arc.end_pose();
-        assert!((back.position.x - 900.0).abs() < 1e-6);
-        let line = r.piece_from(&back, arc.end_time());
-        assert!(matches!(line.motion, Motion::Line { .. }));
-    }
-
-    #[test]
-    fn line_detection_is_exact() {
-        let p = Piece::new(
-            Motion::Line {
-                start: Point2::new(0.0, 0.0),
-                heading: 0.0,
-            },
-            5.0,
-            105.0,
-            10.0,
-        );
-        let t = p.first_within(&Point2::new(500.0, 30.0), 50.0).unwrap();
-        // Enters range at x = 500 − 40.
-        assert!((t - (5.0 + 46.0)).abs() < 1e-9);
-        assert!(p.first_within(&Point2::new(500.0, 60.0), 50.0).is_none());
-    }
-
-    #[test]
-    fn arc_detection_is_exact() {
-        for sign in [1.0, -1.0] {
-            let p = Piece::new(
-                Motion::Arc {
-                    center: Point2::new(0.0, 0.0),
-                    radius: 50.0,
-                    start_angle: 0.0,
-                    sign,
-                },
-                0.0,
-                f64::INFINITY,
-                10.0,
-            );
-            let target = Point2::new(0.0, 100.0 * sign);
-            let t = p.first_within(&target, 60.0).unwrap();
-            let d = (p.pose_at(t).position - target).norm();
-            assert!((d - 60.0).abs() < 1e-6, "{d}");
-            // Slightly earlier it was out of range.
-            assert!((p.pose_at(t - 1e-3).position - target).norm() > 60.0);
-        }
-    }
-}
+mod tests;

@@ -28,8 +28,8 @@
 //!    turning the heading by dθ at a fixed position moves c by r dθ and turns α₀ by dθ; at the
 //!    heading line both sides agree (mirror images), so L̃ is continuous. A Lipschitz branch and
 //!    bound ([`lipschitz_floor`]) gives a proven floor;
-//! 3. a *detour*, formed at a pointing instant after the first search piece, a line while i is
-//!    strictly inside the fly zone: the UAV has flown to the exit point x on the zone's
+//! 3. a *detour*, formed after the first search piece (a line while i is strictly inside the
+//!    fly zone), at a pointing instant or not: the UAV has flown to the exit point x on the zone's
 //!    boundary, then at least |xj|, so at least min |ix| + |xj| over the exit points that the
 //!    state's headings can reach (closed form per wall: the rays meet the wall's line in a
 //!    segment, and |ix| + |xj| is convex along it, least at the reflection of j,
@@ -52,18 +52,25 @@
 //!   ≥ 0 and ≥ π − 2), so it is at least πr + |i − (j + 2r n)|, n the unit normal of ψ on either
 //!   side: B′, the distance from i to two arcs of the circle of radius 2r about j
 //!   (`turn_floor`);
-//! - a *turning* leg also pays for the radius its landing needs ([`stretch_floor`]): its circle
-//!   of radius R passes through the formation point and is tangent to the landing line through
-//!   j, so 2R ≥ the formation point's distance to that line, and L(R) ≥ L(r) + π(R − r) (the
-//!   slope L′ = ω − sin ω ≥ π). Formed on the first search piece, the formation point lies in
-//!   the convex region that piece sweeps for the state's headings ([`first_piece_region`]), and
-//!   the distance is at least that region's distance to j times the sine of the angle between
-//!   the directions it is seen in from j and the landing lines. Formed later, F̃'s monotonicity
-//!   still gives the loop floor, but the detour (way 3) is charged instead, whatever the
-//!   landing.
+//! - a *turning* leg also pays for the radius its landing needs and for the search flown before
+//!   it ([`coupled_floor`]). Formed on the first search piece at p, s along it (heading θ), its
+//!   circle of radius R is tangent to θ at p and to the landing line through j, which gives
+//!   R·(1 − cos(θ − ψ)) = the distance from p to that line, exactly; and L(R) ≥ L(r) + π(R − r)
+//!   (the slope L′ = ω − sin ω ≥ π). So the leg is at least max(loop floor, s + |pj|) +
+//!   π(R − r)⁺, with R at least the distance from the points the piece sweeps to the landing
+//!   lines over the largest 1 − cos(θ − ψ), bounded by a branch and bound over s; a landing
+//!   that needs R < r from everywhere is impossible. It turns by ω ∈ [π, 2π], away from j, so
+//!   it lands at θ ± ω only (about half the headings); a landing outside is impossible for a
+//!   turning leg. [`stretch_floor`] is the weaker form with 1 − cos ≤ 2 over the whole region;
+//! - a *detour* leg (formed after the first piece) pays for its landing too ([`landed_detour`]):
+//!   formed pointing at j, it flies straight along ψ, and its search flight held that line back
+//!   to the zone's boundary, so it flew at least the exit detour to that boundary point plus
+//!   the rest of the line; formed not pointing, it flies a turning-away path from a point after
+//!   the exit, so at least the exit detour to an antipode of the landing's exit point, plus πr
+//!   (B′ from there).
 //!
-//! So a leg is at least max(free, d, min(straight if both states point, max(loop floor +
-//! stretch, B′), detour)).
+//! So a leg is at least max(free, d, min(straight if both states point, max(coupled, loop
+//! floor, B′), detour with its landing)).
 //!
 //! **First legs** ([`LegBounds::first_time`]) take the `reach` module's earliest arrival along
 //! the search flight (with waiting), the free-heading distance from the start pose, `free` from
@@ -93,12 +100,16 @@
 //! ```
 
 mod coupling;
+mod detour;
+mod planar;
 mod sides;
 mod table;
 
-pub use coupling::{first_piece_region, stretch_floor};
+pub use coupling::{coupled_floor, first_piece_region, stretch_floor};
+pub use detour::landed_detour;
 pub use sides::{
-    arrival_bound, departure, departure_bound, exit_detour, landing, Departure, Landing,
+    arrival_bound, departure, departure_bound, exit_detour, landing, Departure, ExitSegments,
+    Landing,
 };
 pub use table::LegBounds;
 
@@ -222,7 +233,19 @@ impl Ord for Leaf {
 /// the smallest leaf floor is within a tolerance of the least value sampled, or after
 /// 256 evaluations, and returns the smallest leaf floor (never a sampled value). Not shaded:
 /// the caller shades.
-pub fn lipschitz_floor(mut f: impl FnMut(f64) -> f64, low: f64, high: f64, lipschitz: f64) -> f64 {
+pub fn lipschitz_floor(f: impl FnMut(f64) -> f64, low: f64, high: f64, lipschitz: f64) -> f64 {
+    lipschitz_floor_until(f, (low, high), lipschitz, f64::INFINITY, 0.0)
+}
+
+/// [`lipschitz_floor`] that also stops once the smallest leaf floor reaches `cap` (a caller that
+/// takes the least of it and `cap` needs no more), with `slack` (m) added to its tolerance.
+pub(crate) fn lipschitz_floor_until(
+    mut f: impl FnMut(f64) -> f64,
+    (low, high): (f64, f64),
+    lipschitz: f64,
+    cap: f64,
+    slack: f64,
+) -> f64 {
     let mut best = f64::INFINITY;
     let mut leaf = |low: f64, high: f64, best: &mut f64| {
         let value = f(0.5 * (low + high));
@@ -240,8 +263,12 @@ pub fn lipschitz_floor(mut f: impl FnMut(f64) -> f64, low: f64, high: f64, lipsc
         let next = heap
             .pop()
             .expect("the heap holds a leaf until the loop returns");
-        let tolerance = 1e-4 + 1e-7 * best.abs();
-        if next.floor.is_nan() || next.floor >= best - tolerance || evaluations >= MAX_EVALUATIONS {
+        let tolerance = 1e-4 + 1e-7 * best.abs() + slack;
+        if next.floor.is_nan()
+            || next.floor >= best - tolerance
+            || next.floor >= cap
+            || evaluations >= MAX_EVALUATIONS
+        {
             // A NaN value proves nothing: the floor is then minus infinity.
             return if next.floor.is_nan() {
                 f64::NEG_INFINITY
@@ -271,21 +298,25 @@ pub(crate) fn check_radius(radius: f64) -> Result<(), GeometryError> {
 
 /// The leg's floor (m) from both sides: any flight lands no shorter than `free`; a straight one
 /// (pointing at both ends) is the straight distance; one formed on the first search piece at an
-/// instant that does not point at the target is a turning-away path from there, so at least the
-/// loop floor plus the stretch its landing needs (`stretch`, from [`stretch_floor`]) and B′; one
-/// formed after the first piece at least the detour.
-pub fn leg_floor(departure: &Departure, landing: &Landing, stretch: f64) -> f64 {
-    let straight = if departure.pointing && landing.pointing {
+/// instant that does not point at the target is a turning-away path from there, so at least
+/// `turning` (the loop floor with the stretch its landing needs and the search flown before,
+/// [`coupled_floor`], and B′); one formed after the first piece at least `detour` (the exit
+/// detour, or [`landed_detour`] with its landing).
+pub fn leg_floor(departure: &Departure, landing: &Landing, turning: f64, detour: f64) -> f64 {
+    straight_way(departure, landing)
+        .min(turning)
+        .min(detour)
+        .max(landing.free)
+        .max(departure.straight)
+}
+
+/// The straight way of a leg: its distance where both ends point along it, else infinity.
+pub fn straight_way(departure: &Departure, landing: &Landing) -> f64 {
+    if departure.pointing && landing.pointing {
         departure.straight
     } else {
         f64::INFINITY
-    };
-    let turning = (departure.loop_floor + stretch).max(landing.turn_floor);
-    straight
-        .min(turning)
-        .min(departure.detour)
-        .max(landing.free)
-        .max(departure.straight)
+    }
 }
 
 #[cfg(test)]

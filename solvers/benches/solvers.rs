@@ -22,19 +22,23 @@
 //!   largest parts);
 //! - the default lower bound (`dlp-route`) on 20 × 20 (`bound_20x20`) and on 5 × 20
 //!   (`bound_5x20`, where each UAV serves several locations): ≤ 5 s per instance each.
-//!   Measured 1.04–1.23 s and 0.70–0.73 s with the exact states' sides computed once and the
-//!   walks grown only up to PTCFA's mission, 1.61–1.63 s and 1.01–1.23 s before on the same day
-//!   (the leg tables' landing floors and the walks; `dlp-sequencing` took about 0.02–0.1 s);
-//!   the free-heading `transport` bound beside them (13 ms), no target;
+//!   Measured 2.64–3.31 s and 2.20–2.47 s with the leg floors coupled to their landings (the
+//!   first search piece's branch and bound and the landed detour, most of the time), on a day
+//!   when `uavc paper` ran about 1.3 × slower than on the one before; 1.04–1.23 s and
+//!   0.70–0.73 s before them, with the exact states' sides computed once and the walks grown
+//!   only up to PTCFA's mission (`dlp-sequencing` took about 0.02–0.1 s); the free-heading
+//!   `transport` bound beside them (17–20 ms), no target;
 //! - the oracle on 6 × 6, proven optimal: ≤ 10 s per instance (`oracle_6x6`, four instances in
 //!   turn; the mean is what the target is about);
 //! - the oracle where UAVs serve locations in turn, on one instance each (seed 77), proven
-//!   optimal: 5 × 8 and 3 × 10 ≤ 10 s each (`oracle_in_turn`). Measured 1.72–1.92 s and
-//!   3.59–4.40 s with the stops bound and the route tables in the completion bound, the
+//!   optimal: 5 × 8 and 3 × 10 ≤ 10 s each (`oracle_in_turn`). Measured 1.91–1.95 s and
+//!   3.27–3.46 s with route tables on the coupled leg floors; 1.72–1.92 s and 3.59–4.40 s
+//!   before, with the stops bound and the route tables in the completion bound, the
 //!   lexicographic normal form of commuting coalitions and the warm start run again as a
-//!   search grows; 9.3 s and 19.4 s (single runs of `uavc solve`) before on the same day. On
-//!   seeds 1–8 (`uavc solve`, single runs) 5 × 8 takes 0.6–6.8 s, and 3 × 10 takes 2.2–12.8 s,
-//!   above the target on two of the eight (10.7 and 12.8 s).
+//!   search grows; 9.3 s and 19.4 s (single runs of `uavc solve`) before that. On seeds 1–8
+//!   (`uavc solve`, single runs, before the coupling) 5 × 8 took 0.6–6.8 s and 3 × 10 took
+//!   2.2–12.8 s, above the target on two of the eight (seeds 4 and 6: 10.7 and 12.8 s, now 6.9
+//!   and 8.4 s).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;

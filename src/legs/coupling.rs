@@ -1,12 +1,18 @@
-//! The coupling of a leg's departure and landing: the region the first search piece sweeps
-//! ([`first_piece_region`]) and the stretch a landing needs from there ([`stretch_floor`]).
+//! The coupling of a leg's departure and landing for legs formed on the first search piece: the
+//! region that piece sweeps ([`first_piece_region`]), the stretch a landing needs from there
+//! ([`stretch_floor`]), and that stretch with the search flown before and the turn's side
+//! ([`coupled_floor`]).
 
-use super::{ANGLE_MARGIN, BOUNDARY_MARGIN};
+use super::planar::{
+    arcs_meet, farthest_line, landing_line_distance, largest_versine, lines_distance,
+    polygon_distance, smallest_versine, unit,
+};
+use super::{pointing_margin, ANGLE_MARGIN, BOUNDARY_MARGIN};
 use crate::flight::SearchRule;
 use crate::geometry::angle_of;
 use crate::reach::shaded;
 use nalgebra::Point2;
-use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use std::f64::consts::{PI, TAU};
 
 /// Where a UAV released at `from` with a heading in `interval` can be while it flies its first
 /// search piece (a line to the zone's boundary): a convex polygon, counter-clockwise, that holds
@@ -64,44 +70,6 @@ pub fn first_piece_region(
     Some(region)
 }
 
-/// Distance from `point` to a convex polygon (counter-clockwise), 0 inside.
-fn polygon_distance(polygon: &[Point2<f64>], point: &Point2<f64>) -> f64 {
-    let n = polygon.len();
-    let mut inside = n >= 3;
-    let mut nearest = f64::INFINITY;
-    for k in 0..n {
-        let (a, b) = (polygon[k], polygon[(k + 1) % n]);
-        let edge = b - a;
-        inside &= edge.perp(&(point - a)) >= 0.0;
-        let t = if edge.norm_squared() > 0.0 {
-            ((point - a).dot(&edge) / edge.norm_squared()).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        nearest = nearest.min((a + t * edge - point).norm());
-    }
-    if inside {
-        0.0
-    } else {
-        nearest
-    }
-}
-
-/// Angular distance between two arcs of directions modulo π (lines, not rays): 0 where they
-/// overlap; at most π/2.
-fn line_angle_gap(first: (f64, f64), second: (f64, f64)) -> f64 {
-    let (w1, w2) = (first.1 - first.0, second.1 - second.0);
-    if w1 >= PI || w2 >= PI {
-        return 0.0;
-    }
-    let ahead = (second.0 - first.0).rem_euclid(PI);
-    let behind = (first.0 - second.0).rem_euclid(PI);
-    if ahead <= w1 || behind <= w2 {
-        return 0.0;
-    }
-    (ahead - w1).min(behind - w2).min(FRAC_PI_2)
-}
-
 /// A proven lower bound (m) on the extra length a turning-away path must fly, beyond its DLP
 /// at radius r, to land at `to` with a heading in `landing` when it starts anywhere in `region`
 /// (module docs, the stretch coupling): its circle of radius R passes through the start and is
@@ -113,28 +81,208 @@ pub fn stretch_floor(
     landing: (f64, f64),
     radius: f64,
 ) -> f64 {
-    let distance = polygon_distance(region, to);
-    if distance <= 1e-9 {
-        return 0.0;
-    }
-    let reference = angle_of(region[0] - to);
-    let (mut least, mut most) = (0.0f64, 0.0f64);
-    for v in region {
-        let mut offset = angle_of(v - to) - reference;
-        if offset > PI {
-            offset -= TAU;
-        } else if offset < -PI {
-            offset += TAU;
-        }
-        least = least.min(offset);
-        most = most.max(offset);
-    }
-    let seen = (
-        reference + least - ANGLE_MARGIN,
-        reference + most + ANGLE_MARGIN,
-    );
-    let landing = (landing.0 - ANGLE_MARGIN, landing.1 + ANGLE_MARGIN);
-    let gap = line_angle_gap(seen, landing);
-    let line_distance = distance * gap.sin() * (1.0 - 1e-9) - BOUNDARY_MARGIN;
+    let line_distance = landing_line_distance(region, to, landing);
     shaded(PI * (0.5 * line_distance - radius)).max(0.0)
+}
+
+/// Pieces of the first search piece's length that [`coupled_floor`] may split off.
+const COUPLING_SPLITS: usize = 12;
+
+/// Metres within which [`coupled_floor`]'s least piece floor may stay below the best floor at a
+/// single distance before it stops splitting.
+pub(super) const COUPLING_TOLERANCE: f64 = 2.0;
+
+/// A proven lower bound (m) on the flown length of a leg released at `from` with a heading in
+/// `departure`, formed on its first search piece (inside `region`, [`first_piece_region`]) at
+/// an instant that does not point at `to`, and landing there with a heading in `landing`:
+/// min over the distance s flown before the formation of
+///
+/// > max(`loop_floor`, s + |p(s) − to|) + π(R(s) − r)⁺.
+///
+/// - **The flight.** Formed at p(s), s along the piece (heading θ unchanged), the UAV flies a
+///   turning-away path stretched to a radius R ≥ r, so the leg is s + L_R(p(s)) with
+///   L_R ≥ L_r + π(R − r) (the stretch coupling in the module docs). F̃(s) = s + L_r(p(s)) never
+///   decreases (the `reach` module), so it is at least F̃(0) ≥ `loop_floor`, the floor of L̃
+///   over the departure headings; and L_r(p) ≥ |p − to|.
+/// - **The radius a landing needs.** The circle has centre c = p + R·n, n the unit normal of θ
+///   on the turn's side, and its tangent through `to` runs along the landing heading ψ with c
+///   at distance R on the same side: cross(ψ̂, c − to) = ±R. With cross(ψ̂, n) = ±cos(θ − ψ)
+///   this is R·(1 − cos(θ − ψ)) = |cross(ψ̂, p − to)|, the distance from p to the landing line.
+///   So R ≥ (p's distance to the landing lines) / max (1 − cos(θ − ψ)) over the two intervals.
+///   [`stretch_floor`] is the case of the largest denominator, 2. And R ≥ r, so a piece from
+///   which even the farthest landing line is nearer than r·min (1 − cos(θ − ψ)) cannot land in
+///   the interval at all: its floor is infinite.
+/// - **The side.** A turning-away path turns by ω ∈ [π, 2π] away from `to`, so it lands at
+///   θ + ω or θ − ω as `to` is on its right or left; a landing interval that neither reaches is
+///   impossible, and the floor is infinite (`turns_can_land`).
+/// - **Branch and bound over s.** On a piece [s0, s1] the points p(s) for θ in the departure
+///   interval (width below π) lie in the convex pentagon of the two rays' ends at s0 and s1
+///   and the outer arc's tangent corner (s1 / cos(w/2) along the middle direction); its
+///   distances to `to` and to the landing lines bound both terms from below. A piece inside
+///   another has a pentagon inside the other's, so splitting never lowers a floor. The piece
+///   whose floor is least is split in half, at most [`COUPLING_SPLITS`] times, until that
+///   floor reaches `cap` (a cheaper way the leg may be flown, past which the turning floor no
+///   longer matters) or comes within [`COUPLING_TOLERANCE`] of the least floor at a single
+///   distance (what splitting could reach at best); the least floor over the pieces is
+///   returned, so the stopping rule only decides how tight it is.
+///
+/// Where the landing is possible it is never below `loop_floor` + [`stretch_floor`] on the
+/// whole region, which it returns where the departure or landing interval spans π or more,
+/// where the largest 1 − cos is 2, where that floor already reaches `cap`, and where a piece's
+/// floor is NaN. Not shaded past the last sum: the caller
+/// shades.
+#[allow(clippy::too_many_arguments)]
+pub fn coupled_floor(
+    region: &[Point2<f64>],
+    from: &Point2<f64>,
+    departure: (f64, f64),
+    to: &Point2<f64>,
+    landing: (f64, f64),
+    radius: f64,
+    loop_floor: f64,
+    cap: f64,
+) -> f64 {
+    let scale = region
+        .iter()
+        .chain([from, to])
+        .fold(1.0f64, |most, v| most.max(v.x.abs()).max(v.y.abs()));
+    let margin = pointing_margin(scale, (to - from).norm());
+    if !turns_can_land(from, departure, to, landing, margin) {
+        return f64::INFINITY;
+    }
+    let whole = loop_floor + stretch_floor(region, to, landing, radius);
+    let (a0, a1) = (departure.0 - ANGLE_MARGIN, departure.1 + ANGLE_MARGIN);
+    let width = a1 - a0;
+    if width >= PI || whole >= cap {
+        return whole;
+    }
+    let (b0, b1) = (landing.0 - ANGLE_MARGIN, landing.1 + ANGLE_MARGIN);
+    let largest = largest_versine((a0 - b1, a1 - b0));
+    let least_versine = smallest_versine((a0 - b1, a1 - b0));
+    if largest >= 2.0 || b1 - b0 >= PI {
+        return whole;
+    }
+    // The piece's length is at most the region's farthest vertex from the release.
+    let length = region.iter().map(|v| (v - from).norm()).fold(0.0, f64::max) * (1.0 + 1e-9)
+        + BOUNDARY_MARGIN;
+    let outward = 1.0 / (0.5 * width).cos() * (1.0 + 1e-12);
+    let (first, last, centre) = (unit(a0), unit(a1), unit(0.5 * (a0 + a1)));
+    let lines = (unit(b0), unit(b1));
+    let piece_floor = |s0: f64, s1: f64| {
+        let pentagon = [
+            from + s0 * first,
+            from + s1 * first,
+            from + s1 * outward * centre,
+            from + s1 * last,
+            from + s0 * last,
+        ];
+        // No radius of at least r lands in the interval from anywhere in the piece.
+        if farthest_line(&pentagon, to, lines, b1 - b0) < radius * least_versine {
+            return f64::INFINITY;
+        }
+        let near = (polygon_distance(&pentagon, to) * (1.0 - 1e-9) - BOUNDARY_MARGIN).max(0.0);
+        let needed = lines_distance(&pentagon, to, lines) / largest;
+        loop_floor.max(s0 + near) + (PI * (needed - radius)).max(0.0)
+    };
+    let mut pieces = vec![(0.0, length, piece_floor(0.0, length))];
+    // The least floor at a single distance: no split can lift the pieces' floor above it.
+    let mut single = piece_floor(0.0, 0.0).min(piece_floor(length, length));
+    for _ in 0..COUPLING_SPLITS {
+        let (index, &(s0, s1, floor)) = pieces
+            .iter()
+            .enumerate()
+            .min_by(|x, y| x.1 .2.total_cmp(&y.1 .2))
+            .expect("at least one piece");
+        if floor.is_nan() || floor >= cap || floor >= single - COUPLING_TOLERANCE {
+            break;
+        }
+        let mid = 0.5 * (s0 + s1);
+        single = single.min(piece_floor(mid, mid));
+        pieces[index] = (s0, mid, piece_floor(s0, mid));
+        pieces.push((mid, s1, piece_floor(mid, s1)));
+    }
+    // A NaN floor proves nothing about its piece: the whole region's floor stands then.
+    if pieces.iter().any(|piece| piece.2.is_nan()) {
+        return whole;
+    }
+    let least = pieces
+        .iter()
+        .map(|piece| piece.2)
+        .fold(f64::INFINITY, f64::min);
+    least.max(whole)
+}
+
+/// Whether a turning-away path from a pose on the line from `from` at a heading θ in
+/// `departure` can land at `to` with a heading in `landing`. It turns by ω ∈ [π, 2π] (the
+/// `stretch` module's docs), left where `to` is on the right of θ or exactly behind, right where
+/// it is on the left, and a pose further along the same line sees `to` on the same side; so it
+/// lands at θ + ω or θ − ω. Where `departure` may hold the bearing of `to` or its reverse
+/// (within `margin`, [`pointing_margin`]'s cover of the side test's rounding), both turns are
+/// allowed.
+fn turns_can_land(
+    from: &Point2<f64>,
+    departure: (f64, f64),
+    to: &Point2<f64>,
+    landing: (f64, f64),
+    margin: f64,
+) -> bool {
+    let offset = to - from;
+    if offset.norm() == 0.0 {
+        return true;
+    }
+    let bearing = angle_of(offset);
+    let (a0, a1) = (departure.0 - ANGLE_MARGIN, departure.1 + ANGLE_MARGIN);
+    let landing = (landing.0 - ANGLE_MARGIN, landing.1 + ANGLE_MARGIN);
+    // The side is read from rounded positions along the line: within `margin` of the bearing
+    // (or its reverse) either turn may be taken.
+    let holds = |angle: f64| (angle - a0 + margin).rem_euclid(TAU) <= a1 - a0 + 2.0 * margin;
+    let both = a1 - a0 >= PI || holds(bearing) || holds(bearing + PI);
+    let side = unit(0.5 * (a0 + a1)).perp(&offset);
+    let left = both || side <= 0.0;
+    let right = both || side > 0.0;
+    (left && arcs_meet((a0 + PI, a1 + TAU), landing))
+        || (right && arcs_meet((a0 - TAU, a1 - PI), landing))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{dubins_longest_path, stretch_to_length, Pose};
+    use crate::legs::tests::uniform;
+
+    #[test]
+    fn every_turning_away_landing_is_allowed_and_about_half_the_circle_is_not() {
+        let mut next = uniform(5);
+        let mut refused = 0;
+        for _ in 0..3000 {
+            let pose = Pose::new(1000.0 * next(), 1000.0 * next(), TAU * next() - PI);
+            let to = Point2::new(1000.0 * next(), 1000.0 * next());
+            let heading = (pose.heading, pose.heading);
+            let dlp = dubins_longest_path(&pose, &to, 50.0).unwrap();
+            if dlp.omega == 0.0 {
+                continue;
+            }
+            let mut landings = vec![dlp.incoming_heading];
+            for extra in [1.0, 100.0, 2000.0] {
+                if let Ok(s) = stretch_to_length(&pose, &to, 50.0, dlp.length + extra) {
+                    landings.push(s.path.incoming_heading);
+                }
+            }
+            for landing in landings {
+                assert!(
+                    turns_can_land(&pose.position, heading, &to, (landing, landing), 1e-9),
+                    "{pose:?} → {to:?} landing {landing}"
+                );
+            }
+            let opposite = dlp.incoming_heading + PI;
+            refused += usize::from(!turns_can_land(
+                &pose.position,
+                heading,
+                &to,
+                (opposite, opposite),
+                1e-9,
+            ));
+        }
+        assert!(refused > 1000, "only {refused} opposite landings refused");
+    }
 }

@@ -20,66 +20,93 @@ pub fn exit_detour(
     interval: (f64, f64),
     to: &Point2<f64>,
 ) -> Option<f64> {
-    let (low, high) = (search.low, search.high);
-    let inside = [from.x - low, high - from.x, from.y - low, high - from.y];
-    if inside
-        .iter()
-        .any(|&depth| depth.is_nan() || depth <= BOUNDARY_MARGIN)
-    {
-        return None;
-    }
-    let width = interval.1 - interval.0 + 2.0 * ANGLE_MARGIN;
-    let start = interval.0 - ANGLE_MARGIN;
-    let mut best = f64::INFINITY;
-    // Each wall: its outward normal's angle, the depth of `from` behind it, the coordinates of
-    // `from` and `to` along the wall (its tangent is the normal turned +90°), the wall's extent
-    // in that coordinate, and the signed depth of `to` (positive inside).
-    let walls = [
-        (0.0, high - from.x, from.y, to.y, (low, high), high - to.x),
-        (
-            FRAC_PI_2,
-            high - from.y,
-            -from.x,
-            -to.x,
-            (-high, -low),
-            high - to.y,
-        ),
-        (PI, from.x - low, -from.y, -to.y, (-high, -low), to.x - low),
-        (
-            3.0 * FRAC_PI_2,
-            from.y - low,
-            from.x,
-            to.x,
-            (low, high),
-            to.y - low,
-        ),
-    ];
-    for (normal, depth, along_from, along_to, (wall_low, wall_high), depth_to) in walls {
-        // Relative angles of the interval's rays to the normal, as one range from (−π, π].
-        let mut relative = (start - normal).rem_euclid(TAU);
-        if relative > PI {
-            relative -= TAU;
+    ExitSegments::new(search, from, interval).map(|exits| exits.detour(to))
+}
+
+/// The exit points that search flight from a release, straight at a heading in an interval, can
+/// leave the zone through: a segment of a wall's line per wall and turn (at most eight), found
+/// once for every target of [`ExitSegments::detour`].
+#[derive(Debug, Clone)]
+pub struct ExitSegments {
+    /// Per segment: the wall's index, the depth of the release behind it, the release's
+    /// coordinate along it and the segment's extent in that coordinate.
+    segments: Vec<(usize, f64, f64, (f64, f64))>,
+    search: SearchRule,
+}
+
+impl ExitSegments {
+    /// `None` when `from` is not strictly inside the zone (its first piece may be an arc).
+    pub fn new(search: &SearchRule, from: &Point2<f64>, interval: (f64, f64)) -> Option<Self> {
+        let (low, high) = (search.low, search.high);
+        let inside = [from.x - low, high - from.x, from.y - low, high - from.y];
+        if inside
+            .iter()
+            .any(|&depth| depth.is_nan() || depth <= BOUNDARY_MARGIN)
+        {
+            return None;
         }
-        for shift in [0.0, -TAU] {
-            let a = (relative + shift).max(-FRAC_PI_2);
-            let b = (relative + width + shift).min(FRAC_PI_2);
-            if a >= b {
-                continue;
+        let width = interval.1 - interval.0 + 2.0 * ANGLE_MARGIN;
+        let start = interval.0 - ANGLE_MARGIN;
+        let mut segments = Vec::with_capacity(8);
+        // Each wall: its outward normal's angle, the depth of `from` behind it, the coordinate of
+        // `from` along the wall (its tangent is the normal turned +90°) and the wall's extent in
+        // that coordinate.
+        let walls = [
+            (0.0, high - from.x, from.y, (low, high)),
+            (FRAC_PI_2, high - from.y, -from.x, (-high, -low)),
+            (PI, from.x - low, -from.y, (-high, -low)),
+            (3.0 * FRAC_PI_2, from.y - low, from.x, (low, high)),
+        ];
+        for (wall, (normal, depth, along_from, (wall_low, wall_high))) in
+            walls.into_iter().enumerate()
+        {
+            // Relative angles of the interval's rays to the normal, as one range from (−π, π].
+            let mut relative = (start - normal).rem_euclid(TAU);
+            if relative > PI {
+                relative -= TAU;
             }
-            // A ray at relative angle φ meets the wall's line at along_from + depth·tan φ.
-            let reach = |phi: f64| {
-                if phi <= -FRAC_PI_2 {
-                    f64::NEG_INFINITY
-                } else if phi >= FRAC_PI_2 {
-                    f64::INFINITY
-                } else {
-                    along_from + depth * phi.tan()
+            for shift in [0.0, -TAU] {
+                let a = (relative + shift).max(-FRAC_PI_2);
+                let b = (relative + width + shift).min(FRAC_PI_2);
+                if a >= b {
+                    continue;
                 }
-            };
-            let (s_low, s_high) = (reach(a).max(wall_low), reach(b).min(wall_high));
-            if s_low > s_high {
-                continue;
+                // A ray at relative angle φ meets the wall's line at along_from + depth·tan φ.
+                let reach = |phi: f64| {
+                    if phi <= -FRAC_PI_2 {
+                        f64::NEG_INFINITY
+                    } else if phi >= FRAC_PI_2 {
+                        f64::INFINITY
+                    } else {
+                        along_from + depth * phi.tan()
+                    }
+                };
+                let (s_low, s_high) = (reach(a).max(wall_low), reach(b).min(wall_high));
+                if s_low > s_high {
+                    continue;
+                }
+                segments.push((wall, depth, along_from, (s_low, s_high)));
             }
+        }
+        Some(ExitSegments {
+            segments,
+            search: *search,
+        })
+    }
+
+    /// Least |from x| + |x to| over the exit points x.
+    pub fn detour(&self, to: &Point2<f64>) -> f64 {
+        let (low, high) = (self.search.low, self.search.high);
+        // Per wall: the coordinate of `to` along it and its signed depth (positive inside).
+        let targets = [
+            (to.y, high - to.x),
+            (-to.x, high - to.y),
+            (-to.y, to.x - low),
+            (to.x, to.y - low),
+        ];
+        let mut best = f64::INFINITY;
+        for &(wall, depth, along_from, (s_low, s_high)) in &self.segments {
+            let (along_to, depth_to) = targets[wall];
             // |from x| + |x to| is convex along the line; least at the reflection of `to`
             // (or where the segment crosses, when `to` is beyond the wall).
             let (dt, ds) = (depth_to.abs(), along_to - along_from);
@@ -93,8 +120,8 @@ pub fn exit_detour(
                 + (dt * dt + (along_to - s).powi(2)).sqrt();
             best = best.min(value);
         }
+        best
     }
-    Some(best)
 }
 
 /// What bounds a leg from its start: a release at a location with a heading in an interval
@@ -106,8 +133,8 @@ pub struct Departure {
     /// Floor of L̃ over the interval (item 1): every leg formed at an instant that does not
     /// point at the target.
     pub loop_floor: f64,
-    /// Least exit detour (item 3): every leg formed at a pointing instant after the first
-    /// search piece.
+    /// Least exit detour (item 3): every leg formed after the first search piece, whatever it
+    /// lands with ([`super::landed_detour`] adds the landing).
     pub detour: f64,
     /// The straight distance.
     pub straight: f64,

@@ -2,9 +2,9 @@
 //! refining the intervals never lowers an entry.
 
 use super::{
-    contains, contains_within, departure, exit_detour, first_piece_region, landing, leg_floor,
-    pointing_margin, position_scale, stretch_floor, Departure, HeadingIntervals, Landing,
-    BOUNDARY_MARGIN,
+    contains, contains_within, coupled_floor, departure, exit_detour, first_piece_region,
+    landed_detour, landing, leg_floor, pointing_margin, position_scale, straight_way, Departure,
+    ExitSegments, HeadingIntervals, Landing, BOUNDARY_MARGIN,
 };
 use crate::flight::SearchRule;
 use crate::geometry::{angle_of, shortest_distance_to_point, GeometryError};
@@ -241,6 +241,9 @@ fn level_tables(
     for i in 0..m {
         regions.clear();
         regions.extend((0..n).map(|a| first_piece_region(&search, &position(i), headings(i, a).0)));
+        let exits: Vec<Option<ExitSegments>> = (0..states)
+            .map(|a| ExitSegments::new(&search, &position(i), headings(i, a).0))
+            .collect();
         let region = |a: usize| {
             if a < n {
                 regions[a].as_deref()
@@ -278,14 +281,39 @@ fn level_tables(
                         continue;
                     }
                     let arrival = headings(j, b).0;
-                    let stretch =
-                        region(a).map_or(0.0, |region| stretch_floor(region, &to, arrival, radius));
-                    let floor = shaded(leg_floor(&departures[a], &landings[b], stretch) / speed);
+                    let (departure, landing) = (&departures[a], &landings[b]);
+                    let straight = straight_way(departure, landing);
+                    let coupled = region(a).map_or(departure.loop_floor, |region| {
+                        coupled_floor(
+                            region,
+                            &from,
+                            headings(i, a).0,
+                            &to,
+                            arrival,
+                            radius,
+                            departure.loop_floor,
+                            straight,
+                        )
+                    });
+                    let turning = coupled.max(departure.loop_floor).max(landing.turn_floor);
                     let coarser = if legs.is_empty() {
                         f64::NEG_INFINITY
                     } else {
                         legs[((i * parent_states + parent(a)) * m + j) * parent_states + parent(b)]
                     };
+                    // The detour with its landing matters only where it is the least way, and
+                    // where the floor could pass its parent's: whatever the detour, the floor is
+                    // at most `ceiling` (`leg_floor`), and the entry is at least the parent's.
+                    let cap = straight.min(turning);
+                    let ceiling = shaded(cap.max(landing.free).max(departure.straight) / speed);
+                    let detour = match &exits[a] {
+                        Some(exits) if departure.detour < cap && ceiling > coarser => {
+                            let landed = landed_detour(&search, exits, &to, arrival, radius, cap);
+                            shaded(landed).max(departure.detour)
+                        }
+                        _ => departure.detour,
+                    };
+                    let floor = shaded(leg_floor(departure, landing, turning, detour) / speed);
                     table[((i * states + a) * m + j) * states + b] = floor.max(coarser);
                 }
             }
@@ -295,7 +323,12 @@ fn level_tables(
     for (k, uav) in scenario.uavs.iter().enumerate() {
         let start = uav.pose;
         let heading = (start.heading, start.heading);
+        // The new couplings read the heading reduced as its direction has it (a huge heading
+        // loses its margins otherwise).
+        let reduced = angle_of(start.direction());
+        let reduced = (reduced, reduced);
         let region = first_piece_region(&search, &start.position, heading);
+        let exits = ExitSegments::new(&search, &start.position, reduced);
         for j in 0..m {
             let to = position(j);
             let d = (to - start.position).norm();
@@ -317,6 +350,7 @@ fn level_tables(
                     firsts.push(first[(k * m + j) * parent_states + parent(b)]);
                     continue;
                 }
+                let coarser = first[(k * m + j) * parent_states + parent(b)];
                 let arrival = headings(j, b).0;
                 let landed = landing(&search, &start.position, &to, arrival, radius)?;
                 let mut value = reach_or_shortest.max(shaded(landed.free / speed));
@@ -326,12 +360,30 @@ fn level_tables(
                     } else {
                         f64::INFINITY
                     };
-                    let stretch = stretch_floor(region, &to, arrival, radius);
-                    let turning = (shaded(*loop_length) + stretch).max(landed.turn_floor);
-                    let least = straight.min(turning).min(*detour).max(d);
+                    let coupled = coupled_floor(
+                        region,
+                        &start.position,
+                        reduced,
+                        &to,
+                        arrival,
+                        radius,
+                        shaded(*loop_length),
+                        straight,
+                    );
+                    let turning = shaded(coupled).max(landed.turn_floor);
+                    let cap = straight.min(turning);
+                    // As in the leg table: the landed detour is computed only where the entry
+                    // could pass its parent's.
+                    let ceiling = value.max(shaded(cap.max(d) / speed));
+                    let detour = match &exits {
+                        Some(exits) if *detour < cap && ceiling > coarser => {
+                            landed_detour(&search, exits, &to, arrival, radius, cap).max(*detour)
+                        }
+                        _ => *detour,
+                    };
+                    let least = straight.min(turning).min(detour).max(d);
                     value = value.max(shaded(least / speed));
                 }
-                let coarser = first[(k * m + j) * parent_states + parent(b)];
                 firsts.push(value.max(coarser));
             }
         }

@@ -7,7 +7,8 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::f64::consts::PI;
 
-fn search() -> SearchRule {
+/// The fly zone [100, 900]² at r = 50 m, v = 10 m/s, shared by the legs' tests.
+pub(super) fn search() -> SearchRule {
     SearchRule {
         low: 100.0,
         high: 900.0,
@@ -17,7 +18,7 @@ fn search() -> SearchRule {
 }
 
 /// Uniform draws in [0, 1) from the project's seeded portable generator.
-fn uniform(seed: u64) -> impl FnMut() -> f64 {
+pub(super) fn uniform(seed: u64) -> impl FnMut() -> f64 {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     move || rng.random_range(0.0..1.0)
 }
@@ -286,6 +287,187 @@ fn a_heading_at_a_bearing_is_in_its_exact_state_and_others_in_their_interval() {
             if !points {
                 assert_eq!(legs.state_of(i, middle), q, "{i}: interval {q}");
             }
+        }
+    }
+}
+
+/// The flights the model can fly from `pose` to `to` (seconds of search flight first, then a
+/// DLP, stretched or not, or straight where the search flight points at `to`), as (flown
+/// metres, landing heading), sampled: the waits are drawn from `next`, and every instant where
+/// the search flight turns to point at `to` within `horizon` seconds is found by bisection.
+fn model_flights(
+    rule: &SearchRule,
+    pose: &Pose,
+    to: &Point2<f64>,
+    radius: f64,
+    horizon: f64,
+    next: &mut impl FnMut() -> f64,
+) -> Vec<(f64, f64)> {
+    let mut flights = Vec::new();
+    let speed = rule.speed;
+    for draw in 0..6 {
+        let wait = if draw == 0 { 0.0 } else { horizon * next() };
+        let (now, _) = rule.advance(pose, 0.0, wait).unwrap();
+        let dlp = dubins_longest_path(&now, to, radius).unwrap();
+        flights.push((wait * speed + dlp.length, dlp.incoming_heading));
+        for extra in [0.5 + 20.0 * next(), 50.0 + 600.0 * next()] {
+            if let Ok(s) = stretch_to_length(&now, to, radius, dlp.length + extra) {
+                flights.push((wait * speed + s.path.length, s.path.incoming_heading));
+            }
+        }
+    }
+    // Pointing instants: the heading's cross product with the bearing changes sign, ahead.
+    let side = |t: f64| {
+        let (now, _) = rule.advance(pose, 0.0, t).unwrap();
+        (now.direction().perp(&(to - now.position)), now)
+    };
+    let steps = (horizon / 0.25) as usize;
+    let mut previous = side(0.0).0;
+    for step in 1..=steps {
+        let t = step as f64 * 0.25;
+        let (value, _) = side(t);
+        if previous.signum() != value.signum() {
+            let (mut low, mut high) = (t - 0.25, t);
+            for _ in 0..60 {
+                let mid = 0.5 * (low + high);
+                if side(mid).0.signum() == previous.signum() {
+                    low = mid;
+                } else {
+                    high = mid;
+                }
+            }
+            let (_, now) = side(high);
+            let offset = to - now.position;
+            if offset.dot(&now.direction()) > 0.0 {
+                flights.push((high * speed + offset.norm(), angle_of(offset)));
+            }
+        }
+        previous = value;
+    }
+    flights
+}
+
+#[test]
+fn every_leg_the_model_flies_is_above_its_table_entry() {
+    let mut next = uniform(21);
+    let (mut checked, mut above_dlp) = (0, 0);
+    for seed in 0..4 {
+        let settings = GeneratorSettings::new(2, 5).unwrap();
+        let scenario = generate(&settings, 40 + seed).unwrap();
+        let legs = LegBounds::new(&scenario, HeadingIntervals::new(8).unwrap()).unwrap();
+        let rule = SearchRule::for_scenario(&scenario);
+        let (radius, speed) = (scenario.min_turn_radius, scenario.speed);
+        let position = |j: usize| scenario.locations[j].position;
+        for i in 0..5 {
+            for j in (0..5).filter(|&j| j != i) {
+                for draw in 0..8 {
+                    // Half the releases at a bearing to another location (an exact state).
+                    let heading = if draw % 2 == 0 {
+                        let other = (i + 1 + draw / 2) % 5;
+                        if other == i {
+                            TAU * next()
+                        } else {
+                            angle_of(position(other) - position(i))
+                        }
+                    } else {
+                        TAU * next()
+                    };
+                    let pose = Pose {
+                        position: position(i),
+                        heading,
+                    };
+                    let a = legs.state_of(i, heading);
+                    let dlp = dubins_longest_path(&pose, &position(j), radius).unwrap();
+                    for (flown, landing) in
+                        model_flights(&rule, &pose, &position(j), radius, 120.0, &mut next)
+                    {
+                        let b = legs.state_of(j, landing);
+                        let bound = legs.leg_time(i, a, j, b) * speed;
+                        assert!(
+                            bound <= flown + 1e-6,
+                            "seed {seed}, {i}:{a} → {j}:{b}: bound {bound} > flown {flown}"
+                        );
+                        checked += 1;
+                        above_dlp += usize::from(bound > dlp.length + 1.0);
+                    }
+                }
+            }
+        }
+        // First legs, from each UAV's start pose.
+        for (k, uav) in scenario.uavs.iter().enumerate() {
+            for j in 0..5 {
+                for (flown, landing) in
+                    model_flights(&rule, &uav.pose, &position(j), radius, 120.0, &mut next)
+                {
+                    let b = legs.state_of(j, landing);
+                    let bound = legs.first_time(k, j, b) * speed;
+                    assert!(
+                        bound <= flown + 1e-6,
+                        "seed {seed}, UAV {k} → {j}:{b}: bound {bound} > flown {flown}"
+                    );
+                    checked += 1;
+                }
+            }
+        }
+    }
+    assert!(checked > 5000, "{checked} flights");
+    // Stretched and delayed flights that land far from the DLP's own landing are charged more
+    // than the DLP from the release: the coupling of departure and landing bites.
+    assert!(
+        above_dlp > 100,
+        "only {above_dlp} legs charged above the DLP"
+    );
+}
+
+#[test]
+fn a_landing_the_turning_paths_cannot_reach_costs_more_than_the_dlp() {
+    // A UAV heading 127.9°, its target 12.7° off its heading line to the right: every
+    // turning-away path turns left by π to 2π, so it cannot land heading 180°–202.5°, and a
+    // landing pointing back along the line to the start needs a radius far beyond r.
+    let scenario = generate(&GeneratorSettings::new(1, 2).unwrap(), 3).unwrap();
+    let mut scenario = scenario;
+    scenario.uavs[0].pose = Pose::new(554.26, 276.33, 127.93f64.to_radians());
+    scenario.locations[0].position = Point2::new(653.53, 298.67);
+    scenario.locations[1].position = Point2::new(505.46, 412.90);
+    let legs = LegBounds::new(&scenario, HeadingIntervals::new(16).unwrap()).unwrap();
+    let pose = scenario.uavs[0].pose;
+    let to = scenario.locations[0].position;
+    let dlp = dubins_longest_path(&pose, &to, 50.0).unwrap();
+    let natural = legs.state_of(0, dlp.incoming_heading);
+    let natural_time = legs.first_time(0, 0, natural);
+    assert!(natural_time <= dlp.length / 10.0 + 1e-9);
+    let behind = legs.first_time(0, 0, 8);
+    assert!(
+        behind > dlp.length / 10.0 + 5.0,
+        "{behind} vs {}",
+        dlp.length / 10.0
+    );
+    let towards_other = legs.state_of(0, angle_of(scenario.locations[1].position - to));
+    let pointing = legs.first_time(0, 0, towards_other);
+    assert!(pointing > dlp.length / 10.0 + 20.0, "{pointing}");
+}
+
+#[test]
+fn a_first_leg_from_a_grazing_start_is_below_every_flight_from_it() {
+    // A UAV whose first search piece ends on the top wall heading out by 1.2e-8 rad: its turn
+    // re-enters at once (it never circles inside the zone) and it flies on almost along the
+    // wall, so a flight that points at the target after the first piece comes straight from
+    // the boundary.
+    let mut scenario = generate(&GeneratorSettings::new(1, 2).unwrap(), 3).unwrap();
+    scenario.uavs[0].pose = Pose::new(700.0, 899.9999988, PI - 1.2e-8);
+    scenario.locations[0].position = Point2::new(550.0, 550.0);
+    scenario.locations[1].position = Point2::new(300.0, 700.0);
+    let legs = LegBounds::new(&scenario, HeadingIntervals::new(16).unwrap()).unwrap();
+    let rule = SearchRule::for_scenario(&scenario);
+    let mut next = uniform(41);
+    let pose = scenario.uavs[0].pose;
+    let (radius, speed) = (scenario.min_turn_radius, scenario.speed);
+    for j in 0..2 {
+        let to = scenario.locations[j].position;
+        for (flown, landing) in model_flights(&rule, &pose, &to, radius, 300.0, &mut next) {
+            let b = legs.state_of(j, landing);
+            let bound = legs.first_time(0, j, b) * speed;
+            assert!(bound <= flown + 1e-6, "→ {j}:{b}: {bound} > {flown}");
         }
     }
 }
