@@ -8,6 +8,10 @@ use std::f64::consts::{PI, TAU};
 /// Distance tolerance for "on the boundary", metres.
 const BOUNDARY_TOLERANCE: f64 = 1e-7;
 
+/// Most turns [`SearchRule::piece_from`] takes at once at one instant, each too short to take
+/// any time there, before it returns the piece that follows them.
+const MAX_INSTANT_TURNS: usize = 8;
+
 /// Most search pieces [`SearchRule::advance`] follows. Each piece of a flight that re-enters
 /// the zone is at least a fraction of the zone long, so a mission within the engine's horizon
 /// needs far fewer; past it [`FlightError::PieceLimit`] says so.
@@ -257,78 +261,91 @@ impl SearchRule {
     /// inside, a counter-clockwise `turn_radius` arc until re-entry while outside (or heading out
     /// on the boundary). An arc that never re-enters lasts for ever.
     pub fn piece_from(&self, pose: &Pose, t: f64) -> Piece {
-        if self.inside(&pose.position) {
-            let exit = self.exit_distance(pose);
-            if exit > BOUNDARY_TOLERANCE {
-                return Piece {
-                    motion: Motion::Line {
-                        start: pose.position,
-                        heading: pose.heading,
-                    },
-                    start_pose: *pose,
-                    start_time: t,
-                    end_time: t + exit / self.speed,
-                    speed: self.speed,
-                };
-            }
+        self.piece_within(pose, t, 0)
+    }
+
+    /// [`SearchRule::piece_from`], after `turns` turns taken at once at `t`.
+    fn piece_within(&self, pose: &Pose, t: f64, turns: usize) -> Piece {
+        if let Some(line) = self.line_from(pose, t) {
+            return line;
         }
         let r = self.turn_radius;
         let (sin, cos) = pose.heading.sin_cos();
         let center = Point2::new(pose.position.x - r * sin, pose.position.y + r * cos);
         let start_angle = angle_of(pose.position - center);
-        let sweep = self.reentry_angle(&center, start_angle);
-        // On a wall, heading out along it, the crossing test can lose a re-entry to rounding
-        // (`wall_reentry`); the sweep the geometry gives there stands in for it.
-        let sweep = match self.wall_reentry(pose) {
-            Some((exact, slack)) if sweep.is_none_or(|a| a > exact + slack) => Some(exact),
-            _ => sweep,
+        let motion = Motion::Arc {
+            center,
+            radius: r,
+            start_angle,
+            sign: 1.0,
         };
-        let arc = Piece {
-            motion: Motion::Arc {
-                center,
-                radius: r,
-                start_angle,
-                sign: 1.0,
+        let mut sweep = self.reentry_angle(&center, start_angle);
+        // On a wall, heading out along it, the crossing test can lose a re-entry to rounding
+        // (`wall_reentry`); the sweep the geometry gives there stands in for it, where the
+        // flight can go on straight from its end.
+        if let Some((exact, slack)) = self.wall_reentry(pose) {
+            if sweep.is_none_or(|a| a > exact + slack)
+                && self.line_from(&motion.pose_after(exact * r), t).is_some()
+            {
+                sweep = Some(exact);
+            }
+        }
+        let end_time = sweep.map_or(f64::INFINITY, |a| t + a * r / self.speed);
+        // A turn too short to take any time at `t` would end where it starts, and the flight
+        // would stall there; it is taken at once (a heading change of less than a rounding unit
+        // of `t` times speed / r) and the flight goes on from where it ends.
+        if let Some(a) = sweep.filter(|_| end_time == t) {
+            let end = motion.pose_after(a * r);
+            if let Some(line) = self.line_from(&end, t) {
+                return line;
+            }
+            if turns < MAX_INSTANT_TURNS && end != *pose {
+                return self.piece_within(&end, t, turns + 1);
+            }
+        }
+        Piece {
+            motion,
+            start_pose: *pose,
+            start_time: t,
+            end_time,
+            speed: self.speed,
+        }
+    }
+
+    /// The straight piece from `pose` at `t` to the zone's boundary; `None` unless `pose` is
+    /// inside the zone (within its tolerance) with more than the tolerance to fly.
+    fn line_from(&self, pose: &Pose, t: f64) -> Option<Piece> {
+        if !self.inside(&pose.position) {
+            return None;
+        }
+        let exit = self.exit_distance(pose);
+        (exit > BOUNDARY_TOLERANCE).then(|| Piece {
+            motion: Motion::Line {
+                start: pose.position,
+                heading: pose.heading,
             },
             start_pose: *pose,
             start_time: t,
-            end_time: sweep.map_or(f64::INFINITY, |a| t + a * r / self.speed),
+            end_time: t + exit / self.speed,
             speed: self.speed,
-        };
-        // A turn too short to take any time at `t` would end where it starts, and the flight
-        // would stall there; it turns in no time (by less than a rounding unit of `t` times
-        // speed / r) and flies on along the line it ends on.
-        if let Some(a) = sweep.filter(|_| arc.end_time == t) {
-            let end = arc.motion.pose_after(a * r);
-            if self.inside(&end.position) {
-                let exit = self.exit_distance(&end);
-                if exit > BOUNDARY_TOLERANCE {
-                    return Piece {
-                        motion: Motion::Line {
-                            start: end.position,
-                            heading: end.heading,
-                        },
-                        start_pose: end,
-                        start_time: t,
-                        end_time: t + exit / self.speed,
-                        speed: self.speed,
-                    };
-                }
-            }
-        }
-        arc
+        })
     }
 
-    /// The re-entry sweep of the counter-clockwise turn from a UAV on a wall heading out of the
+    /// The re-entry sweep of the counter-clockwise turn from a UAV at a wall heading out of the
     /// zone by an angle α, with the slack within which the crossing test's own sweep agrees with
-    /// it; `None` where no wall is so. The turn's circle crosses the wall again after a sweep of
-    /// 2α when it turns back in and 2π − 2α when it turns further out, at the point 2r·sin α
-    /// along the wall ahead of or behind the UAV, and enters the zone there when that point lies
-    /// on the wall (a UAV within the boundary tolerance counts as on it, as everywhere in this
-    /// rule). Taken from the pose, it keeps the crossing that the test computed from the turning
+    /// it; `None` where no wall is so, or where the turn does not cross that wall's segment.
+    /// Taken from the pose, it keeps the crossing that the test computed from the turning
     /// circle's centre misses when α is small: the centre rounds onto the line r from the wall,
-    /// the crossing becomes a tangency, and the turn would circle for ever, inside the zone when
-    /// it turns back in.
+    /// the crossing becomes a tangency, and the turn would circle for ever, inside the zone
+    /// when it turns back in.
+    ///
+    /// With e the UAV's distance beyond the wall (negative inside, within the boundary
+    /// tolerance), the point's distance beyond it after a sweep φ is e + r(cos(α ∓ φ) − cos α),
+    /// − where the turn points back in. It crosses back after
+    /// φ = α + 2 asin √(sin²(α/2) + e/2r) turning back in (2α on the wall), and after
+    /// φ = 2π − α − 2 asin √(sin²(α/2) − e/2r) turning further out (2π − 2α on the wall); a
+    /// negative radicand means it never crosses. Along the wall it has then moved
+    /// r(sin α − sin(α − φ)) or r(sin(α + φ) − sin α).
     fn wall_reentry(&self, pose: &Pose) -> Option<(f64, f64)> {
         let u = pose.direction();
         let p = pose.position;
@@ -342,7 +359,8 @@ impl SearchRule {
         let mut best: Option<(f64, f64)> = None;
         for (coordinate, wall, outward) in walls {
             let out = u.dot(&outward);
-            if (coordinate - wall).abs() > BOUNDARY_TOLERANCE || out <= 0.0 || out >= 1.0 {
+            let beyond = (coordinate - wall) * (outward.x + outward.y);
+            if beyond.abs() > BOUNDARY_TOLERANCE || out <= 0.0 || out >= 1.0 {
                 continue;
             }
             let tangent = u - out * outward;
@@ -351,20 +369,30 @@ impl SearchRule {
                 continue;
             }
             let tangent = tangent / length;
+            let alpha = out.asin();
+            let half = (0.5 * alpha).sin();
             let turning_in = Vector2::new(-u.y, u.x).dot(&outward) < 0.0;
-            let half = out.asin();
-            let (exact, ahead) = if turning_in {
-                (2.0 * half, 1.0)
+            let (sweep, moved) = if turning_in {
+                let radicand = half * half + beyond / (2.0 * r);
+                if !(0.0..=1.0).contains(&radicand) {
+                    continue;
+                }
+                let sweep = alpha + 2.0 * radicand.sqrt().asin();
+                (sweep, r * (out - (alpha - sweep).sin()))
             } else {
-                (TAU - 2.0 * half, -1.0)
+                let radicand = half * half - beyond / (2.0 * r);
+                if !(0.0..=1.0).contains(&radicand) {
+                    continue;
+                }
+                let sweep = TAU - alpha - 2.0 * radicand.sqrt().asin();
+                (sweep, r * ((alpha + sweep).sin() - out))
             };
-            let crossing = p + ahead * 2.0 * r * out * tangent;
-            let along = crossing.coords.dot(&tangent.abs());
+            let along = (p + moved * tangent).coords.dot(&tangent.abs());
             if along < self.low - BOUNDARY_TOLERANCE || along > self.high + BOUNDARY_TOLERANCE {
                 continue;
             }
-            if best.is_none_or(|(sweep, _)| exact < sweep) {
-                best = Some((exact, half + 1e-12));
+            if best.is_none_or(|(least, _)| sweep < least) {
+                best = Some((sweep, 0.5 * sweep.min(TAU - sweep) + 1e-12));
             }
         }
         best

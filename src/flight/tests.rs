@@ -63,10 +63,10 @@ fn a_turn_that_runs_further_out_along_a_wall_loops_back_in() {
 #[test]
 fn search_flight_along_a_wall_never_stalls_whatever_the_rounding() {
     // Every wall, both turn senses, angles from a rounding unit to 1e-3 rad, on the wall and
-    // a little inside or outside it, in a small and a very large zone: the flight goes on
-    // in few pieces, re-enters and stays within a loop of the zone, until short of the
-    // corner ahead. (At a corner a turn can touch the zone at one point and never enter it;
-    // that arc rightly lasts for ever.)
+    // a little inside or outside it, in a small and a very large zone: the flight goes on in
+    // few pieces and stays within a loop of the zone until short of the corner ahead, and
+    // never stalls past it. From on the wall it re-enters; a turn that never does circles
+    // outside the zone.
     for (low, high, radius) in [
         (100.0, 900.0, 50.0),
         (100.0, 999_900.0, 50.0),
@@ -101,10 +101,27 @@ fn search_flight_along_a_wall_never_stalls_whatever_the_rounding() {
                         let (later, piece) = r
                             .advance(&pose, 0.0, 0.45 * (high - low) / 10.0)
                             .unwrap_or_else(|e| panic!("{pose:?}: {e}"));
-                        assert!(piece.end_time().is_finite(), "{pose:?}: {piece:?}");
+                        // An arc that lasts for ever must circle outside the zone: from just
+                        // beyond a wall, a turn further out may never come back.
+                        if let Motion::Arc { center, radius, .. } = piece.motion {
+                            if !piece.end_time().is_finite() {
+                                let gap = |c: f64| (low - c).max(c - high).max(0.0);
+                                let away = gap(center.x).hypot(gap(center.y));
+                                assert!(away >= radius - 1e-6, "{pose:?}: {piece:?}");
+                            }
+                        }
+                        assert!(
+                            piece.end_time().is_finite() || offset != 0.0,
+                            "{pose:?}: {piece:?}"
+                        );
                         let slack = 2.0 * radius + 1e-6;
                         for c in [later.position.x, later.position.y] {
                             assert!(c >= low - slack && c <= high + slack, "{pose:?}: {later:?}");
+                        }
+                        // Past the corner ahead it goes on too, though a turn there may touch
+                        // the zone at one point and circle for ever.
+                        if let Err(e) = r.advance(&pose, 0.0, 0.55 * (high - low) / 10.0) {
+                            panic!("{pose:?} past the corner: {e}");
                         }
                     }
                 }
@@ -170,4 +187,51 @@ fn arc_detection_is_exact() {
         // Slightly earlier it was out of range.
         assert!((p.pose_at(t - 1e-3).position - target).norm() > 60.0);
     }
+}
+
+#[test]
+fn a_flight_along_a_wall_into_a_corner_turns_there() {
+    // Heading π is out of the top wall by sin π ≈ 1.2e-16 in floating point: at the corner the
+    // re-entry from the pose would be a sweep of 2.4e-16 that ends where it starts; the half
+    // turn the crossing test finds stands.
+    let r = rule();
+    for pose in [
+        Pose::new(500.0, 900.0, PI),
+        Pose::new(100.0, 500.0, 1.5 * PI),
+        Pose::new(900.0, 500.0, FRAC_PI_2),
+    ] {
+        let (_, piece) = r.advance(&pose, 0.0, 100.0).unwrap();
+        assert!(piece.end_time().is_finite(), "{pose:?}: {piece:?}");
+        let corner = r.piece_from(&pose, 0.0);
+        let turn = r.piece_from(&corner.end_pose(), corner.end_time());
+        let half_turn = PI * 50.0 / 10.0;
+        assert!(
+            (turn.duration() - half_turn).abs() < 1e-9,
+            "{pose:?}: {turn:?}"
+        );
+    }
+}
+
+#[test]
+fn a_turn_from_just_beyond_a_wall_re_enters_where_the_geometry_says() {
+    // 5e-8 m below the bottom wall heading out by 1e-6 rad at r = 0.1 m: the dip the turn makes
+    // is far deeper than that of a UAV on the wall, so it sweeps about 1e-3 rad, not 2e-6.
+    let r = SearchRule {
+        turn_radius: 0.1,
+        ..rule()
+    };
+    let (alpha, beyond): (f64, f64) = (1e-6, 5e-8);
+    let pose = Pose::new(500.0, 100.0 - beyond, TAU - alpha);
+    let piece = r.piece_from(&pose, 0.0);
+    let half = (0.5 * alpha).sin();
+    let sweep = alpha + 2.0 * (half * half + beyond / 0.2).sqrt().asin();
+    assert!((sweep - 1.0e-3).abs() < 1e-5, "{sweep}");
+    let expected = sweep * 0.1 / 10.0;
+    assert!(
+        (piece.duration() - expected).abs() < 1e-3 * expected,
+        "{piece:?}"
+    );
+    let end = piece.end_pose();
+    assert!((end.position.y - 100.0).abs() < 1e-9, "{end:?}");
+    assert!(end.direction().y > 0.0, "{end:?}");
 }
