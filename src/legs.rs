@@ -106,7 +106,9 @@ mod sides;
 mod table;
 
 pub use coupling::{coupled_floor, first_piece_region, stretch_floor};
+pub(crate) use coupling::{CoupledLanding, CoupledRelease};
 pub use detour::landed_detour;
+pub(crate) use detour::{behind_region, landed_detour_behind};
 pub use sides::{
     arrival_bound, departure, departure_bound, exit_detour, landing, Departure, ExitSegments,
     Landing,
@@ -256,7 +258,8 @@ pub(crate) fn lipschitz_floor_until(
             floor: value - lipschitz * 0.5 * (high - low),
         }
     };
-    let mut heap = BinaryHeap::new();
+    // Most searches end within a few dozen leaves: one allocation for them.
+    let mut heap = BinaryHeap::with_capacity(64);
     heap.push(leaf(low, high, &mut best));
     let mut evaluations = 1;
     loop {

@@ -22,7 +22,10 @@
 //!   largest parts);
 //! - the default lower bound (`dlp-route`) on 20 × 20 (`bound_20x20`) and on 5 × 20
 //!   (`bound_5x20`, where each UAV serves several locations): ≤ 5 s per instance each.
-//!   Measured 2.64–3.31 s and 2.20–2.47 s with the leg floors coupled to their landings (the
+//!   Measured 2.12–2.26 s and 1.91–2.06 s with the couplings' parts found once per release,
+//!   target and landing (2.46–2.55 s and 1.96–2.09 s in an earlier run), against 2.59–2.88 s
+//!   and 2.30–2.46 s for the code before the same day (−8 to −20 % and −15 to −17 %);
+//!   2.64–3.31 s and 2.20–2.47 s when the leg floors were first coupled to their landings (the
 //!   first search piece's branch and bound and the landed detour, most of the time), on a day
 //!   when `uavc paper` ran about 1.3 × slower than on the one before; 1.04–1.23 s and
 //!   0.70–0.73 s before them, with the exact states' sides computed once and the walks grown

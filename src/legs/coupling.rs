@@ -4,14 +4,14 @@
 //! ([`coupled_floor`]).
 
 use super::planar::{
-    arcs_meet, farthest_line, landing_line_distance, largest_versine, lines_distance,
-    polygon_distance, smallest_versine, unit,
+    arcs_meet, farthest_line, landing_line_distance, largest_versine, line_sight,
+    lines_distance_from, polygon_distance, sighted_line_distance, smallest_versine, unit,
 };
 use super::{pointing_margin, ANGLE_MARGIN, BOUNDARY_MARGIN};
 use crate::flight::SearchRule;
 use crate::geometry::angle_of;
 use crate::reach::shaded;
-use nalgebra::Point2;
+use nalgebra::{Point2, Vector2};
 use std::f64::consts::{PI, TAU};
 
 /// Where a UAV released at `from` with a heading in `interval` can be while it flies its first
@@ -142,74 +142,180 @@ pub fn coupled_floor(
     loop_floor: f64,
     cap: f64,
 ) -> f64 {
-    let scale = region
-        .iter()
-        .chain([from, to])
-        .fold(1.0f64, |most, v| most.max(v.x.abs()).max(v.y.abs()));
-    let margin = pointing_margin(scale, (to - from).norm());
-    if !turns_can_land(from, departure, to, landing, margin) {
-        return f64::INFINITY;
+    let release = CoupledRelease::new(region, from, departure);
+    release.floor(
+        &release.toward(to),
+        &CoupledLanding::new(landing),
+        radius,
+        loop_floor,
+        cap,
+    )
+}
+
+/// The release side of [`coupled_floor`]: what depends only on the first piece's region, the
+/// release and the departure interval, found once for every target and landing. The floor it
+/// gives ([`CoupledRelease::floor`]) is [`coupled_floor`]'s, bit for bit.
+#[derive(Debug, Clone)]
+pub struct CoupledRelease<'a> {
+    region: &'a [Point2<f64>],
+    from: Point2<f64>,
+    /// The departure interval widened by [`ANGLE_MARGIN`].
+    widened: (f64, f64),
+    /// The largest coordinate of the region and the release, at least 1 (their share of the
+    /// rounding scale; the target adds its own in [`CoupledRelease::toward`]).
+    scale: f64,
+    /// The piece's length at most: the region's farthest vertex from the release.
+    length: f64,
+    /// How far past the middle ray the outer arc's tangent corner lies, relative.
+    outward: f64,
+    /// Unit vectors of the first, the last and the middle ray.
+    rays: [Vector2<f64>; 3],
+}
+
+/// The part of [`coupled_floor`] that depends on the target too, from [`CoupledRelease::toward`].
+#[derive(Debug, Clone, Copy)]
+pub struct CoupledTarget {
+    to: Point2<f64>,
+    /// The turns that may be taken towards it, (left, right); `None` where it is at the
+    /// release, when every landing may be reached.
+    turns: Option<(bool, bool)>,
+    /// The region's bearings from the target ([`line_sight`]).
+    sight: Option<(f64, f64)>,
+}
+
+/// The landing side of [`coupled_floor`]: the interval widened by [`ANGLE_MARGIN`] and its ends'
+/// unit vectors, found once for every release.
+#[derive(Debug, Clone, Copy)]
+pub struct CoupledLanding {
+    widened: (f64, f64),
+    lines: (Vector2<f64>, Vector2<f64>),
+}
+
+impl CoupledLanding {
+    pub fn new(landing: (f64, f64)) -> Self {
+        let widened = (landing.0 - ANGLE_MARGIN, landing.1 + ANGLE_MARGIN);
+        CoupledLanding {
+            widened,
+            lines: (unit(widened.0), unit(widened.1)),
+        }
     }
-    let whole = loop_floor + stretch_floor(region, to, landing, radius);
-    let (a0, a1) = (departure.0 - ANGLE_MARGIN, departure.1 + ANGLE_MARGIN);
-    let width = a1 - a0;
-    if width >= PI || whole >= cap {
-        return whole;
+}
+
+impl<'a> CoupledRelease<'a> {
+    /// `region` from [`first_piece_region`] for the release `from` and `departure`.
+    pub fn new(region: &'a [Point2<f64>], from: &Point2<f64>, departure: (f64, f64)) -> Self {
+        let scale = region
+            .iter()
+            .chain([from])
+            .fold(1.0f64, |most, v| most.max(v.x.abs()).max(v.y.abs()));
+        let (a0, a1) = (departure.0 - ANGLE_MARGIN, departure.1 + ANGLE_MARGIN);
+        let length = region.iter().map(|v| (v - from).norm()).fold(0.0, f64::max) * (1.0 + 1e-9)
+            + BOUNDARY_MARGIN;
+        CoupledRelease {
+            region,
+            from: *from,
+            widened: (a0, a1),
+            scale,
+            length,
+            outward: 1.0 / (0.5 * (a1 - a0)).cos() * (1.0 + 1e-12),
+            rays: [unit(a0), unit(a1), unit(0.5 * (a0 + a1))],
+        }
     }
-    let (b0, b1) = (landing.0 - ANGLE_MARGIN, landing.1 + ANGLE_MARGIN);
-    let largest = largest_versine((a0 - b1, a1 - b0));
-    let least_versine = smallest_versine((a0 - b1, a1 - b0));
-    if largest >= 2.0 || b1 - b0 >= PI {
-        return whole;
+
+    /// The target's part ([`turns_can_land`]'s sides and the region's sight from `to`).
+    pub fn toward(&self, to: &Point2<f64>) -> CoupledTarget {
+        let from = &self.from;
+        let scale = self.scale.max(to.x.abs()).max(to.y.abs());
+        let margin = pointing_margin(scale, (to - from).norm());
+        CoupledTarget {
+            to: *to,
+            turns: turn_sides(from, self.widened, to, margin),
+            sight: line_sight(self.region, to),
+        }
     }
-    // The piece's length is at most the region's farthest vertex from the release.
-    let length = region.iter().map(|v| (v - from).norm()).fold(0.0, f64::max) * (1.0 + 1e-9)
-        + BOUNDARY_MARGIN;
-    let outward = 1.0 / (0.5 * width).cos() * (1.0 + 1e-12);
-    let (first, last, centre) = (unit(a0), unit(a1), unit(0.5 * (a0 + a1)));
-    let lines = (unit(b0), unit(b1));
-    let piece_floor = |s0: f64, s1: f64| {
-        let pentagon = [
-            from + s0 * first,
-            from + s1 * first,
-            from + s1 * outward * centre,
-            from + s1 * last,
-            from + s0 * last,
-        ];
-        // No radius of at least r lands in the interval from anywhere in the piece.
-        if farthest_line(&pentagon, to, lines, b1 - b0) < radius * least_versine {
+
+    /// [`coupled_floor`] towards `target`, landing in `landing`.
+    pub fn floor(
+        &self,
+        target: &CoupledTarget,
+        landing: &CoupledLanding,
+        radius: f64,
+        loop_floor: f64,
+        cap: f64,
+    ) -> f64 {
+        let (from, to) = (&self.from, &target.to);
+        let (a0, a1) = self.widened;
+        let (b0, b1) = landing.widened;
+        if !target
+            .turns
+            .is_none_or(|sides| lands((a0, a1), sides, (b0, b1)))
+        {
             return f64::INFINITY;
         }
-        let near = (polygon_distance(&pentagon, to) * (1.0 - 1e-9) - BOUNDARY_MARGIN).max(0.0);
-        let needed = lines_distance(&pentagon, to, lines) / largest;
-        loop_floor.max(s0 + near) + (PI * (needed - radius)).max(0.0)
-    };
-    let mut pieces = vec![(0.0, length, piece_floor(0.0, length))];
-    // The least floor at a single distance: no split can lift the pieces' floor above it.
-    let mut single = piece_floor(0.0, 0.0).min(piece_floor(length, length));
-    for _ in 0..COUPLING_SPLITS {
-        let (index, &(s0, s1, floor)) = pieces
-            .iter()
-            .enumerate()
-            .min_by(|x, y| x.1 .2.total_cmp(&y.1 .2))
-            .expect("at least one piece");
-        if floor.is_nan() || floor >= cap || floor >= single - COUPLING_TOLERANCE {
-            break;
+        let line_distance =
+            sighted_line_distance(self.region, to, target.sight, (b0, b1), landing.lines);
+        let whole = loop_floor + shaded(PI * (0.5 * line_distance - radius)).max(0.0);
+        let width = a1 - a0;
+        if width >= PI || whole >= cap {
+            return whole;
         }
-        let mid = 0.5 * (s0 + s1);
-        single = single.min(piece_floor(mid, mid));
-        pieces[index] = (s0, mid, piece_floor(s0, mid));
-        pieces.push((mid, s1, piece_floor(mid, s1)));
+        let largest = largest_versine((a0 - b1, a1 - b0));
+        let least_versine = smallest_versine((a0 - b1, a1 - b0));
+        if largest >= 2.0 || b1 - b0 >= PI {
+            return whole;
+        }
+        let (length, outward) = (self.length, self.outward);
+        let [first, last, centre] = self.rays;
+        let lines = landing.lines;
+        let piece_floor = |s0: f64, s1: f64| {
+            let pentagon = [
+                from + s0 * first,
+                from + s1 * first,
+                from + s1 * outward * centre,
+                from + s1 * last,
+                from + s0 * last,
+            ];
+            // No radius of at least r lands in the interval from anywhere in the piece.
+            if farthest_line(&pentagon, to, lines, b1 - b0) < radius * least_versine {
+                return f64::INFINITY;
+            }
+            let distance = polygon_distance(&pentagon, to);
+            let near = (distance * (1.0 - 1e-9) - BOUNDARY_MARGIN).max(0.0);
+            let needed = lines_distance_from(&pentagon, to, lines, distance) / largest;
+            loop_floor.max(s0 + near) + (PI * (needed - radius)).max(0.0)
+        };
+        // At most one piece more per split: kept on the stack.
+        let mut pieces = [(0.0, 0.0, 0.0); COUPLING_SPLITS + 1];
+        pieces[0] = (0.0, length, piece_floor(0.0, length));
+        let mut count = 1;
+        // The least floor at a single distance: no split can lift the pieces' floor above it.
+        let mut single = piece_floor(0.0, 0.0).min(piece_floor(length, length));
+        for _ in 0..COUPLING_SPLITS {
+            let (index, &(s0, s1, floor)) = pieces[..count]
+                .iter()
+                .enumerate()
+                .min_by(|x, y| x.1 .2.total_cmp(&y.1 .2))
+                .expect("at least one piece");
+            if floor.is_nan() || floor >= cap || floor >= single - COUPLING_TOLERANCE {
+                break;
+            }
+            let mid = 0.5 * (s0 + s1);
+            single = single.min(piece_floor(mid, mid));
+            pieces[index] = (s0, mid, piece_floor(s0, mid));
+            pieces[count] = (mid, s1, piece_floor(mid, s1));
+            count += 1;
+        }
+        let pieces = &pieces[..count];
+        // A NaN floor proves nothing about its piece: the whole region's floor stands then.
+        if pieces.iter().any(|piece| piece.2.is_nan()) {
+            return whole;
+        }
+        let least = pieces
+            .iter()
+            .map(|piece| piece.2)
+            .fold(f64::INFINITY, f64::min);
+        least.max(whole)
     }
-    // A NaN floor proves nothing about its piece: the whole region's floor stands then.
-    if pieces.iter().any(|piece| piece.2.is_nan()) {
-        return whole;
-    }
-    let least = pieces
-        .iter()
-        .map(|piece| piece.2)
-        .fold(f64::INFINITY, f64::min);
-    least.max(whole)
 }
 
 /// Whether a turning-away path from a pose on the line from `from` at a heading θ in
@@ -219,6 +325,8 @@ pub fn coupled_floor(
 /// lands at θ + ω or θ − ω. Where `departure` may hold the bearing of `to` or its reverse
 /// (within `margin`, [`pointing_margin`]'s cover of the side test's rounding), both turns are
 /// allowed.
+// Only the tests call the composed form; the tables use its parts.
+#[cfg(test)]
 fn turns_can_land(
     from: &Point2<f64>,
     departure: (f64, f64),
@@ -226,22 +334,39 @@ fn turns_can_land(
     landing: (f64, f64),
     margin: f64,
 ) -> bool {
+    let widened = (departure.0 - ANGLE_MARGIN, departure.1 + ANGLE_MARGIN);
+    let landing = (landing.0 - ANGLE_MARGIN, landing.1 + ANGLE_MARGIN);
+    turn_sides(from, widened, to, margin).is_none_or(|sides| lands(widened, sides, landing))
+}
+
+/// Whether a turn on the allowed `(left, right)` sides from the widened departure interval
+/// `(a0, a1)` lands in the widened interval `landing`: by ω ∈ [π, 2π], left or right.
+fn lands((a0, a1): (f64, f64), (left, right): (bool, bool), landing: (f64, f64)) -> bool {
+    (left && arcs_meet((a0 + PI, a1 + TAU), landing))
+        || (right && arcs_meet((a0 - TAU, a1 - PI), landing))
+}
+
+/// The turns (left, right) a turning-away path from the line from `from` at a heading in the
+/// widened interval `(a0, a1)` may take towards `to` ([`turns_can_land`]): both where `to` is at
+/// `from`, or where the interval may hold its bearing or the reverse within `margin`; `None`
+/// where `to` is at `from` (every landing may be reached).
+fn turn_sides(
+    from: &Point2<f64>,
+    (a0, a1): (f64, f64),
+    to: &Point2<f64>,
+    margin: f64,
+) -> Option<(bool, bool)> {
     let offset = to - from;
     if offset.norm() == 0.0 {
-        return true;
+        return None;
     }
     let bearing = angle_of(offset);
-    let (a0, a1) = (departure.0 - ANGLE_MARGIN, departure.1 + ANGLE_MARGIN);
-    let landing = (landing.0 - ANGLE_MARGIN, landing.1 + ANGLE_MARGIN);
     // The side is read from rounded positions along the line: within `margin` of the bearing
     // (or its reverse) either turn may be taken.
     let holds = |angle: f64| (angle - a0 + margin).rem_euclid(TAU) <= a1 - a0 + 2.0 * margin;
     let both = a1 - a0 >= PI || holds(bearing) || holds(bearing + PI);
     let side = unit(0.5 * (a0 + a1)).perp(&offset);
-    let left = both || side <= 0.0;
-    let right = both || side > 0.0;
-    (left && arcs_meet((a0 + PI, a1 + TAU), landing))
-        || (right && arcs_meet((a0 - TAU, a1 - PI), landing))
+    Some((both || side <= 0.0, both || side > 0.0))
 }
 
 #[cfg(test)]

@@ -40,6 +40,36 @@ pub fn landed_detour(
     radius: f64,
     cap: f64,
 ) -> f64 {
+    let behind = behind_region(search, to, landing);
+    landed_detour_behind(exits, to, landing, radius, cap, behind.as_deref())
+}
+
+/// The boundary behind `to` that a straight flight landing there with a heading in `landing`
+/// may have held ([`landed_detour`], formed pointing): the region the reversed headings sweep
+/// from `to` in the zone shrunk by 2·10⁻⁶ m ([`first_piece_region`]); the same for every
+/// release, so the leg tables find it once per landing.
+pub fn behind_region(
+    search: &SearchRule,
+    to: &Point2<f64>,
+    landing: (f64, f64),
+) -> Option<Vec<Point2<f64>>> {
+    let shrunk = SearchRule {
+        low: search.low + 2.0 * BOUNDARY_MARGIN,
+        high: search.high - 2.0 * BOUNDARY_MARGIN,
+        ..*search
+    };
+    first_piece_region(&shrunk, to, (landing.0 + PI, landing.1 + PI))
+}
+
+/// [`landed_detour`] with the boundary behind `to` given ([`behind_region`]).
+pub fn landed_detour_behind(
+    exits: &ExitSegments,
+    to: &Point2<f64>,
+    landing: (f64, f64),
+    radius: f64,
+    cap: f64,
+    behind: Option<&[Point2<f64>]>,
+) -> f64 {
     let detour = |p: &Point2<f64>| exits.detour(p);
     let plain = detour(to) - BOUNDARY_MARGIN;
     if plain >= cap {
@@ -61,13 +91,7 @@ pub fn landed_detour(
     }
     let turning = PI * radius * (1.0 - 1e-12) + antipodes;
     // Pointing: g(q) + |q to| over the boundary behind `to`.
-    let shrunk = SearchRule {
-        low: search.low + 2.0 * BOUNDARY_MARGIN,
-        high: search.high - 2.0 * BOUNDARY_MARGIN,
-        ..*search
-    };
-    let behind = (landing.0 + PI, landing.1 + PI);
-    let pointing = match first_piece_region(&shrunk, to, behind) {
+    let pointing = match behind {
         // A fan from `to` (the zone's corners when the directions span π or more, where no
         // boundary lies behind it alone): decided on the region itself, so that it agrees with
         // `first_piece_region`'s own test under rounding.

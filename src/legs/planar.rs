@@ -61,8 +61,22 @@ pub(super) fn landing_line_distance(
     to: &Point2<f64>,
     landing: (f64, f64),
 ) -> f64 {
+    let ends = (landing.0 - ANGLE_MARGIN, landing.1 + ANGLE_MARGIN);
+    sighted_line_distance(
+        polygon,
+        to,
+        line_sight(polygon, to),
+        ends,
+        (unit(ends.0), unit(ends.1)),
+    )
+}
+
+/// The part of [`landing_line_distance`] that holds for every landing: the arc of bearings
+/// from `to` that the polygon's vertices span, widened by [`ANGLE_MARGIN`]; `None` where the
+/// polygon holds `to` (within 10⁻⁹ m), so that every line through it meets the polygon.
+pub(super) fn line_sight(polygon: &[Point2<f64>], to: &Point2<f64>) -> Option<(f64, f64)> {
     if polygon_distance(polygon, to) <= 1e-9 {
-        return 0.0;
+        return None;
     }
     let reference = angle_of(polygon[0] - to);
     let (mut least, mut most) = (0.0f64, 0.0f64);
@@ -76,18 +90,31 @@ pub(super) fn landing_line_distance(
         least = least.min(offset);
         most = most.max(offset);
     }
-    let seen = (
+    Some((
         reference + least - ANGLE_MARGIN,
         reference + most + ANGLE_MARGIN,
-    );
-    let landing = (landing.0 - ANGLE_MARGIN, landing.1 + ANGLE_MARGIN);
-    if line_angle_gap(seen, landing) <= 0.0 {
+    ))
+}
+
+/// [`landing_line_distance`] from its [`line_sight`], for the widened landing interval `ends`
+/// and the unit vectors `lines` of its two ends.
+pub(super) fn sighted_line_distance(
+    polygon: &[Point2<f64>],
+    to: &Point2<f64>,
+    sight: Option<(f64, f64)>,
+    ends: (f64, f64),
+    lines: (Vector2<f64>, Vector2<f64>),
+) -> f64 {
+    let Some(seen) = sight else {
+        return 0.0;
+    };
+    if line_angle_gap(seen, ends) <= 0.0 {
         return 0.0;
     }
-    let nearest = [landing.0, landing.1]
+    let nearest = [lines.0, lines.1]
         .iter()
-        .flat_map(|&angle| {
-            let (sin, cos) = angle.sin_cos();
+        .flat_map(|line| {
+            let (sin, cos) = (line.y, line.x);
             polygon
                 .iter()
                 .map(move |v| ((v.x - to.x) * sin - (v.y - to.y) * cos).abs())
@@ -109,12 +136,24 @@ pub(super) fn unit(angle: f64) -> Vector2<f64> {
 /// the interval meets the polygon exactly when an end's line has vertices on both sides (or
 /// through one), or the whole cone of the polygon seen from `to` lies between the ends, when
 /// the first vertex's direction does.
+// Only the tests call the composed form; the tables use its parts.
+#[cfg(test)]
 pub(super) fn lines_distance(
     polygon: &[Point2<f64>],
     to: &Point2<f64>,
     lines: (Vector2<f64>, Vector2<f64>),
 ) -> f64 {
-    if polygon_distance(polygon, to) <= 1e-9 {
+    lines_distance_from(polygon, to, lines, polygon_distance(polygon, to))
+}
+
+/// [`lines_distance`] where the polygon's distance to `to` ([`polygon_distance`]) is known.
+pub(super) fn lines_distance_from(
+    polygon: &[Point2<f64>],
+    to: &Point2<f64>,
+    lines: (Vector2<f64>, Vector2<f64>),
+    distance: f64,
+) -> f64 {
+    if distance <= 1e-9 {
         return 0.0;
     }
     let (start, end) = lines;

@@ -2,9 +2,10 @@
 //! refining the intervals never lowers an entry.
 
 use super::{
-    contains, contains_within, coupled_floor, departure, exit_detour, first_piece_region,
-    landed_detour, landing, leg_floor, pointing_margin, position_scale, straight_way, Departure,
-    ExitSegments, HeadingIntervals, Landing, BOUNDARY_MARGIN,
+    behind_region, contains, contains_within, departure, exit_detour, first_piece_region,
+    landed_detour_behind, landing, leg_floor, pointing_margin, position_scale, straight_way,
+    CoupledLanding, CoupledRelease, Departure, ExitSegments, HeadingIntervals, Landing,
+    BOUNDARY_MARGIN,
 };
 use crate::flight::SearchRule;
 use crate::geometry::{angle_of, shortest_distance_to_point, GeometryError};
@@ -231,6 +232,16 @@ fn level_tables(
         })
         .collect();
     let headings = |i: usize, state: usize| table_of_headings[i][state];
+    // Each location's landing states as the couplings read them, and the boundary behind it
+    // for a straight landing, by `[j·S + b]`: the same for every release.
+    let landings_at: Vec<CoupledLanding> = (0..m)
+        .flat_map(|j| (0..states).map(move |b| (j, b)))
+        .map(|(j, b)| CoupledLanding::new(headings(j, b).0))
+        .collect();
+    let behind: Vec<Option<Vec<Point2<f64>>>> = (0..m)
+        .flat_map(|j| (0..states).map(move |b| (j, b)))
+        .map(|(j, b)| behind_region(&search, &position(j), headings(j, b).0))
+        .collect();
     let exacts = m.saturating_sub(1);
     // From the second level on, a first leg landing in an exact state, and an entry between
     // two exact states, are copied from the parent level (see `ExactSides`).
@@ -251,9 +262,22 @@ fn level_tables(
                 exact.regions[i * exacts + a - n].as_deref()
             }
         };
+        let releases: Vec<Option<CoupledRelease>> = (0..states)
+            .map(|a| {
+                region(a).map(|region| CoupledRelease::new(region, &position(i), headings(i, a).0))
+            })
+            .collect();
         for j in (0..m).filter(|&j| j != i) {
             let (from, to) = (position(i), position(j));
             let sides = (i * m + j) * exacts;
+            let targets: Vec<_> = releases
+                .iter()
+                .map(|release| {
+                    release
+                        .as_ref()
+                        .map(|release| (release, release.toward(&to)))
+                })
+                .collect();
             let departures: Vec<Departure> = (0..states)
                 .map(|a| {
                     if a >= n {
@@ -282,25 +306,25 @@ fn level_tables(
                     }
                     let arrival = headings(j, b).0;
                     let (departure, landing) = (&departures[a], &landings[b]);
-                    let straight = straight_way(departure, landing);
-                    let coupled = region(a).map_or(departure.loop_floor, |region| {
-                        coupled_floor(
-                            region,
-                            &from,
-                            headings(i, a).0,
-                            &to,
-                            arrival,
-                            radius,
-                            departure.loop_floor,
-                            straight,
-                        )
-                    });
-                    let turning = coupled.max(departure.loop_floor).max(landing.turn_floor);
                     let coarser = if legs.is_empty() {
                         f64::NEG_INFINITY
                     } else {
                         legs[((i * parent_states + parent(a)) * m + j) * parent_states + parent(b)]
                     };
+                    let straight = straight_way(departure, landing);
+                    let coupled =
+                        targets[a]
+                            .as_ref()
+                            .map_or(departure.loop_floor, |(release, target)| {
+                                release.floor(
+                                    target,
+                                    &landings_at[j * states + b],
+                                    radius,
+                                    departure.loop_floor,
+                                    straight,
+                                )
+                            });
+                    let turning = coupled.max(departure.loop_floor).max(landing.turn_floor);
                     // The detour with its landing matters only where it is the least way, and
                     // where the floor could pass its parent's: whatever the detour, the floor is
                     // at most `ceiling` (`leg_floor`), and the entry is at least the parent's.
@@ -308,7 +332,9 @@ fn level_tables(
                     let ceiling = shaded(cap.max(landing.free).max(departure.straight) / speed);
                     let detour = match &exits[a] {
                         Some(exits) if departure.detour < cap && ceiling > coarser => {
-                            let landed = landed_detour(&search, exits, &to, arrival, radius, cap);
+                            let behind = behind[j * states + b].as_deref();
+                            let landed =
+                                landed_detour_behind(exits, &to, arrival, radius, cap, behind);
                             shaded(landed).max(departure.detour)
                         }
                         _ => departure.detour,
@@ -328,6 +354,9 @@ fn level_tables(
         let reduced = angle_of(start.direction());
         let reduced = (reduced, reduced);
         let region = first_piece_region(&search, &start.position, heading);
+        let release = region
+            .as_deref()
+            .map(|region| CoupledRelease::new(region, &start.position, reduced));
         let exits = ExitSegments::new(&search, &start.position, reduced);
         for j in 0..m {
             let to = position(j);
@@ -337,13 +366,13 @@ fn level_tables(
             // no shorter than L̃ at the start (F̃ never decreases), stretched to land as it
             // does; pointing at the start: straight, landing along the start heading; later: at
             // least the exit detour.
-            let coupled = region.as_deref().map(|region| {
+            let coupled = release.as_ref().map(|release| {
                 let loop_length = loop_length(&start, &to, radius).unwrap_or(d);
                 let margin = pointing_margin(position_scale(&search, &start.position, &to), d);
                 let pointing = contains_within(heading, angle_of(to - start.position), margin);
                 let detour = exit_detour(&search, &start.position, heading, &to)
                     .map_or(d, |v| v - BOUNDARY_MARGIN);
-                (region, loop_length, pointing, detour)
+                (release, release.toward(&to), loop_length, pointing, detour)
             });
             for b in 0..states {
                 if copied_landing(b) {
@@ -354,18 +383,15 @@ fn level_tables(
                 let arrival = headings(j, b).0;
                 let landed = landing(&search, &start.position, &to, arrival, radius)?;
                 let mut value = reach_or_shortest.max(shaded(landed.free / speed));
-                if let Some((region, loop_length, pointing, detour)) = &coupled {
+                if let Some((release, target, loop_length, pointing, detour)) = &coupled {
                     let straight = if *pointing && contains(arrival, start.heading) {
                         d
                     } else {
                         f64::INFINITY
                     };
-                    let coupled = coupled_floor(
-                        region,
-                        &start.position,
-                        reduced,
-                        &to,
-                        arrival,
+                    let coupled = release.floor(
+                        target,
+                        &landings_at[j * states + b],
                         radius,
                         shaded(*loop_length),
                         straight,
@@ -377,7 +403,9 @@ fn level_tables(
                     let ceiling = value.max(shaded(cap.max(d) / speed));
                     let detour = match &exits {
                         Some(exits) if *detour < cap && ceiling > coarser => {
-                            landed_detour(&search, exits, &to, arrival, radius, cap).max(*detour)
+                            let behind = behind[j * states + b].as_deref();
+                            landed_detour_behind(exits, &to, arrival, radius, cap, behind)
+                                .max(*detour)
                         }
                         _ => *detour,
                     };
