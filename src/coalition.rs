@@ -53,8 +53,9 @@ pub struct Formation {
     pub formed_at: f64,
     /// `formed_at + common_length / speed`.
     pub arrival: f64,
-    /// Units of each type each member gives (same order).
-    pub given: Vec<Vec<u32>>,
+    /// Units of each type each member gives, member after member in the same order, one entry
+    /// per resource type apiece ([`Formation::given_by`]): one buffer, not one per member.
+    pub given: Vec<u32>,
 }
 
 /// What one member of a formation leaves the coalition with: what it gives and where it is
@@ -74,16 +75,22 @@ impl Formation {
         self.members
             .iter()
             .zip(&self.paths)
-            .zip(&self.given)
-            .map(move |((&uav, path), given)| Release {
+            .enumerate()
+            .map(move |(i, (&uav, path))| Release {
                 uav,
                 path,
-                given,
+                given: self.given_by(i),
                 pose: Pose {
                     position: target,
                     heading: path.path.incoming_heading,
                 },
             })
+    }
+
+    /// The units of each type the `member`-th member (in hand-over order) gives.
+    pub fn given_by(&self, member: usize) -> &[u32] {
+        let types = self.given.len() / self.members.len().max(1);
+        &self.given[member * types..(member + 1) * types]
     }
 
     /// The trace row of this formation.
@@ -193,18 +200,20 @@ pub fn common_length(
         .iter()
         .map(|p| reachable_lengths(p, &target, scenario.min_turn_radius))
         .collect::<Result<Vec<_>, _>>()?;
-    Ok(common_length_of(&sets))
+    Ok(common_length_of(sets.iter().copied()))
 }
 
 /// The common length D* of members with these reachable lengths (see [`common_length`]).
-fn common_length_of(sets: &[ReachableLengths]) -> f64 {
+///
+/// Each pass is a maximum, which is exact and takes the members in any order.
+fn common_length_of(sets: impl Iterator<Item = ReachableLengths> + Clone) -> f64 {
     let mut length = sets
-        .iter()
+        .clone()
         .map(|s| s.smallest_at_least(0.0, STRETCH_TOLERANCE))
         .fold(0.0, f64::max);
-    for _ in 0..=sets.len() {
+    for _ in 0..=sets.clone().count() {
         let raised = sets
-            .iter()
+            .clone()
             .map(|s| s.smallest_at_least(length, STRETCH_TOLERANCE))
             .fold(length, f64::max);
         if raised <= length {
@@ -243,29 +252,25 @@ pub fn form_coalition(
         a.0.total_cmp(&b.0)
             .then(joining[a.1].uav.cmp(&joining[b.1].uav))
     });
-    let sets: Vec<ReachableLengths> = order
-        .iter()
-        .map(|&(_, i)| ReachableLengths::of_dlp(&bases[i]))
-        .collect();
-    let d_star = common_length_of(&sets);
+    let d_star = common_length_of(bases.iter().map(ReachableLengths::of_dlp));
     let paths = order
         .iter()
         .map(|&(_, i)| stretch_dlp(&bases[i], d_star))
         .collect::<Result<Vec<_>, _>>()?;
     let requirement = &scenario.locations[location].requirement;
     let mut still: Vec<u32> = requirement.clone();
-    let mut given = Vec::with_capacity(order.len());
+    let mut given = Vec::with_capacity(order.len() * requirement.len());
     for &(_, i) in &order {
-        let g: Vec<u32> = still
-            .iter_mut()
-            .zip(joining[i].remaining)
-            .map(|(s, &have)| {
-                let give = have.min(*s);
-                *s -= give;
-                give
-            })
-            .collect();
-        given.push(g);
+        given.extend(
+            still
+                .iter_mut()
+                .zip(joining[i].remaining)
+                .map(|(s, &have)| {
+                    let give = have.min(*s);
+                    *s -= give;
+                    give
+                }),
+        );
     }
     if let Some((resource_type, &short)) = still.iter().enumerate().find(|(_, &s)| s > 0) {
         return Err(FormationError::NotCovered {
@@ -330,7 +335,8 @@ mod tests {
         let f = form_coalition(&s, 0, &joining, 10.0).unwrap();
         // UAV 0 flies straight 300 m: the nearer one gives first.
         assert_eq!(f.members, vec![0, 1]);
-        assert_eq!(f.given, vec![vec![2, 1], vec![1, 0]]);
+        assert_eq!(f.given, vec![2, 1, 1, 0]);
+        assert_eq!((f.given_by(0), f.given_by(1)), (&[2, 1][..], &[1, 0][..]));
         for p in &f.paths {
             assert!((p.path.length - f.common_length).abs() < 1e-6);
         }

@@ -374,19 +374,16 @@ impl<'s> PlanSimulator<'s> {
     /// The formation `members` would make for `location` next, computed.
     fn form(&self, location: usize, members: &[usize]) -> Result<Formation, FormationError> {
         let t = self.formation_time(members);
-        let poses = members
+        let joining = members
             .iter()
-            .map(|&k| self.pose_at(k, t))
-            .collect::<Result<Vec<Pose>, _>>()?;
-        let joining: Vec<Joining> = members
-            .iter()
-            .zip(poses)
-            .map(|(&k, pose)| Joining {
-                uav: k,
-                pose,
-                remaining: self.remaining(k),
+            .map(|&k| {
+                Ok(Joining {
+                    uav: k,
+                    pose: self.pose_at(k, t)?,
+                    remaining: self.remaining(k),
+                })
             })
-            .collect();
+            .collect::<Result<Vec<Joining>, FormationError>>()?;
         form_coalition(self.scenario, location, &joining, t)
     }
 

@@ -32,7 +32,8 @@ fn check_mission(s: &Scenario, outcome: &MissionOutcome, sample_detections: bool
     let mut given_total = vec![vec![0u64; s.resource_types()]; s.uavs.len()];
     for f in &outcome.formations {
         let mut got = vec![0u32; s.resource_types()];
-        for (&k, g) in f.members.iter().zip(&f.given) {
+        for (i, &k) in f.members.iter().enumerate() {
+            let g = f.given_by(i);
             for t in 0..g.len() {
                 got[t] += g[t];
                 given_total[k][t] += g[t] as u64;

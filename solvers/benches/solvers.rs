@@ -4,9 +4,12 @@
 //! - a full PTCFA and a full OCFA mission with 20 UAVs and 20 locations, at sensor range 1500 m
 //!   and 300 m: median ≤ 1 ms (the paper's Table 1 reports 19–30 ms);
 //! - PSO on 20 × 20 with the default swarm (`pso_default_20x20`): ≤ 100 ms (the paper's
-//!   Table 1: 50–90 s). Measured 104–109 ms with pooled decoders that allocate nothing per
-//!   particle, 147–154 ms before; 140–160 ms on a slower day: not yet met (the formation
-//!   cache's lookups, dropping its entries at the end of a solve, and argmin's swarm);
+//!   Table 1: 50–90 s). Measured 107–120 ms with a formation cache of 5 000 entries and
+//!   formations built with fewer buffers, against 129–132 ms for the code before in the same
+//!   session (−12 to −20 %); 104–109 ms with pooled decoders that allocate nothing per
+//!   particle, 147–154 ms before them; 140–160 ms on a slower day: not yet met (the
+//!   geometry of the formations the cache misses, the decoding's steps, and argmin's swarm,
+//!   whose random draws are about a tenth of the time);
 //! - the oracle on 4 × 4, proven optimal: ≤ 1 s;
 //! - ALNS on 20 × 20 with its default budget (500 000 coalitions formed): no slower than
 //!   PSO's default on the same instance, run in the same invocation, and ≤ 250 ms. Measured
@@ -17,7 +20,9 @@
 //!   measured as one 10 000-evaluation search (≤ 16.7 ms). Measured 28.0–29.3 ms (about
 //!   346 000 per second) with previews that count an untouched coalition from the schedule's
 //!   kept formation and member sets decided on bit masks, 38.2–41.5 ms (about 250 000 per
-//!   second) for the code before on the same day (26.8–27.6 ms on a faster one): not yet met
+//!   second) for the code before on the same day (26.8–27.6 ms on a faster one; 24.0–24.7 ms,
+//!   about 410 000 per second, with formations built with fewer buffers, against
+//!   24.8–27.8 ms for the code before in the same session): not yet met
 //!   (the formation cache's hashing and lookup and the route descent's plan copies are the
 //!   largest parts);
 //! - the default lower bound (`dlp-route`) on 20 × 20 (`bound_20x20`) and on 5 × 20

@@ -24,8 +24,12 @@ use uav_coalitions::{
     MissionReport, Objective, Plan, Scenario, SolveContext, SolveError, Solver, Status,
 };
 
-/// Formations PSO keeps per solve (under 1 KB each, so at most about 20 MB).
-pub const FORMATION_CACHE_ENTRIES: usize = 20_000;
+/// Formations PSO keeps per solve (under 1 KB each, so at most about 5 MB). The cache keeps
+/// the first formations it meets; the ones that pay are those from states every particle
+/// passes through (the start and the first steps). Decoding a swarm of 40 at 5 to 20 UAVs × 10
+/// to 20 locations ran about 1.3 × faster at 3 000–8 000 entries than at 20 000, whose many
+/// more entries, rarely met again, cost their memory and their freeing at the end.
+pub const FORMATION_CACHE_ENTRIES: usize = 5_000;
 
 /// Most particles in a swarm.
 pub const MAX_SWARM_SIZE: usize = 100_000;
