@@ -87,7 +87,8 @@ impl Formation {
             })
     }
 
-    /// The units of each type the `member`-th member (in hand-over order) gives.
+    /// The units of each type the `member`-th member (in hand-over order) gives; like indexing,
+    /// it panics past the last member.
     pub fn given_by(&self, member: usize) -> &[u32] {
         let types = self.given.len() / self.members.len().max(1);
         &self.given[member * types..(member + 1) * types]
