@@ -81,7 +81,12 @@ pub fn stretch_floor(
     landing: (f64, f64),
     radius: f64,
 ) -> f64 {
-    let line_distance = landing_line_distance(region, to, landing);
+    stretch_cost(landing_line_distance(region, to, landing), radius)
+}
+
+/// The stretch [`stretch_floor`] charges for a start `line_distance` from the landing line:
+/// π(R − r) with R at least half that distance, shaded.
+fn stretch_cost(line_distance: f64, radius: f64) -> f64 {
     shaded(PI * (0.5 * line_distance - radius)).max(0.0)
 }
 
@@ -254,7 +259,7 @@ impl<'a> CoupledRelease<'a> {
         }
         let line_distance =
             sighted_line_distance(self.region, to, target.sight, (b0, b1), landing.lines);
-        let whole = loop_floor + shaded(PI * (0.5 * line_distance - radius)).max(0.0);
+        let whole = loop_floor + stretch_cost(line_distance, radius);
         let width = a1 - a0;
         if width >= PI || whole >= cap {
             return whole;
@@ -347,9 +352,9 @@ fn lands((a0, a1): (f64, f64), (left, right): (bool, bool), landing: (f64, f64))
 }
 
 /// The turns (left, right) a turning-away path from the line from `from` at a heading in the
-/// widened interval `(a0, a1)` may take towards `to` ([`turns_can_land`]): both where `to` is at
-/// `from`, or where the interval may hold its bearing or the reverse within `margin`; `None`
-/// where `to` is at `from` (every landing may be reached).
+/// widened interval `(a0, a1)` may take towards `to` ([`turns_can_land`]): both where the
+/// interval may hold its bearing or the reverse within `margin`, else the side away from `to`;
+/// `None` where `to` is at `from` (every landing may be reached).
 fn turn_sides(
     from: &Point2<f64>,
     (a0, a1): (f64, f64),
