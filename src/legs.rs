@@ -67,7 +67,8 @@
 //!   to the zone's boundary, so it flew at least the exit detour to that boundary point plus
 //!   the rest of the line; formed not pointing, it flies a turning-away path from a point after
 //!   the exit, so at least the exit detour to an antipode of the landing's exit point, plus πr
-//!   (B′ from there).
+//!   (B′ from there), and at least the loop floor: F̃ never decreases along the whole search
+//!   flight, not only its first piece, and F = F̃ at every instant that does not point at j.
 //!
 //! So a leg is at least max(free, d, min(straight if both states point, max(coupled, loop
 //! floor, B′), detour with its landing)).

@@ -27,21 +27,35 @@ use std::f64::consts::{FRAC_PI_2, PI};
 ///   from there, so after x it flies at least πr + the distance from x to the exit point's
 ///   antipode, as B′ in the module docs with x for the release; so at least πr + g(P) over the
 ///   antipodes P on the circle of radius 2r about `to` at ψ ± π/2, a 2r-Lipschitz function of
-///   their angle.
+///   their angle. It is also at least `loop_floor`, a floor of L̃ over the release's headings
+///   (the departure's loop floor): by the `reach` module's monotonicity F̃(t) = t + L̃(pose(t))/v
+///   never decreases along the whole search flight, lines and arcs alike, and at an instant that
+///   does not point at `to` the flown length is at least v·F(t) = v·F̃(t) (stretching only
+///   lengthens), so at least L̃ at the release, wherever after it the leg is formed.
 ///
 /// `exits` are the release's exit points ([`ExitSegments`], which exist only for a release
-/// strictly inside the zone). The floors stop at `cap`, past which the caller no longer needs
-/// them.
+/// strictly inside the zone); `loop_floor` is a proven floor of L̃ from the release (e.g.
+/// [`super::Departure::loop_floor`]; `f64::NEG_INFINITY` to leave it out). The floors stop at
+/// `cap`, past which the caller no longer needs them.
 pub fn landed_detour(
     search: &SearchRule,
     exits: &ExitSegments,
     to: &Point2<f64>,
     landing: (f64, f64),
     radius: f64,
+    loop_floor: f64,
     cap: f64,
 ) -> f64 {
     let behind = behind_region(search, to, landing);
-    landed_detour_behind(exits, to, landing, radius, cap, behind.as_deref())
+    landed_detour_behind(
+        exits,
+        to,
+        landing,
+        radius,
+        loop_floor,
+        cap,
+        behind.as_deref(),
+    )
 }
 
 /// The boundary behind `to` that a straight flight landing there with a heading in `landing`
@@ -67,6 +81,7 @@ pub fn landed_detour_behind(
     to: &Point2<f64>,
     landing: (f64, f64),
     radius: f64,
+    loop_floor: f64,
     cap: f64,
     behind: Option<&[Point2<f64>]>,
 ) -> f64 {
@@ -89,7 +104,8 @@ pub fn landed_detour_behind(
         );
         antipodes = antipodes.min(floor);
     }
-    let turning = PI * radius * (1.0 - 1e-12) + antipodes;
+    // Formed at any instant that does not point at `to`: at least L̃ at the release too.
+    let turning = (PI * radius * (1.0 - 1e-12) + antipodes).max(loop_floor);
     // Pointing: g(q) + |q to| over the boundary behind `to`.
     let pointing = match behind {
         // A fan from `to` (the zone's corners when the directions span π or more, where no
@@ -139,7 +155,7 @@ mod tests {
         let mut next = uniform(31);
         let rule = search();
         let intervals = HeadingIntervals::new(16).unwrap();
-        let (mut checked, mut close, mut raised) = (0, 0, 0);
+        let (mut checked, mut close, mut raised, mut lifted) = (0, 0, 0, 0);
         for case in 0..400 {
             // Releases near an edge half the time, where leaving the zone first can pay.
             let near = |u: f64| {
@@ -155,6 +171,9 @@ mod tests {
             let departure = intervals.interval(q);
             let exits = ExitSegments::new(&rule, &from, departure).unwrap();
             let plain = exits.detour(&to);
+            let loop_floor = crate::legs::departure(&rule, &from, departure, &to, 50.0)
+                .unwrap()
+                .loop_floor;
             for _ in 0..6 {
                 let heading = departure.0 + (departure.1 - departure.0) * next();
                 let pose = Pose {
@@ -187,8 +206,20 @@ mod tests {
                         &to,
                         intervals.interval(b),
                         50.0,
+                        loop_floor,
                         f64::INFINITY,
                     );
+                    let unlifted = landed_detour(
+                        &rule,
+                        &exits,
+                        &to,
+                        intervals.interval(b),
+                        50.0,
+                        f64::NEG_INFINITY,
+                        f64::INFINITY,
+                    );
+                    assert!(bound >= unlifted);
+                    lifted += usize::from(bound > unlifted + 1.0);
                     assert!(
                         bound <= flown + 1e-6,
                         "case {case}: {bound} > {flown} ({from:?}, {to:?}, departure {q}, landing {b})"
@@ -206,6 +237,11 @@ mod tests {
         assert!(
             raised > 1000,
             "only {raised} floors raised by their landing"
+        );
+        // The release's loop floor lifts some turning floors formed after the first piece.
+        assert!(
+            lifted > 100,
+            "only {lifted} floors lifted by the loop floor"
         );
     }
 }

@@ -333,8 +333,15 @@ fn level_tables(
                     let detour = match &exits[a] {
                         Some(exits) if departure.detour < cap && ceiling > coarser => {
                             let behind = behind[j * states + b].as_deref();
-                            let landed =
-                                landed_detour_behind(exits, &to, arrival, radius, cap, behind);
+                            let landed = landed_detour_behind(
+                                exits,
+                                &to,
+                                arrival,
+                                radius,
+                                departure.loop_floor,
+                                cap,
+                                behind,
+                            );
                             shaded(landed).max(departure.detour)
                         }
                         _ => departure.detour,
@@ -404,8 +411,11 @@ fn level_tables(
                     let detour = match &exits {
                         Some(exits) if *detour < cap && ceiling > coarser => {
                             let behind = behind[j * states + b].as_deref();
-                            landed_detour_behind(exits, &to, arrival, radius, cap, behind)
-                                .max(*detour)
+                            let loop_floor = shaded(*loop_length);
+                            landed_detour_behind(
+                                exits, &to, arrival, radius, loop_floor, cap, behind,
+                            )
+                            .max(*detour)
                         }
                         _ => *detour,
                     };

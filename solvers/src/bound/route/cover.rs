@@ -59,8 +59,11 @@ impl<'a> Demand<'a> {
 }
 
 /// Nodes a cover search may visit, pruned ones included, before it takes the cover as found
-/// (which can only lower the bound, never make it unsound): it bounds the search's time.
-pub const MAX_COVER_NODES: usize = 500_000;
+/// (which can only lower the bound, never make it unsound): it bounds the search's time. At 5
+/// and 6 UAVs × 10–12 locations a whole bound took at most 2.7 s (10 s at 6 × 12, most of it
+/// the route recursion) on a two-core machine; 500 000 nodes stopped early on several of
+/// Figure 13's 5 × 10 instances and proved up to 16 % less there.
+pub const MAX_COVER_NODES: usize = 50_000_000;
 
 /// Whether the UAVs, each a member at the open locations of its set (bit j for location j),
 /// can give every open location what it requires within their holdings: per type, a
