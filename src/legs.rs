@@ -65,7 +65,10 @@
 //! - a *detour* leg (formed after the first piece) pays for its landing too ([`landed_detour`]):
 //!   formed pointing at j, it flies straight along ψ, and its search flight held that line back
 //!   to the zone's boundary, so it flew at least the exit detour to that boundary point plus
-//!   the rest of the line; formed not pointing, it flies a turning-away path from a point after
+//!   the rest of the line, and before that point it turned from the release heading to ψ on
+//!   counter-clockwise arcs of radius r (search flight turns no other way), so by at least the
+//!   least counter-clockwise angle between the two states, after a first piece at least as long
+//!   as the nearest exit; formed not pointing, it flies a turning-away path from a point after
 //!   the exit, so at least the exit detour to an antipode of the landing's exit point, plus πr
 //!   (B′ from there), and at least the loop floor: F̃ never decreases along the whole search
 //!   flight, not only its first piece, and F = F̃ at every instant that does not point at j.

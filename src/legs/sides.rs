@@ -32,6 +32,8 @@ pub struct ExitSegments {
     /// coordinate along it and the segment's extent in that coordinate.
     segments: Vec<(usize, f64, f64, (f64, f64))>,
     search: SearchRule,
+    /// The release's headings, widened by [`ANGLE_MARGIN`]: the heading the first piece flies.
+    headings: (f64, f64),
 }
 
 impl ExitSegments {
@@ -91,7 +93,29 @@ impl ExitSegments {
         Some(ExitSegments {
             segments,
             search: *search,
+            headings: (start, start + width),
         })
+    }
+
+    /// The search rule the exits were found for.
+    pub(crate) fn search(&self) -> &SearchRule {
+        &self.search
+    }
+
+    /// The release's headings, widened by [`ANGLE_MARGIN`].
+    pub(crate) fn headings(&self) -> (f64, f64) {
+        self.headings
+    }
+
+    /// Least |from x| over the exit points x: the first search piece is at least this long.
+    pub fn nearest(&self) -> f64 {
+        self.segments
+            .iter()
+            .map(|&(_, depth, along_from, (s_low, s_high))| {
+                let off = along_from.clamp(s_low, s_high) - along_from;
+                (depth * depth + off * off).sqrt()
+            })
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// Least |from x| + |x to| over the exit points x.
