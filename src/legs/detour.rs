@@ -112,12 +112,12 @@ pub fn landed_detour_behind(
     }
     // Formed at any instant that does not point at `to`: at least L̃ at the release too.
     let turning = (PI * radius * (1.0 - 1e-12) + antipodes).max(loop_floor);
-    // Pointing: g(q) + |q to| over the boundary behind `to`.
-    // Formed pointing, it also turned: search flight turns only counter-clockwise, on arcs of
-    // its turn radius, so from the release's heading to the landing's it flew at least the turn
-    // radius times the least counter-clockwise angle between them, after a first piece at least
-    // as long as the nearest exit; so before the boundary point its straight piece starts from
-    // (or the point outside the zone it forms at) it flew at least that too.
+    // Pointing: g(q) + |q to| over the boundary behind `to`. It also turned: search flight
+    // turns only counter-clockwise, on arcs of its turn radius, so from the release's heading to
+    // the landing's it flew at least the turn radius times the least counter-clockwise angle
+    // between them, after a first piece at least as long as the nearest exit; so before the
+    // boundary point its straight piece starts from (or the point outside the zone it forms at)
+    // it flew at least that too.
     let turned = exits.search().turn_radius * ccw_turn_floor(exits.headings(), (b0, b1));
     let first_and_turn = exits.nearest() + turned;
     let behind_floor = match behind {

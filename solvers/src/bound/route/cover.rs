@@ -59,10 +59,10 @@ impl<'a> Demand<'a> {
 }
 
 /// Nodes a cover search may visit, pruned ones included, before it takes the cover as found
-/// (which can only lower the bound, never make it unsound): it bounds the search's time. At 5
-/// and 6 UAVs × 10–12 locations a whole bound took at most 2.7 s (10 s at 6 × 12, most of it
-/// the route recursion) on a two-core machine; 500 000 nodes stopped early on several of
-/// Figure 13's 5 × 10 instances and proved up to 16 % less there.
+/// (which can only lower the bound, never make it unsound): it bounds the search's time. On
+/// Figure 13's 5 × 10 instances a whole bound took 0.4–5.4 s with it on a two-core machine (two
+/// at once), and about 10 s at 6 × 12 (most of it the route recursion); 500 000 nodes stopped
+/// early on 9 of those 20 instances and proved up to 16 % less there.
 pub const MAX_COVER_NODES: usize = 50_000_000;
 
 /// Whether the UAVs, each a member at the open locations of its set (bit j for location j),
