@@ -161,6 +161,38 @@ pub fn covers<'a>(requirement: &[u32], resources: impl IntoIterator<Item = &'a [
     short.iter().all(|&s| s == 0)
 }
 
+/// For every subset of `holdings` (bit i of the index for `holdings[i]`, at most 16 of them),
+/// whether it covers `requirement`: exactly [`covers`] of each subset, with each subset's
+/// shortfall found from the subset without its lowest member. What is short of a type after
+/// saturating subtractions of non-negative amounts is max(0, r − their sum) whatever their
+/// order, so the one subtraction per subset gives the same shortfall as all of them.
+pub fn covering_masks(requirement: &[u32], holdings: &[&[u32]]) -> Vec<bool> {
+    assert!(holdings.len() <= 16, "covering_masks: {} holdings", holdings.len());
+    let types = requirement.len();
+    let subsets = 1usize << holdings.len();
+    let mut short = vec![0u64; subsets * types];
+    for (s, &r) in short.iter_mut().zip(requirement) {
+        *s = u64::from(r);
+    }
+    let mut covering = Vec::with_capacity(subsets);
+    covering.push(short[..types].iter().all(|&s| s == 0));
+    for mask in 1..subsets {
+        let rest = mask & (mask - 1);
+        let lowest = mask.trailing_zeros() as usize;
+        let (done, todo) = short.split_at_mut(mask * types);
+        let row = &mut todo[..types];
+        for ((s, &before), &have) in row
+            .iter_mut()
+            .zip(&done[rest * types..(rest + 1) * types])
+            .zip(holdings[lowest])
+        {
+            *s = before.saturating_sub(u64::from(have));
+        }
+        covering.push(row.iter().all(|&s| s == 0));
+    }
+    covering
+}
+
 /// The fewest UAVs whose `holdings` (each UAV's amounts per type) can cover `requirement`: for
 /// each type it requires, the fewest whose largest amounts of that type reach it, the largest
 /// over the types (1 for a requirement of nothing, since a coalition has a member); `None` when
@@ -312,6 +344,30 @@ mod tests {
             }],
         )
         .unwrap()
+    }
+
+    #[test]
+    fn covering_masks_decide_every_subset_as_covers_does() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let mut both = [0usize; 2];
+        for _ in 0..300 {
+            let types = rng.random_range(0..4);
+            let uavs = rng.random_range(0..7);
+            let requirement: Vec<u32> = (0..types).map(|_| rng.random_range(0..6)).collect();
+            let holdings: Vec<Vec<u32>> = (0..uavs)
+                .map(|_| (0..types).map(|_| rng.random_range(0..4)).collect())
+                .collect();
+            let lists: Vec<&[u32]> = holdings.iter().map(Vec::as_slice).collect();
+            let covering = covering_masks(&requirement, &lists);
+            assert_eq!(covering.len(), 1 << uavs);
+            for (mask, &covered) in covering.iter().enumerate() {
+                let subset = (0..uavs).filter(|&i| mask & (1 << i) != 0).map(|i| lists[i]);
+                assert_eq!(covered, covers(&requirement, subset), "{requirement:?} {holdings:?} {mask}");
+                both[usize::from(covered)] += 1;
+            }
+        }
+        assert!(both[0] > 100 && both[1] > 100, "{both:?}");
     }
 
     #[test]

@@ -12,8 +12,10 @@ use crate::coalition::{
 use crate::flight::{FlightError, SearchRule};
 use crate::geometry::Pose;
 use crate::scenario::Scenario;
-use rustc_hash::FxHashMap;
+use hashbrown::HashTable;
+use rustc_hash::FxHasher;
 use serde::{Deserialize, Serialize};
+use std::hash::Hasher;
 use std::sync::{Arc, Mutex};
 
 /// One coalition of a plan.
@@ -96,9 +98,70 @@ pub type SharedFormation = Arc<Result<Formation, FormationError>>;
 /// holds all of it to the bit, so a hit returns exactly what [`form_coalition`] would compute.
 #[derive(Debug, Default)]
 pub struct FormationCache {
-    // Fx: the keys are bit patterns of this process's own values, hashed on every preview.
-    map: Mutex<FxHashMap<Vec<u64>, SharedFormation>>,
+    map: Mutex<CacheTable>,
     capacity: usize,
+}
+
+/// The cache's entries, their keys end to end in one buffer: storing an entry allocates no key
+/// of its own, and dropping the cache frees no key one by one.
+#[derive(Debug, Default)]
+struct CacheTable {
+    keys: Vec<u64>,
+    entries: HashTable<CacheEntry>,
+}
+
+#[derive(Debug)]
+struct CacheEntry {
+    /// The key's hash, kept so that growing the table hashes no key again.
+    hash: u64,
+    /// Where the key is in [`CacheTable::keys`].
+    start: usize,
+    end: usize,
+    formation: SharedFormation,
+}
+
+impl CacheTable {
+    /// Fx's multiply-add on the key's words in four interleaved lanes, then Fx over the lanes:
+    /// the keys are bit patterns of this process's own values, hashed on every preview, and one
+    /// lane is a chain of dependent multiplications the processor cannot overlap.
+    fn hash(key: &[u64]) -> u64 {
+        const SEED: u64 = 0xf135_7aea_2e62_a9c5;
+        let mut lanes = [0u64; 4];
+        let mut words = key.chunks_exact(4);
+        for chunk in &mut words {
+            for (lane, &word) in lanes.iter_mut().zip(chunk) {
+                *lane = lane.wrapping_add(word).wrapping_mul(SEED);
+            }
+        }
+        for (lane, &word) in lanes.iter_mut().zip(words.remainder()) {
+            *lane = lane.wrapping_add(word).wrapping_mul(SEED);
+        }
+        let mut hasher = FxHasher::default();
+        for lane in lanes {
+            hasher.write_u64(lane);
+        }
+        hasher.write_usize(key.len());
+        hasher.finish()
+    }
+
+    fn get(&self, hash: u64, key: &[u64]) -> Option<&SharedFormation> {
+        self.entries
+            .find(hash, |e| e.hash == hash && self.keys[e.start..e.end] == *key)
+            .map(|e| &e.formation)
+    }
+
+    /// Store a key that is not in the table.
+    fn insert(&mut self, hash: u64, key: &[u64], formation: SharedFormation) {
+        let start = self.keys.len();
+        self.keys.extend_from_slice(key);
+        let entry = CacheEntry {
+            hash,
+            start,
+            end: self.keys.len(),
+            formation,
+        };
+        self.entries.insert_unique(hash, entry, |e| e.hash);
+    }
 }
 
 impl FormationCache {
@@ -112,7 +175,7 @@ impl FormationCache {
 
     /// Entries held.
     pub fn len(&self) -> usize {
-        self.map.lock().map_or(0, |m| m.len())
+        self.map.lock().map_or(0, |m| m.entries.len())
     }
 
     pub fn is_empty(&self) -> bool {
@@ -359,13 +422,15 @@ impl<'s> PlanSimulator<'s> {
         members: &[usize],
         key: &[u64],
     ) -> SharedFormation {
-        if let Some(hit) = cache.map.lock().ok().and_then(|m| m.get(key).cloned()) {
+        let hash = CacheTable::hash(key);
+        if let Some(hit) = cache.map.lock().ok().and_then(|m| m.get(hash, key).cloned()) {
             return hit;
         }
         let formation = Arc::new(self.form(location, members));
         if let Ok(mut map) = cache.map.lock() {
-            if map.len() < cache.capacity {
-                map.insert(key.to_vec(), Arc::clone(&formation));
+            // Another holder of the cache may have stored the key meanwhile.
+            if map.entries.len() < cache.capacity && map.get(hash, key).is_none() {
+                map.insert(hash, key, Arc::clone(&formation));
             }
         }
         formation

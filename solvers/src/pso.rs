@@ -160,6 +160,8 @@ pub struct Decoder<'s> {
     by_location: Vec<usize>,
     preferences: Vec<usize>,
     next: Vec<usize>,
+    /// Bit p: some UAV's preference at this step is p (0, no location, included).
+    preferred: Vec<u64>,
 }
 
 impl<'s> Decoder<'s> {
@@ -172,6 +174,7 @@ impl<'s> Decoder<'s> {
             by_location: vec![0; n],
             preferences: vec![0; n],
             next: vec![0; m + 2],
+            preferred: vec![0; (m + 1).div_ceil(64)],
         }
     }
 
@@ -183,7 +186,13 @@ impl<'s> Decoder<'s> {
             by_location,
             preferences,
             next,
+            preferred,
         } = self;
+        // Slices, not the vectors: their lengths and addresses stay in registers across the
+        // stores of the counting sort.
+        let (start, next) = (start.as_mut_slice(), next.as_mut_slice());
+        let (by_location, preferences) = (by_location.as_mut_slice(), preferences.as_mut_slice());
+        let preferred = preferred.as_mut_slice();
         sim.reset_to(from);
         let scenario = sim.scenario();
         let m = scenario.locations.len();
@@ -191,11 +200,14 @@ impl<'s> Decoder<'s> {
         // step's N preferences (`start[j]..start[j + 1]` in `by_location` are location
         // j − 1's), so a step costs N + M, not N · M.
         for step in 0..m {
-            start.iter_mut().for_each(|s| *s = 0);
+            start.fill(0);
+            preferred.fill(0);
             for (k, preference) in preferences.iter_mut().enumerate() {
                 // Entries are kept in [0, M] by the swarm's bounds; clamp anyway.
-                *preference = particle[k * m + step].round().clamp(0.0, m as f64) as usize;
-                start[*preference + 1] += 1;
+                let p = preference_of(particle[k * m + step], m);
+                *preference = p;
+                start[p + 1] += 1;
+                preferred[p / 64] |= 1 << (p % 64);
             }
             for j in 1..start.len() {
                 start[j] += start[j - 1];
@@ -205,25 +217,52 @@ impl<'s> Decoder<'s> {
                 by_location[next[preference]] = k;
                 next[preference] += 1;
             }
-            for j in 0..m {
-                let members = &by_location[start[j + 1]..start[j + 2]];
-                if members.is_empty() || sim.is_served(j) {
-                    continue;
-                }
-                let requirement = &scenario.locations[j].requirement;
-                let enough = covers(
-                    requirement,
-                    members.iter().map(|&k| sim.remaining(k)),
-                );
-                if enough {
-                    // Covered coalitions always form; a geometry error cannot happen on valid
-                    // scenarios, and would simply leave the location unserved.
-                    let _ = sim.push(j, members);
+            // The preferred locations in increasing order, read off the bits (most locations
+            // are nobody's preference at a step, and testing each was a branch the processor
+            // could not predict).
+            for (word, &bits) in preferred.iter().enumerate() {
+                let mut bits = bits;
+                while bits != 0 {
+                    let preference = word * 64 + bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    // Preference 0 is no location; preference p is location p − 1.
+                    let Some(j) = preference.checked_sub(1) else {
+                        continue;
+                    };
+                    if sim.is_served(j) {
+                        continue;
+                    }
+                    let members = &by_location[start[j + 1]..start[j + 2]];
+                    let requirement = &scenario.locations[j].requirement;
+                    let enough = covers(
+                        requirement,
+                        members.iter().map(|&k| sim.remaining(k)),
+                    );
+                    if enough {
+                        // Covered coalitions always form; a geometry error cannot happen on
+                        // valid scenarios, and would simply leave the location unserved.
+                        let _ = sim.push(j, members);
+                    }
                 }
             }
         }
         sim
     }
+}
+
+/// A particle entry as a location index: the entry rounded half away from zero and clamped to
+/// [0, m], exactly as `x.round().clamp(0.0, m as f64) as usize` (NaN as 0), without a call to
+/// `round`, which is not inlined here and ran once per entry of every decode. Clamping first
+/// changes nothing (rounding is monotone and keeps the integers 0 and m). On [0, m] the
+/// truncation i = ⌊x⌋ is exact and so is x − i (both are multiples of x's unit in the last
+/// place, and their difference is below 1), so comparing it with ½ is the rounding's own test.
+fn preference_of(entry: f64, m: usize) -> usize {
+    let x = entry.clamp(0.0, m as f64);
+    // Through i32, not usize: the processor converts signed 32-bit integers to and from
+    // doubles in one instruction each (M is far below 2³¹: `MAX_LOCATIONS`).
+    let whole = x as i32;
+    // Added, not branched on: the fractions of a swarm's entries are as good as random.
+    (whole + i32::from(x - f64::from(whole) >= 0.5)) as usize
 }
 
 /// What a plan leaves undone: how many locations it does not serve and how many resource
@@ -510,6 +549,45 @@ mod tests {
     use super::*;
     use uav_coalitions::{generate, GeneratorSettings};
 
+    /// The preference of an entry is the library's rounding, clamped: at and around every half
+    /// and whole, far outside, at the float extremes and NaN.
+    #[test]
+    fn preferences_round_as_the_library_does() {
+        use rand::{RngExt, SeedableRng};
+        let by_library = |x: f64, m: usize| x.round().clamp(0.0, m as f64) as usize;
+        let mut entries = vec![
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE,
+            -0.0,
+            0.0,
+            0.49999999999999994,
+            -0.5,
+            1e300,
+        ];
+        for i in 0..=60 {
+            let x = f64::from(i) * 0.5;
+            let mut below = x;
+            let mut above = x;
+            for _ in 0..4 {
+                below = below.next_down();
+                above = above.next_up();
+                entries.extend([below, above, -below, -above]);
+            }
+            entries.push(x);
+        }
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        entries.extend((0..10_000).map(|_| rng.random::<f64>() * 40.0 - 5.0));
+        for m in [1, 2, 7, 20, 30] {
+            for &x in &entries {
+                assert_eq!(preference_of(x, m), by_library(x, m), "{x:e}, m = {m}");
+            }
+        }
+    }
+
     /// One pooled decoder reused across particles gives what a fresh decode gives: the same
     /// plan and fitness, whatever particle it decoded before.
     #[test]
@@ -527,6 +605,58 @@ mod tests {
             assert_eq!(reused.uavs(), fresh.uavs());
             assert!(reused.records().is_empty());
         }
+    }
+
+    /// The decoder's plan is the paper's decoding written out plainly: at each step, each
+    /// location in turn gets the UAVs whose rounded entry names it (entry j + 1 for location j,
+    /// 0 for none), when they cover it and it is still open. Wide entries (outside [0, M], on
+    /// halves) and locations beyond a bit word (70 of them) included.
+    #[test]
+    fn the_decoder_decodes_as_the_plain_rule_does() {
+        use rand::{RngExt, SeedableRng};
+        fn plain<'s>(start: &PlanSimulator<'s>, particle: &[f64]) -> PlanSimulator<'s> {
+            let mut sim = start.clone();
+            let (n, m) = (sim.scenario().uavs.len(), sim.scenario().locations.len());
+            for step in 0..m {
+                for j in 0..m {
+                    let members: Vec<usize> = (0..n)
+                        .filter(|&k| {
+                            particle[k * m + step].round().clamp(0.0, m as f64) as usize == j + 1
+                        })
+                        .collect();
+                    let requirement = &sim.scenario().locations[j].requirement;
+                    if !members.is_empty()
+                        && !sim.is_served(j)
+                        && covers(requirement, members.iter().map(|&k| sim.remaining(k)))
+                    {
+                        let _ = sim.push(j, &members);
+                    }
+                }
+            }
+            sim
+        }
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+        let mut served = 0;
+        for (n, m, seed) in [(6, 7, 1), (4, 9, 2), (12, 70, 3)] {
+            let s = generate(&GeneratorSettings::new(n, m).unwrap(), seed).unwrap();
+            let start = PlanSimulator::new(&s).unwrap();
+            let mut decoder = Decoder::new(&start);
+            for _ in 0..20 {
+                let particle: Vec<f64> = (0..n * m)
+                    .map(|_| match rng.random_range(0..4) {
+                        0 => rng.random_range(0..=m) as f64 + 0.5,
+                        1 => rng.random::<f64>() * (m as f64 + 4.0) - 2.0,
+                        _ => rng.random::<f64>() * m as f64,
+                    })
+                    .collect();
+                let expected = plain(&start, &particle);
+                let decoded = decoder.decode(&start, &particle);
+                assert_eq!(decoded.uavs(), expected.uavs());
+                assert_eq!(decoded.mission_time(), expected.mission_time());
+                served += (0..m).filter(|&j| decoded.is_served(j)).count();
+            }
+        }
+        assert!(served > 100, "{served}");
     }
 
     #[test]

@@ -2,7 +2,7 @@
 //! minimal covers by estimated arrival otherwise, and the best cover plus one member (one that
 //! gives, or one that only flies along).
 
-use uav_coalitions::coalition::covers;
+use uav_coalitions::coalition::{covering_masks, covers};
 use uav_coalitions::plan::PlanSimulator;
 
 /// UAVs at most this many: every set of UAVs that covers the location is tried, whatever they
@@ -34,43 +34,48 @@ pub fn member_options(
     let needs_any = requirement.iter().any(|&r| r > 0);
     let uavs = state.uavs();
     let flight_of = |k: usize| (uavs[k].pose.position - target).norm() / scenario.speed;
-    // Whether the UAVs of a bit mask over `ids` cover the location (no set is built for it).
-    let covered_mask = |ids: &[usize], mask: u32| {
-        covers(
-            requirement,
-            in_mask(ids, mask).map(|k| state.remaining(k)),
-        )
+    // Whether the UAVs of each bit mask over `ids` cover the location (no set is built for it).
+    let covering_of = |ids: &[usize]| {
+        let holdings: Vec<&[u32]> = ids.iter().map(|&k| state.remaining(k)).collect();
+        covering_masks(requirement, &holdings)
     };
     if uavs.len() <= EXHAUSTIVE_UP_TO {
         let ids: Vec<usize> = (0..uavs.len()).collect();
+        let covering = covering_of(&ids);
         return (1u32..(1u32 << uavs.len()))
-            .filter(|&mask| covered_mask(&ids, mask))
-            .map(|mask| in_mask(&ids, mask).collect())
+            .filter(|&mask| covering[mask as usize])
+            .map(|mask| set_of(&ids, mask))
             .collect();
     }
-    // (free time, flight time) of each candidate, noisy.
-    let mut candidates: Vec<(f64, f64, usize)> = (0..uavs.len())
-        .filter(|&k| useful[k])
-        .filter(|&k| {
-            !needs_any
+    // A candidate can give something the location needs (any UAV when it needs nothing).
+    let is_candidate = |k: usize| {
+        useful[k]
+            && (!needs_any
                 || state
                     .remaining(k)
                     .iter()
                     .zip(requirement)
-                    .any(|(&h, &r)| h > 0 && r > 0)
-        })
-        .map(|k| {
-            (uavs[k].free_at * factors[k], flight_of(k) * factors[k], k)
-        })
-        .collect();
-    candidates.sort_by(|a, b| (a.0 + a.1).total_cmp(&(b.0 + b.1)).then(a.2.cmp(&b.2)));
+                    .any(|(&h, &r)| h > 0 && r > 0))
+    };
+    // (free time, flight time) of each candidate, noisy.
+    let mut candidates: Vec<(f64, f64, usize)> = Vec::with_capacity(uavs.len());
+    candidates.extend(
+        (0..uavs.len())
+            .filter(|&k| is_candidate(k))
+            .map(|k| (uavs[k].free_at * factors[k], flight_of(k) * factors[k], k)),
+    );
+    // Keys unique (the UAV breaks ties), so an unstable sort gives the one order.
+    candidates.sort_unstable_by(|a, b| (a.0 + a.1).total_cmp(&(b.0 + b.1)).then(a.2.cmp(&b.2)));
     let covered = |set: &[usize]| {
         covers(requirement, set.iter().map(|&m| state.remaining(m)))
     };
+    let term_of = |k: usize| {
+        let c = candidates.iter().find(|c| c.2 == k).expect("a candidate");
+        (c.0, c.1)
+    };
     let estimate = |set: &[usize]| {
-        let of = |k: usize| candidates.iter().find(|c| c.2 == k).expect("a candidate");
-        let free = set.iter().map(|&k| of(k).0).fold(0.0, f64::max);
-        let flight = set.iter().map(|&k| of(k).1).fold(0.0, f64::max);
+        let free = set.iter().map(|&k| term_of(k).0).fold(0.0, f64::max);
+        let flight = set.iter().map(|&k| term_of(k).1).fold(0.0, f64::max);
         free + flight
     };
     let mut sets: Vec<Vec<usize>> = Vec::new();
@@ -82,16 +87,15 @@ pub fn member_options(
         // Each mask's cover decided once; a set is built only for a minimal one.
         let c = candidates.len();
         let ids: Vec<usize> = candidates.iter().map(|candidate| candidate.2).collect();
-        let covering: Vec<bool> = (0..1u32 << c)
-            .map(|mask| mask != 0 && covered_mask(&ids, mask))
-            .collect();
+        let mut covering = covering_of(&ids);
+        covering[0] = false;
         for mask in 1u32..(1u32 << c) {
             let minimal = covering[mask as usize]
                 && (0..c)
                     .filter(|&i| mask & (1 << i) != 0)
                     .all(|i| mask == 1 << i || !covering[(mask & !(1 << i)) as usize]);
             if minimal {
-                sets.push(in_mask(&ids, mask).collect());
+                sets.push(set_of(&ids, mask));
             }
         }
     } else {
@@ -118,20 +122,28 @@ pub fn member_options(
     // A member beyond a minimal cover changes who gives what (members give in order of their
     // path length), which can keep another member's resources for a later location.
     if let Some(best) = options.first().cloned() {
-        let extended: Vec<Vec<usize>> = candidates
+        // Ranked as `ranked` ranks them, with only the sets kept built: each is `best` followed
+        // by one candidate, so its estimate is `best`'s terms each raised to the candidate's
+        // (the same maxima, in the same order, as `estimate` folds), and two such sets order as
+        // their last members.
+        let free = best.iter().map(|&k| term_of(k).0).fold(0.0, f64::max);
+        let flight = best.iter().map(|&k| term_of(k).1).fold(0.0, f64::max);
+        let mut extra: Vec<(f64, usize)> = candidates
             .iter()
             .filter(|c| !best.contains(&c.2))
-            .map(|c| {
-                let mut set = best.clone();
-                set.push(c.2);
-                set
-            })
+            .map(|c| (free.max(c.0) + flight.max(c.1), c.2))
             .collect();
-        options.extend(ranked(extended, limit.div_ceil(2)));
+        extra.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        options.extend(extra.iter().take(limit.div_ceil(2)).map(|&(_, k)| {
+            let mut set = Vec::with_capacity(best.len() + 1);
+            set.extend_from_slice(&best);
+            set.push(k);
+            set
+        }));
         // And a member that gives nothing: it still flies there, which places it for its next
         // coalition (the UAV of the best estimate among those that hold nothing needed).
         let idle = (0..uavs.len())
-            .filter(|&k| !best.contains(&k) && !candidates.iter().any(|c| c.2 == k))
+            .filter(|&k| !best.contains(&k) && !is_candidate(k))
             .map(|k| {
                 let free = uavs[k].free_at * factors[k];
                 (free + flight_of(k) * factors[k], k)
@@ -144,6 +156,13 @@ pub fn member_options(
         }
     }
     options
+}
+
+/// [`in_mask`] as a set, allocated once at its size.
+fn set_of(ids: &[usize], mask: u32) -> Vec<usize> {
+    let mut set = Vec::with_capacity(mask.count_ones() as usize);
+    set.extend(in_mask(ids, mask));
+    set
 }
 
 /// The ids at the set bits of `mask` (bit i for `ids[i]`), in order.
@@ -170,10 +189,13 @@ fn greedy_cover(
     if !covered(&members) {
         return None;
     }
+    let mut without = Vec::with_capacity(members.len());
     for i in (0..members.len()).rev() {
-        let without: Vec<usize> = [&members[..i], &members[i + 1..]].concat();
+        without.clear();
+        without.extend_from_slice(&members[..i]);
+        without.extend_from_slice(&members[i + 1..]);
         if !without.is_empty() && covered(&without) {
-            members = without;
+            std::mem::swap(&mut members, &mut without);
         }
     }
     Some(members)

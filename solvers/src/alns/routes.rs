@@ -11,7 +11,7 @@
 //! first coalition it changes and pruned on the same proven bound as the insertions; a move is
 //! taken only when the plan's search value strictly drops, so a descent always ends.
 
-use super::schedule::{copy_plan, Schedule};
+use super::schedule::{Schedule, TailCoalition};
 use uav_coalitions::plan::PlannedCoalition;
 use uav_coalitions::Objective;
 
@@ -49,6 +49,20 @@ enum Step {
     Leave { at: usize, out: usize },
     /// UAVs `a` and `b` exchanged in every coalition from `from` on that holds one of them.
     CrossTail { a: usize, b: usize, from: usize },
+}
+
+impl Step {
+    /// The first position of the plan the step changes; `stops` is the route of a
+    /// [`Step::Reverse`]'s UAV (unread for the other steps).
+    fn first_position(self, stops: &[usize]) -> usize {
+        match self {
+            Step::Relocate { from, to } => from.min(to),
+            Step::Swap { first, .. } => first,
+            Step::Reverse { start, .. } => stops[start],
+            Step::Replace { at, .. } | Step::Join { at, .. } | Step::Leave { at, .. } => at,
+            Step::CrossTail { from, .. } => from,
+        }
+    }
 }
 
 /// The positions of the coalitions `uav` joins, in plan order.
@@ -149,20 +163,12 @@ fn neighbours(kind: Move, schedule: &Schedule<'_>) -> Vec<Step> {
     steps
 }
 
-/// The plan after `step`, and the first position it changes.
+/// The plan after `step`, and the first position it changes: the moves written out plainly on
+/// a copy of the whole plan, against which [`TailView`] is checked.
 #[cfg(test)]
 fn apply(step: Step, coalitions: &[PlannedCoalition]) -> (Vec<PlannedCoalition>, usize) {
-    let mut plan = Vec::new();
-    let first = apply_into(step, coalitions, &mut plan);
-    (plan, first)
-}
-
-/// The plan after `step`, written into `plan`, whose memory (the list and each coalition's
-/// members) is reused: trying a move allocates nothing once `plan` has held a plan as large.
-/// Returns the first position that differs.
-fn apply_into(step: Step, coalitions: &[PlannedCoalition], plan: &mut Vec<PlannedCoalition>) -> usize {
-    copy_plan(coalitions, plan);
-    match step {
+    let mut plan = coalitions.to_vec();
+    let first = match step {
         Step::Relocate { from, to } => {
             let moved = plan.remove(from);
             plan.insert(to, moved);
@@ -210,6 +216,112 @@ fn apply_into(step: Step, coalitions: &[PlannedCoalition], plan: &mut Vec<Planne
             }
             from
         }
+    };
+    (plan, first)
+}
+
+/// A step's plan from the first position it changes on, as positions of the plan it changes
+/// and the member lists it rewrites: previewing a move copies no coalition (the view is written
+/// out only for a move that is taken).
+#[derive(Debug, Default)]
+struct TailView {
+    slots: Vec<Slot>,
+    /// The rewritten member lists, end to end.
+    members: Vec<usize>,
+    /// Scratch: a UAV's route.
+    stops: Vec<usize>,
+}
+
+/// One position of a [`TailView`].
+#[derive(Debug, Clone, Copy)]
+enum Slot {
+    /// The plan's coalition at this index, as it is.
+    Kept(usize),
+    /// The plan's coalition at `source` with the members at `start..end` of the view's buffer.
+    Rewritten { source: usize, start: usize, end: usize },
+}
+
+impl TailView {
+    /// The view of `step` on `coalitions`; returns the first position it changes.
+    fn fill(&mut self, step: Step, coalitions: &[PlannedCoalition]) -> usize {
+        self.members.clear();
+        if let Step::Reverse { uav, .. } = step {
+            self.stops.clear();
+            self.stops
+                .extend((0..coalitions.len()).filter(|&i| coalitions[i].members.contains(&uav)));
+        }
+        let first = step.first_position(&self.stops);
+        self.slots.clear();
+        self.slots.extend((first..coalitions.len()).map(Slot::Kept));
+        let slots = &mut self.slots;
+        let members = &mut self.members;
+        let mut rewrite = |at: usize, list: &mut dyn FnMut(&mut Vec<usize>)| {
+            let start = members.len();
+            list(members);
+            slots[at - first] = Slot::Rewritten { source: at, start, end: members.len() };
+        };
+        match step {
+            Step::Relocate { from, to } => {
+                let moved = slots.remove(from - first);
+                slots.insert(to - first, moved);
+            }
+            Step::Swap { first: a, second } => slots.swap(a - first, second - first),
+            Step::Reverse { start, end, .. } => {
+                let picked = &self.stops[start..=end];
+                for (&slot, &source) in picked.iter().zip(picked.iter().rev()) {
+                    slots[slot - first] = Slot::Kept(source);
+                }
+            }
+            Step::Replace { at, out, into } => rewrite(at, &mut |list| {
+                list.extend(coalitions[at].members.iter().map(|&k| if k == out { into } else { k }))
+            }),
+            Step::Join { at, into } => rewrite(at, &mut |list| {
+                list.extend_from_slice(&coalitions[at].members);
+                list.push(into);
+            }),
+            Step::Leave { at, out } => rewrite(at, &mut |list| {
+                list.extend(coalitions[at].members.iter().copied().filter(|&k| k != out))
+            }),
+            Step::CrossTail { a, b, from } => {
+                for at in from..coalitions.len() {
+                    let m = &coalitions[at].members;
+                    if m.contains(&a) != m.contains(&b) {
+                        rewrite(at, &mut |list| {
+                            list.extend(m.iter().map(|&k| match k {
+                                k if k == a => b,
+                                k if k == b => a,
+                                k => k,
+                            }))
+                        });
+                    }
+                }
+            }
+        }
+        first
+    }
+
+    /// The view's coalitions as a plan's.
+    fn to_coalitions(&self, coalitions: &[PlannedCoalition]) -> Vec<PlannedCoalition> {
+        self.iter(coalitions)
+            .map(|(location, members, _)| PlannedCoalition {
+                location,
+                members: members.to_vec(),
+            })
+            .collect()
+    }
+
+    /// The view's coalitions in plan order, each with the plan's index where it is the plan's
+    /// coalition unchanged.
+    fn iter<'a>(
+        &'a self,
+        coalitions: &'a [PlannedCoalition],
+    ) -> impl Iterator<Item = TailCoalition<'a>> + 'a {
+        self.slots.iter().map(move |&slot| match slot {
+            Slot::Kept(i) => (coalitions[i].location, coalitions[i].members.as_slice(), Some(i)),
+            Slot::Rewritten { source, start, end } => {
+                (coalitions[source].location, &self.members[start..end], None)
+            }
+        })
     }
 }
 
@@ -223,7 +335,7 @@ pub fn descend(
     exhausted: &dyn Fn(&Schedule<'_>) -> bool,
 ) -> Vec<u64> {
     let mut taken = vec![0; Move::ALL.len()];
-    let mut plan = Vec::new();
+    let mut view = TailView::default();
     'pass: loop {
         let current = schedule.cost(objective).search_value();
         for (index, &kind) in Move::ALL.iter().enumerate() {
@@ -231,11 +343,14 @@ pub fn descend(
                 if exhausted(schedule) {
                     break 'pass;
                 }
-                let first = apply_into(step, schedule.coalitions(), &mut plan);
+                let first = view.fill(step, schedule.coalitions());
+                let previewed = view.iter(schedule.coalitions());
                 if schedule
-                    .replace_if_below(&plan, first, objective, current)
+                    .tail_cost_if_below(previewed, first, objective, current)
                     .is_some()
                 {
+                    let tail = view.to_coalitions(schedule.coalitions());
+                    schedule.replace_tail(&tail, first);
                     taken[index] += 1;
                     continue 'pass;
                 }
@@ -287,6 +402,34 @@ mod tests {
         assert_eq!(first, 1);
         let crews: Vec<_> = p.iter().map(|c| c.members.clone()).collect();
         assert_eq!(crews, vec![vec![0], vec![0], vec![0, 1], vec![1]]);
+    }
+
+    #[test]
+    fn a_views_tail_is_the_plan_the_step_makes() {
+        let mut compared = 0;
+        for seed in 0..12 {
+            let s = generate(&GeneratorSettings::new(4, 7).unwrap(), seed).unwrap();
+            let start = PlanSimulator::new(&s).unwrap();
+            let mut schedule = Schedule::new(&start, Vec::new(), 4);
+            let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(seed);
+            let greedy = super::super::operators::Repair::Greedy;
+            super::super::operators::repair(greedy, &mut schedule, &[], Objective::MissionTime, &mut rng);
+            let plan = schedule.coalitions();
+            let mut view = TailView::default();
+            for &kind in Move::ALL {
+                for step in neighbours(kind, &schedule) {
+                    let (changed, first) = apply(step, plan);
+                    assert_eq!(view.fill(step, plan), first, "{step:?}");
+                    let viewed: Vec<(usize, Vec<usize>)> =
+                        view.iter(plan).map(|(j, m, _)| (j, m.to_vec())).collect();
+                    let made: Vec<(usize, Vec<usize>)> =
+                        changed[first..].iter().map(|c| (c.location, c.members.clone())).collect();
+                    assert_eq!(viewed, made, "{step:?}");
+                    compared += 1;
+                }
+            }
+        }
+        assert!(compared > 1000, "{compared}");
     }
 
     #[test]
@@ -343,7 +486,7 @@ mod tests {
                     let mut probe = schedule.clone().without_pruning();
                     assert!(
                         probe
-                            .replace_if_below(&plan, first, Objective::MissionTime, after)
+                            .replace_if_below(&plan[first..], first, Objective::MissionTime, after)
                             .is_none(),
                         "seed {seed}: {step:?} still improves"
                     );

@@ -221,6 +221,8 @@ pub struct Schedule<'s> {
     prune: bool,
     /// The scenario's penalty weights of unserved locations.
     penalty: Penalty,
+    /// What the plan leaves unserved, with the penalty (kept up to date by every rebuild).
+    served_shortfall: FinalShortfall,
 }
 
 /// One way to serve a location: where it goes in the plan, who flies, and what the plan then
@@ -252,6 +254,7 @@ impl<'s> Schedule<'s> {
             member_sets: member_sets.max(1),
             prune: true,
             penalty: Penalty::for_scenario(start.scenario()),
+            served_shortfall: FinalShortfall::of_plan(start),
         };
         schedule.rebuild_from(0);
         schedule
@@ -350,6 +353,9 @@ impl<'s> Schedule<'s> {
             scenario.uavs.len(),
             scenario.locations.len(),
         );
+        let last = self.last();
+        let m = scenario.locations.len();
+        self.served_shortfall = self.shortfall_of((0..m).filter(|&j| !last.is_served(j)));
     }
 
     /// Coalition i's formation.
@@ -399,28 +405,45 @@ impl<'s> Schedule<'s> {
         &self.states[position]
     }
 
-    /// Replace the plan by `coalitions`, which agrees with it before position `from`, when the
-    /// new plan forms whole and its search value is strictly below `threshold`; returns its
-    /// cost then. Otherwise the schedule is unchanged (a route move that does not pay).
+    /// Replace the plan's coalitions from position `from` on by `tail`, when the new plan forms
+    /// whole and its search value is strictly below `threshold`; returns its cost then.
+    /// Otherwise the schedule is unchanged (a route move that does not pay).
     pub fn replace_if_below(
         &mut self,
-        coalitions: &[PlannedCoalition],
+        tail: &[PlannedCoalition],
         from: usize,
         objective: Objective,
         threshold: f64,
     ) -> Option<Cost> {
-        debug_assert_eq!(coalitions[..from], self.coalitions[..from]);
-        // A plan that forms whole serves what this one serves.
-        let last = self.last();
-        let m = last.scenario().locations.len();
-        let shortfall = self.shortfall_of((0..m).filter(|&j| !last.is_served(j)));
-        let tail = coalitions[from..]
-            .iter()
-            .map(|c| (c.location, c.members.as_slice()));
-        let cost = self.preview(from, tail, objective, &shortfall, Some(threshold))?;
-        copy_plan(coalitions, &mut self.coalitions);
-        self.rebuild_from(from);
+        let coalitions = tail.iter().map(|c| (c.location, c.members.as_slice(), None));
+        let cost = self.tail_cost_if_below(coalitions, from, objective, threshold)?;
+        self.replace_tail(tail, from);
         Some(cost)
+    }
+
+    /// The cost of the plan made of this schedule's first `from` coalitions followed by `tail`
+    /// (each a location, its members, and the index of this schedule's coalition it is, if it
+    /// is one of them unchanged), when that plan forms whole and its search value is strictly
+    /// below `threshold`; `None` otherwise. What [`Schedule::replace_if_below`] would take,
+    /// from a tail that need not be a list of coalitions.
+    pub fn tail_cost_if_below<'a>(
+        &self,
+        tail: impl Iterator<Item = TailCoalition<'a>>,
+        from: usize,
+        objective: Objective,
+        threshold: f64,
+    ) -> Option<Cost> {
+        // A plan that forms whole serves what this one serves.
+        let shortfall = self.served_shortfall;
+        self.preview(from, tail, objective, &shortfall, Some(threshold))
+    }
+
+    /// Replace the plan's coalitions from position `from` on by `tail`, whatever it costs; the
+    /// coalitions of the tail that no longer form are dropped, as in any rebuild.
+    pub fn replace_tail(&mut self, tail: &[PlannedCoalition], from: usize) {
+        self.coalitions.truncate(from);
+        self.coalitions.extend_from_slice(tail);
+        self.rebuild_from(from);
     }
 
     /// The best `keep` insertions of `location` (one per position, best first), each with the
@@ -482,10 +505,11 @@ impl<'s> Schedule<'s> {
             {
                 // A plan not strictly cheaper than the keep-th best so far is not kept.
                 let threshold = (found.len() >= keep).then(|| found[keep - 1].cost.search_value());
-                let tail = std::iter::once((location, members.as_slice())).chain(
+                let tail = std::iter::once((location, members.as_slice(), None)).chain(
                     self.coalitions[position..]
                         .iter()
-                        .map(|c| (c.location, c.members.as_slice())),
+                        .enumerate()
+                        .map(|(i, c)| (c.location, c.members.as_slice(), Some(position + i))),
                 );
                 if let Some(cost) = self.preview(position, tail, objective, &shortfall, threshold) {
                     let at = found
@@ -516,7 +540,7 @@ impl<'s> Schedule<'s> {
     fn preview<'a>(
         &self,
         from: usize,
-        tail: impl Iterator<Item = (usize, &'a [usize])>,
+        tail: impl Iterator<Item = TailCoalition<'a>>,
         objective: Objective,
         shortfall: &FinalShortfall,
         threshold: Option<f64>,
@@ -537,15 +561,15 @@ impl<'s> Schedule<'s> {
                 Cost::from_parts(totals, locations, objective, shortfall).search_value() >= t
             })
         };
-        for (location, members) in tail {
+        for (location, members, source) in tail {
             if self.prune && reached(&totals) {
                 counts.pruned += 1;
                 self.previews.set(counts);
                 return None;
             }
             counts.formations += 1;
-            if let Some(i) = self.origins.reusable(&self.coalitions, location, members, from, origin)
-            {
+            let reused = self.origins.reusable(&self.coalitions, (location, members, source), from, origin);
+            if let Some(i) = reused {
                 totals.add(self.formed(i), speed);
                 for &k in members {
                     origin[k] = i;
@@ -576,6 +600,11 @@ impl<'s> Schedule<'s> {
         (!reached(&totals)).then_some(cost)
     }
 }
+
+/// One coalition of a previewed tail: its location, its members, and the index of the
+/// schedule's coalition it is unchanged, when the caller knows it is one (a preview then looks
+/// nothing up to find it).
+pub type TailCoalition<'a> = (usize, &'a [usize], Option<usize>);
 
 /// A UAV in a preview whose state no coalition of the tail has changed.
 const UNTOUCHED: usize = usize::MAX;
@@ -626,18 +655,30 @@ impl Origins {
         }
     }
 
-    /// The schedule's coalition whose formation a tail coalition (`location`, `members`) is
-    /// again, given each UAV's origin in a preview from position `from` (see the module docs).
+    /// The schedule's coalition whose formation a tail coalition (`location`, `members`, and
+    /// the schedule's coalition it is, if known) is again, given each UAV's origin in a preview
+    /// from position `from` (see the module docs).
     fn reusable(
         &self,
         coalitions: &[PlannedCoalition],
-        location: usize,
-        members: &[usize],
+        (location, members, source): TailCoalition<'_>,
         from: usize,
         origin: &[usize],
     ) -> Option<usize> {
-        let i = *self.coalition_of.get(location)?;
-        if i == NONE || i < from || coalitions[i].members != members {
+        let i = match source {
+            Some(i) => {
+                debug_assert!(coalitions[i].location == location && coalitions[i].members == members);
+                i
+            }
+            None => {
+                let i = *self.coalition_of.get(location)?;
+                if i == NONE || !same_members(&coalitions[i].members, members) {
+                    return None;
+                }
+                i
+            }
+        };
+        if i < from {
             return None;
         }
         let priors = &self.prior[self.start[i]..self.start[i] + members.len()];
@@ -650,15 +691,10 @@ impl Origins {
     }
 }
 
-/// Make `into` a copy of `from`, reusing its coalitions' member lists.
-pub(crate) fn copy_plan(from: &[PlannedCoalition], into: &mut Vec<PlannedCoalition>) {
-    into.truncate(from.len());
-    for (mine, theirs) in into.iter_mut().zip(from) {
-        mine.location = theirs.location;
-        mine.members.clone_from(&theirs.members);
-    }
-    let have = into.len();
-    into.extend_from_slice(&from[have..]);
+/// Whether two member lists are equal, element by element: they hold a few UAVs, for which a
+/// call to the C library's `memcmp` costs more than the comparison.
+fn same_members(a: &[usize], b: &[usize]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x == y)
 }
 
 #[cfg(test)]
@@ -872,7 +908,8 @@ mod tests {
                 for objective in [Objective::MissionTime, Objective::CoalitionTime] {
                     for (tail, from) in &changed {
                         let mut trial = schedule.clone();
-                        let previewed = trial.replace_if_below(tail, *from, objective, f64::INFINITY);
+                        let previewed =
+                            trial.replace_if_below(&tail[*from..], *from, objective, f64::INFINITY);
                         let fresh = Schedule::new(&start.clone(), tail.clone(), 4);
                         if fresh.coalitions().len() == tail.len() {
                             assert_eq!(previewed, Some(fresh.cost(objective)), "{tail:?}");
