@@ -51,7 +51,7 @@
 //! a preview whose bound reaches the threshold is stopped. The penalised fitness of the partial
 //! plan would not do: it charges every coalition of the tail not yet pushed as unserved.
 
-use super::members::member_options;
+use super::members::{member_options, MemberSets};
 use super::members::EXHAUSTIVE_UP_TO;
 use crate::pso::{Penalty, Shortfall};
 use rand::RngExt;
@@ -488,6 +488,7 @@ impl<'s> Schedule<'s> {
             (0..scenario.locations.len()).filter(|&j| j != location && !last.is_served(j)),
         );
         let mut found: Vec<Insertion> = Vec::with_capacity(keep + 1);
+        let mut sets = MemberSets::default();
         for position in 0..=self.coalitions.len() {
             // Between two positions separated only by coalitions of non-useful UAVs, the useful
             // UAVs' states are equal, so the same members are picked and the two coalitions
@@ -501,11 +502,11 @@ impl<'s> Schedule<'s> {
                 continue;
             }
             let state = &self.states[position];
-            for members in member_options(state, location, &useful, &factors, self.member_sets)
-            {
+            member_options(state, location, &useful, &factors, self.member_sets, &mut sets);
+            for members in sets.iter() {
                 // A plan not strictly cheaper than the keep-th best so far is not kept.
                 let threshold = (found.len() >= keep).then(|| found[keep - 1].cost.search_value());
-                let tail = std::iter::once((location, members.as_slice(), None)).chain(
+                let tail = std::iter::once((location, members, None)).chain(
                     self.coalitions[position..]
                         .iter()
                         .enumerate()
@@ -521,7 +522,7 @@ impl<'s> Schedule<'s> {
                         Insertion {
                             location,
                             position,
-                            members,
+                            members: members.to_vec(),
                             cost,
                         },
                     );
