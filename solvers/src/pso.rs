@@ -162,6 +162,8 @@ pub struct Decoder<'s> {
     next: Vec<usize>,
     /// Bit p: some UAV's preference at this step is p (0, no location, included).
     preferred: Vec<u64>,
+    /// Every entry of the particle as a preference, in the particle's order.
+    entries: Vec<u32>,
 }
 
 impl<'s> Decoder<'s> {
@@ -175,6 +177,7 @@ impl<'s> Decoder<'s> {
             preferences: vec![0; n],
             next: vec![0; m + 2],
             preferred: vec![0; (m + 1).div_ceil(64)],
+            entries: vec![0; n * m],
         }
     }
 
@@ -187,6 +190,7 @@ impl<'s> Decoder<'s> {
             preferences,
             next,
             preferred,
+            entries,
         } = self;
         // Slices, not the vectors: their lengths and addresses stay in registers across the
         // stores of the counting sort.
@@ -196,6 +200,10 @@ impl<'s> Decoder<'s> {
         sim.reset_to(from);
         let scenario = sim.scenario();
         let m = scenario.locations.len();
+        // All entries first, in memory order: the processor converts them several at a time.
+        for (entry, &x) in entries.iter_mut().zip(particle) {
+            *entry = preference_of(x, m) as u32;
+        }
         // The UAVs preferring each location at one step, in UAV order: a counting sort of the
         // step's N preferences (`start[j]..start[j + 1]` in `by_location` are location
         // j − 1's), so a step costs N + M, not N · M.
@@ -204,7 +212,7 @@ impl<'s> Decoder<'s> {
             preferred.fill(0);
             for (k, preference) in preferences.iter_mut().enumerate() {
                 // Entries are kept in [0, M] by the swarm's bounds; clamp anyway.
-                let p = preference_of(particle[k * m + step], m);
+                let p = entries[k * m + step] as usize;
                 *preference = p;
                 start[p + 1] += 1;
                 preferred[p / 64] |= 1 << (p % 64);
