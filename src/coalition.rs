@@ -181,12 +181,11 @@ pub fn covering_masks(requirement: &[u32], holdings: &[&[u32]]) -> Vec<bool> {
         let lowest = mask.trailing_zeros() as usize;
         let (done, todo) = short.split_at_mut(mask * types);
         let row = &mut todo[..types];
-        for ((s, &before), &have) in row
-            .iter_mut()
-            .zip(&done[rest * types..(rest + 1) * types])
-            .zip(holdings[lowest])
-        {
-            *s = before.saturating_sub(u64::from(have));
+        row.copy_from_slice(&done[rest * types..(rest + 1) * types]);
+        // As in `covers`, a holding shorter than the requirement gives nothing of the types past
+        // its end.
+        for (s, &have) in row.iter_mut().zip(holdings[lowest]) {
+            *s = s.saturating_sub(u64::from(have));
         }
         covering.push(row.iter().all(|&s| s == 0));
     }
@@ -355,8 +354,12 @@ mod tests {
             let types = rng.random_range(0..4);
             let uavs = rng.random_range(0..7);
             let requirement: Vec<u32> = (0..types).map(|_| rng.random_range(0..6)).collect();
+            // Holdings of every length, shorter and longer than the requirement included.
             let holdings: Vec<Vec<u32>> = (0..uavs)
-                .map(|_| (0..types).map(|_| rng.random_range(0..4)).collect())
+                .map(|_| {
+                    let length = rng.random_range(0..=types + 1);
+                    (0..length).map(|_| rng.random_range(0..4)).collect()
+                })
                 .collect();
             let lists: Vec<&[u32]> = holdings.iter().map(Vec::as_slice).collect();
             let covering = covering_masks(&requirement, &lists);

@@ -201,6 +201,12 @@ impl<'s> Decoder<'s> {
         let scenario = sim.scenario();
         let m = scenario.locations.len();
         // All entries first, in memory order: the processor converts them several at a time.
+        assert!(
+            particle.len() >= entries.len(),
+            "a particle of {} entries for {} UAVs × {m} locations",
+            particle.len(),
+            preferences.len()
+        );
         for (entry, &x) in entries.iter_mut().zip(particle) {
             *entry = preference_of(x, m) as u32;
         }
@@ -266,11 +272,11 @@ impl<'s> Decoder<'s> {
 /// place, and their difference is below 1), so comparing it with ½ is the rounding's own test.
 fn preference_of(entry: f64, m: usize) -> usize {
     let x = entry.clamp(0.0, m as f64);
-    // Through i32, not usize: the processor converts signed 32-bit integers to and from
-    // doubles in one instruction each (M is far below 2³¹: `MAX_LOCATIONS`).
-    let whole = x as i32;
+    // Through i64, not usize: the processor converts signed integers to and from doubles in one
+    // instruction each (and x − i is exact up to 2⁵², far beyond any M).
+    let whole = x as i64;
     // Added, not branched on: the fractions of a swarm's entries are as good as random.
-    (whole + i32::from(x - f64::from(whole) >= 0.5)) as usize
+    (whole + i64::from(x - whole as f64 >= 0.5)) as usize
 }
 
 /// What a plan leaves undone: how many locations it does not serve and how many resource

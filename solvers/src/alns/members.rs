@@ -274,7 +274,8 @@ mod tests {
     use rand::{RngExt, SeedableRng};
     use uav_coalitions::{generate, GeneratorSettings};
 
-    /// The member sets written out plainly, one vector each, against which the flat
+    /// The member sets as the code before the flat buffers found them, one vector each (each
+    /// cover decided by `covers`, every extended set built and ranked), against which the flat
     /// [`member_options`] is checked.
     /// Member sets for `location` from `state`. With at most [`EXHAUSTIVE_UP_TO`] UAVs, every
     /// covering set. Otherwise up to `limit` minimal covers (no member can leave
@@ -296,48 +297,43 @@ mod tests {
         let needs_any = requirement.iter().any(|&r| r > 0);
         let uavs = state.uavs();
         let flight_of = |k: usize| (uavs[k].pose.position - target).norm() / scenario.speed;
-        // Whether the UAVs of each bit mask over `ids` cover the location (no set is built for it).
-        let covering_of = |ids: &[usize]| {
-            let holdings: Vec<&[u32]> = ids.iter().map(|&k| state.remaining(k)).collect();
-            covering_masks(requirement, &holdings)
+        // Whether the UAVs of a bit mask over `ids` cover the location (no set is built for it).
+        let covered_mask = |ids: &[usize], mask: u32| {
+            covers(
+                requirement,
+                in_mask(ids.iter().copied(), mask).map(|k| state.remaining(k)),
+            )
         };
         if uavs.len() <= EXHAUSTIVE_UP_TO {
             let ids: Vec<usize> = (0..uavs.len()).collect();
-            let covering = covering_of(&ids);
             return (1u32..(1u32 << uavs.len()))
-                .filter(|&mask| covering[mask as usize])
-                .map(|mask| set_of(&ids, mask))
+                .filter(|&mask| covered_mask(&ids, mask))
+                .map(|mask| in_mask(ids.iter().copied(), mask).collect())
                 .collect();
         }
-        // A candidate can give something the location needs (any UAV when it needs nothing).
-        let is_candidate = |k: usize| {
-            useful[k]
-                && (!needs_any
+        // (free time, flight time) of each candidate, noisy.
+        let mut candidates: Vec<(f64, f64, usize)> = (0..uavs.len())
+            .filter(|&k| useful[k])
+            .filter(|&k| {
+                !needs_any
                     || state
                         .remaining(k)
                         .iter()
                         .zip(requirement)
-                        .any(|(&h, &r)| h > 0 && r > 0))
-        };
-        // (free time, flight time) of each candidate, noisy.
-        let mut candidates: Vec<(f64, f64, usize)> = Vec::with_capacity(uavs.len());
-        candidates.extend(
-            (0..uavs.len())
-                .filter(|&k| is_candidate(k))
-                .map(|k| (uavs[k].free_at * factors[k], flight_of(k) * factors[k], k)),
-        );
-        // Keys unique (the UAV breaks ties), so an unstable sort gives the one order.
-        candidates.sort_unstable_by(|a, b| (a.0 + a.1).total_cmp(&(b.0 + b.1)).then(a.2.cmp(&b.2)));
+                        .any(|(&h, &r)| h > 0 && r > 0)
+            })
+            .map(|k| {
+                (uavs[k].free_at * factors[k], flight_of(k) * factors[k], k)
+            })
+            .collect();
+        candidates.sort_by(|a, b| (a.0 + a.1).total_cmp(&(b.0 + b.1)).then(a.2.cmp(&b.2)));
         let covered = |set: &[usize]| {
             covers(requirement, set.iter().map(|&m| state.remaining(m)))
         };
-        let term_of = |k: usize| {
-            let c = candidates.iter().find(|c| c.2 == k).expect("a candidate");
-            (c.0, c.1)
-        };
         let estimate = |set: &[usize]| {
-            let free = set.iter().map(|&k| term_of(k).0).fold(0.0, f64::max);
-            let flight = set.iter().map(|&k| term_of(k).1).fold(0.0, f64::max);
+            let of = |k: usize| candidates.iter().find(|c| c.2 == k).expect("a candidate");
+            let free = set.iter().map(|&k| of(k).0).fold(0.0, f64::max);
+            let flight = set.iter().map(|&k| of(k).1).fold(0.0, f64::max);
             free + flight
         };
         let mut sets: Vec<Vec<usize>> = Vec::new();
@@ -349,15 +345,16 @@ mod tests {
             // Each mask's cover decided once; a set is built only for a minimal one.
             let c = candidates.len();
             let ids: Vec<usize> = candidates.iter().map(|candidate| candidate.2).collect();
-            let mut covering = covering_of(&ids);
-            covering[0] = false;
+            let covering: Vec<bool> = (0..1u32 << c)
+                .map(|mask| mask != 0 && covered_mask(&ids, mask))
+                .collect();
             for mask in 1u32..(1u32 << c) {
                 let minimal = covering[mask as usize]
                     && (0..c)
                         .filter(|&i| mask & (1 << i) != 0)
                         .all(|i| mask == 1 << i || !covering[(mask & !(1 << i)) as usize]);
                 if minimal {
-                    sets.push(set_of(&ids, mask));
+                    sets.push(in_mask(ids.iter().copied(), mask).collect());
                 }
             }
         } else {
@@ -384,28 +381,20 @@ mod tests {
         // A member beyond a minimal cover changes who gives what (members give in order of their
         // path length), which can keep another member's resources for a later location.
         if let Some(best) = options.first().cloned() {
-            // Ranked as `ranked` ranks them, with only the sets kept built: each is `best` followed
-            // by one candidate, so its estimate is `best`'s terms each raised to the candidate's
-            // (the same maxima, in the same order, as `estimate` folds), and two such sets order as
-            // their last members.
-            let free = best.iter().map(|&k| term_of(k).0).fold(0.0, f64::max);
-            let flight = best.iter().map(|&k| term_of(k).1).fold(0.0, f64::max);
-            let mut extra: Vec<(f64, usize)> = candidates
+            let extended: Vec<Vec<usize>> = candidates
                 .iter()
                 .filter(|c| !best.contains(&c.2))
-                .map(|c| (free.max(c.0) + flight.max(c.1), c.2))
+                .map(|c| {
+                    let mut set = best.clone();
+                    set.push(c.2);
+                    set
+                })
                 .collect();
-            extra.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-            options.extend(extra.iter().take(limit.div_ceil(2)).map(|&(_, k)| {
-                let mut set = Vec::with_capacity(best.len() + 1);
-                set.extend_from_slice(&best);
-                set.push(k);
-                set
-            }));
+            options.extend(ranked(extended, limit.div_ceil(2)));
             // And a member that gives nothing: it still flies there, which places it for its next
             // coalition (the UAV of the best estimate among those that hold nothing needed).
             let idle = (0..uavs.len())
-                .filter(|&k| !best.contains(&k) && !is_candidate(k))
+                .filter(|&k| !best.contains(&k) && !candidates.iter().any(|c| c.2 == k))
                 .map(|k| {
                     let free = uavs[k].free_at * factors[k];
                     (free + flight_of(k) * factors[k], k)
@@ -418,10 +407,6 @@ mod tests {
             }
         }
         options
-    }
-
-    fn set_of(ids: &[usize], mask: u32) -> Vec<usize> {
-        in_mask(ids.iter().copied(), mask).collect()
     }
 
     fn plain_greedy(

@@ -7,9 +7,10 @@
 //! moves keep a coalition's members while they change its place, reverse a stretch of one
 //! route, or trade UAVs between routes.
 //!
-//! Every move is scored as a whole plan by [`Schedule::replace_if_below`], incrementally from the
-//! first coalition it changes and pruned on the same proven bound as the insertions; a move is
-//! taken only when the plan's search value strictly drops, so a descent always ends.
+//! Every move is scored as a whole plan by [`Schedule::tail_cost_if_below`], incrementally from
+//! the first coalition it changes and pruned on the same proven bound as the insertions, on a
+//! view of the changed plan that copies nothing; a move is taken only when the plan's search
+//! value strictly drops, so a descent always ends.
 
 use super::schedule::{Schedule, TailCoalition};
 use uav_coalitions::plan::PlannedCoalition;
@@ -486,7 +487,7 @@ mod tests {
                     let mut probe = schedule.clone().without_pruning();
                     assert!(
                         probe
-                            .replace_if_below(&plan[first..], first, Objective::MissionTime, after)
+                            .replace_tail_if_below(&plan[first..], first, Objective::MissionTime, after)
                             .is_none(),
                         "seed {seed}: {step:?} still improves"
                     );

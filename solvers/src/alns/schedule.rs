@@ -408,7 +408,7 @@ impl<'s> Schedule<'s> {
     /// Replace the plan's coalitions from position `from` on by `tail`, when the new plan forms
     /// whole and its search value is strictly below `threshold`; returns its cost then.
     /// Otherwise the schedule is unchanged (a route move that does not pay).
-    pub fn replace_if_below(
+    pub fn replace_tail_if_below(
         &mut self,
         tail: &[PlannedCoalition],
         from: usize,
@@ -424,7 +424,7 @@ impl<'s> Schedule<'s> {
     /// The cost of the plan made of this schedule's first `from` coalitions followed by `tail`
     /// (each a location, its members, and the index of this schedule's coalition it is, if it
     /// is one of them unchanged), when that plan forms whole and its search value is strictly
-    /// below `threshold`; `None` otherwise. What [`Schedule::replace_if_below`] would take,
+    /// below `threshold`; `None` otherwise. What [`Schedule::replace_tail_if_below`] would take,
     /// from a tail that need not be a list of coalitions.
     pub fn tail_cost_if_below<'a>(
         &self,
@@ -856,8 +856,8 @@ mod tests {
         // At its own value a plan is not below itself; with room above, the reversal is
         // taken exactly when it scores below, and then it is what the schedule holds.
         let same = schedule.coalitions().to_vec();
-        assert!(probe.replace_if_below(&same, 0, Objective::MissionTime, cost.search_value()).is_none());
-        match probe.replace_if_below(&reversed, 0, Objective::MissionTime, f64::INFINITY) {
+        assert!(probe.replace_tail_if_below(&same, 0, Objective::MissionTime, cost.search_value()).is_none());
+        match probe.replace_tail_if_below(&reversed, 0, Objective::MissionTime, f64::INFINITY) {
             Some(c) => {
                 assert_eq!(probe.cost(Objective::MissionTime), c);
                 assert_eq!(probe.coalitions(), reversed.as_slice());
@@ -910,7 +910,7 @@ mod tests {
                     for (tail, from) in &changed {
                         let mut trial = schedule.clone();
                         let previewed =
-                            trial.replace_if_below(&tail[*from..], *from, objective, f64::INFINITY);
+                            trial.replace_tail_if_below(&tail[*from..], *from, objective, f64::INFINITY);
                         let fresh = Schedule::new(&start.clone(), tail.clone(), 4);
                         if fresh.coalitions().len() == tail.len() {
                             assert_eq!(previewed, Some(fresh.cost(objective)), "{tail:?}");
