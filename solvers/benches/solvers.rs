@@ -4,27 +4,33 @@
 //! - a full PTCFA and a full OCFA mission with 20 UAVs and 20 locations, at sensor range 1500 m
 //!   and 300 m: median ≤ 1 ms (the paper's Table 1 reports 19–30 ms);
 //! - PSO on 20 × 20 with the default swarm (`pso_default_20x20`): ≤ 100 ms (the paper's
-//!   Table 1: 50–90 s). Measured 107–120 ms with a formation cache of 5 000 entries and
-//!   formations built with fewer buffers, against 129–132 ms for the code before in the same
-//!   session (−12 to −20 %); 104–109 ms with pooled decoders that allocate nothing per
-//!   particle, 147–154 ms before them; 140–160 ms on a slower day: not yet met (the
-//!   geometry of the formations the cache misses, the decoding's steps, and argmin's swarm,
-//!   whose random draws are about a tenth of the time);
+//!   Table 1: 50–90 s). Met: measured 90.2–91.6 ms (two runs) with the particle's entries
+//!   rounded in one pass, without the library's `round`, and each step's preferred locations
+//!   read off a bit set, against 106.3–108.8 ms (three runs) for the code before, each pair in
+//!   one session (−15 to −17 %). Earlier: 107–120 ms with a formation cache of 5 000 entries
+//!   and formations built with fewer buffers (129–132 ms before them), 104–109 ms with pooled
+//!   decoders that allocate nothing per particle (147–154 ms before them), 140–160 ms on a
+//!   slower day. What is left: the geometry of the formations the cache misses (about half)
+//!   and argmin's swarm, whose random draws were a sixth of the instructions before it;
 //! - the oracle on 4 × 4, proven optimal: ≤ 1 s;
 //! - ALNS on 20 × 20 with its default budget (500 000 coalitions formed): no slower than
 //!   PSO's default on the same instance, run in the same invocation, and ≤ 250 ms. Measured
-//!   64–67 ms against PSO's 149–152 ms with previews reusing the schedule's formations, on a
-//!   day when the code before took 86–115 ms (62–66 ms against PSO's 104–109 ms on a faster
-//!   day);
+//!   34.9–35.4 ms against PSO's 90.2–91.6 ms, and 49.7–54.1 ms for the code before the route
+//!   moves' views and the flat member sets in the same sessions; earlier 64–67 ms against
+//!   PSO's 149–152 ms with previews reusing the schedule's formations, on a day when the code
+//!   before took 86–115 ms (62–66 ms against PSO's 104–109 ms on a faster day);
 //! - ALNS plan evaluations at 20 × 20 (insertions scored incrementally): ≥ 600 000 per second,
-//!   measured as one 10 000-evaluation search (≤ 16.7 ms). Measured 28.0–29.3 ms (about
+//!   measured as one 10 000-evaluation search (≤ 16.7 ms). Met: measured 15.8–16.5 ms (three
+//!   runs; 606 000–633 000 per second) with the route moves previewed on a view of the plan
+//!   that copies nothing, the member sets found in one reused buffer, and the formation cache's
+//!   keys in one buffer with a four-lane hash, against 22.9–25.0 ms for the code before in the
+//!   same sessions (−30 to −34 %; the formation cache's lookups and the descent's previews are
+//!   still the largest parts). Earlier: 28.0–29.3 ms (about
 //!   346 000 per second) with previews that count an untouched coalition from the schedule's
 //!   kept formation and member sets decided on bit masks, 38.2–41.5 ms (about 250 000 per
 //!   second) for the code before on the same day (26.8–27.6 ms on a faster one; 24.0–24.7 ms,
 //!   about 410 000 per second, with formations built with fewer buffers, against
-//!   24.8–27.8 ms for the code before in the same session): not yet met
-//!   (the formation cache's hashing and lookup and the route descent's plan copies are the
-//!   largest parts);
+//!   24.8–27.8 ms for the code before in the same session);
 //! - the default lower bound (`dlp-route`) on 20 × 20 (`bound_20x20`) and on 5 × 20
 //!   (`bound_5x20`, where each UAV serves several locations): ≤ 5 s per instance each.
 //!   Measured 2.12–2.26 s and 1.91–2.06 s with the couplings' parts found once per release,
