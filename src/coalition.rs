@@ -167,7 +167,11 @@ pub fn covers<'a>(requirement: &[u32], resources: impl IntoIterator<Item = &'a [
 /// saturating subtractions of non-negative amounts is max(0, r − their sum) whatever their
 /// order, so the one subtraction per subset gives the same shortfall as all of them.
 pub fn covering_masks(requirement: &[u32], holdings: &[&[u32]]) -> Vec<bool> {
-    assert!(holdings.len() <= 16, "covering_masks: {} holdings", holdings.len());
+    assert!(
+        holdings.len() <= 16,
+        "covering_masks: {} holdings",
+        holdings.len()
+    );
     let types = requirement.len();
     let subsets = 1usize << holdings.len();
     let mut short = vec![0u64; subsets * types];
@@ -365,8 +369,14 @@ mod tests {
             let covering = covering_masks(&requirement, &lists);
             assert_eq!(covering.len(), 1 << uavs);
             for (mask, &covered) in covering.iter().enumerate() {
-                let subset = (0..uavs).filter(|&i| mask & (1 << i) != 0).map(|i| lists[i]);
-                assert_eq!(covered, covers(&requirement, subset), "{requirement:?} {holdings:?} {mask}");
+                let subset = (0..uavs)
+                    .filter(|&i| mask & (1 << i) != 0)
+                    .map(|i| lists[i]);
+                assert_eq!(
+                    covered,
+                    covers(&requirement, subset),
+                    "{requirement:?} {holdings:?} {mask}"
+                );
                 both[usize::from(covered)] += 1;
             }
         }

@@ -146,7 +146,9 @@ impl CacheTable {
 
     fn get(&self, hash: u64, key: &[u64]) -> Option<&SharedFormation> {
         self.entries
-            .find(hash, |e| e.hash == hash && self.keys[e.start..e.end] == *key)
+            .find(hash, |e| {
+                e.hash == hash && self.keys[e.start..e.end] == *key
+            })
             .map(|e| &e.formation)
     }
 
@@ -423,7 +425,12 @@ impl<'s> PlanSimulator<'s> {
         key: &[u64],
     ) -> SharedFormation {
         let hash = CacheTable::hash(key);
-        if let Some(hit) = cache.map.lock().ok().and_then(|m| m.get(hash, key).cloned()) {
+        if let Some(hit) = cache
+            .map
+            .lock()
+            .ok()
+            .and_then(|m| m.get(hash, key).cloned())
+        {
             return hit;
         }
         let formation = Arc::new(self.form(location, members));

@@ -284,8 +284,8 @@ impl TailView {
                 list.extend(coalitions[at].members.iter().copied().filter(|&k| k != out))
             }),
             Step::CrossTail { a, b, from } => {
-                for at in from..coalitions.len() {
-                    let m = &coalitions[at].members;
+                for (at, coalition) in coalitions.iter().enumerate().skip(from) {
+                    let m = &coalition.members;
                     if m.contains(&a) != m.contains(&b) {
                         rewrite(at, &mut |list| {
                             list.extend(m.iter().map(|&k| match k {
