@@ -201,6 +201,7 @@ impl<'s> Decoder<'s> {
         let scenario = sim.scenario();
         let m = scenario.locations.len();
         // All entries first, in memory order: the processor converts them several at a time.
+        // Entries are kept in [0, M] by the swarm's bounds; `preference_of` clamps anyway.
         assert!(
             particle.len() >= entries.len(),
             "a particle of {} entries for {} UAVs × {m} locations",
@@ -217,7 +218,6 @@ impl<'s> Decoder<'s> {
             start.fill(0);
             preferred.fill(0);
             for (k, preference) in preferences.iter_mut().enumerate() {
-                // Entries are kept in [0, M] by the swarm's bounds; clamp anyway.
                 let p = entries[k * m + step] as usize;
                 *preference = p;
                 start[p + 1] += 1;
