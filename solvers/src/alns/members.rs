@@ -33,14 +33,6 @@ pub struct MemberSets {
 }
 
 impl MemberSets {
-    pub fn len(&self) -> usize {
-        self.options.len()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.options.len() == 0
-    }
-
     /// The sets, in the order [`member_options`] ranks them.
     pub fn iter(&self) -> impl Iterator<Item = &[usize]> + '_ {
         (0..self.options.len()).map(|i| self.options.get(i))
