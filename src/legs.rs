@@ -106,6 +106,7 @@
 mod coupling;
 mod detour;
 mod planar;
+mod prompt;
 mod sides;
 mod table;
 
@@ -113,6 +114,7 @@ pub use coupling::{coupled_floor, first_piece_region, stretch_floor};
 pub(crate) use coupling::{CoupledLanding, CoupledRelease};
 pub use detour::landed_detour;
 pub(crate) use detour::{behind_region, landed_detour_behind};
+pub use prompt::PromptLegs;
 pub use sides::{
     arrival_bound, departure, departure_bound, exit_detour, landing, Departure, ExitSegments,
     Landing,

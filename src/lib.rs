@@ -17,7 +17,8 @@
 //! - [`plan`]: plans and the full-knowledge [`plan::PlanSimulator`].
 //! - [`reach`]: a proven lower bound on when a free UAV can next arrive at a location
 //!   ([`reach::earliest_arrival_bound`]), the core of the model-aware mission-time bound.
-//! - [`legs`]: proven lower bounds on a route's legs by heading interval ([`legs::LegBounds`]).
+//! - [`legs`]: proven lower bounds on a route's legs by heading interval ([`legs::LegBounds`]),
+//!   and on the legs flown at once, without waiting ([`legs::PromptLegs`]).
 //! - [`report`]: [`MissionReport`], [`Objective`], [`Status`].
 //! - [`solver`]: the [`Solver`] trait, the [`SolveContext`] of each call, [`SolveError`].
 //!

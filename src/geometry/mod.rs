@@ -124,6 +124,10 @@ pub enum GeometryError {
     NoConvergence { required: f64 },
     #[error("heading intervals must be a power of two from 1 to {limit}, got {count}")]
     HeadingIntervals { count: usize, limit: usize },
+    /// A contradiction of a proven property: the DLP's landing heading grew faster over a
+    /// range of departure headings than its proven slope allows (`legs::PromptLegs`).
+    #[error("the landing heading grew by {growth} rad over {width} rad of departure headings, above the proven {bound} rad")]
+    LandingGrowth { growth: f64, bound: f64, width: f64 },
 }
 
 /// A two-segment path: an arc from `start` (possibly empty), then a straight line to `target`.

@@ -38,7 +38,7 @@ pub struct LegBounds {
 
 /// The headings of state `state` at location `i` (module docs of [`LegBounds`]), and whether
 /// it is an exact bearing.
-fn state_headings(
+pub(super) fn state_headings(
     scenario: &Scenario,
     level: HeadingIntervals,
     i: usize,

@@ -22,7 +22,10 @@
 //!   [`uav_coalitions::legs::LegBounds`] with [`BoundOptions::intervals`] heading intervals):
 //!   exact route covers where the instance has at most [`MAX_ROUTE_LOCATIONS`] locations and
 //!   [`MAX_ROUTE_UAVS`] UAVs, and, up to [`MAX_WALK_LOCATIONS`] locations, walks whose stops must
-//!   give every location its members and resources. It is the largest of its parts, so never
+//!   give every location its members and resources; with full knowledge also by the same
+//!   relaxations with prompt legs into one-member coalitions and a budget for the others
+//!   ([`route`] module docs: they bound plans and PTCFA's and OCFA's missions, not a rule that
+//!   declines a coverable location to wait). It is the largest of its parts, so never
 //!   below `dlp-sequencing`.
 //!
 //! For a given T the relaxation asks for flows f_kjc ≥ 0 of each type c from UAVs that reach j
@@ -50,7 +53,7 @@ use std::str::FromStr;
 use std::time::Instant;
 use uav_coalitions::flight::SearchRule;
 use uav_coalitions::geometry::shortest_distance_to_point;
-use uav_coalitions::legs::{HeadingIntervals, LegBounds};
+use uav_coalitions::legs::{HeadingIntervals, LegBounds, PromptLegs};
 use uav_coalitions::reach::{earliest_arrival_bound, shaded};
 use uav_coalitions::{Objective, Scenario, SolveContext, SolveError, Solver};
 
@@ -171,6 +174,10 @@ pub enum BoundPart {
     Routes,
     /// Each UAV's walks on heading-aware legs against the members the locations need.
     Walks,
+    /// The walks with prompt legs into one-member coalitions and a budget of free legs.
+    PromptWalks,
+    /// Each UAV's routes with prompt legs and the budget, one member per location.
+    PromptRoutes,
 }
 
 impl BoundPart {
@@ -180,6 +187,8 @@ impl BoundPart {
             BoundPart::Sequencing => "sequencing",
             BoundPart::Routes => "routes",
             BoundPart::Walks => "walks",
+            BoundPart::PromptWalks => "prompt-walks",
+            BoundPart::PromptRoutes => "prompt-routes",
         }
     }
 }
@@ -437,6 +446,16 @@ pub fn lower_bound_with(
             bound.parts.push((BoundPart::Routes, value));
         }
         bound.parts.push((BoundPart::Walks, routes.walks));
+        if scenario.is_full_knowledge() {
+            let prompt = PromptLegs::new(scenario, &legs).map_err(backend)?;
+            let found = route::prompt_bounds(scenario, &legs, &prompt, limit)?;
+            if let Some(value) = found.routes {
+                bound.parts.push((BoundPart::PromptRoutes, value));
+            }
+            if let Some(value) = found.walks {
+                bound.parts.push((BoundPart::PromptWalks, value));
+            }
+        }
     }
     bound.mission_time = bound.parts.iter().map(|&(_, v)| v).reduce(f64::max);
     bound.compute_ms = started.elapsed().as_secs_f64() * 1e3;

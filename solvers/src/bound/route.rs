@@ -33,19 +33,46 @@
 //!   memberships are such a point; the LP is in `walks`). Both tests are monotone in t, which
 //!   is bisected over the walk values.
 //!
+//! - **prompt walks and prompt routes** (full knowledge only: every location is known at t = 0).
+//!   A coalition forms at the latest instant one of its members became free: in a plan by the
+//!   engine's rule (every location known, each member free and done with the coalitions before
+//!   it), and with PTCFA's and OCFA's rules because when the last member is released the
+//!   location is pending and the free UAVs, all of the coalition among them, cover it, so the
+//!   rule forms a coalition for it then (OCFA's MILP holds the covering prefix as a feasible
+//!   point). So a coalition with one member departs at that member's release, from its release
+//!   pose, unstretched, or at t = 0 from its start pose for its first coalition: its leg is a
+//!   prompt leg ([`PromptLegs`]). Every other leg goes into a coalition of c ≥ 2 members, and
+//!   those number Σ_{c_j ≥ 2} c_j ≤ 2·Σ_j (c_j − 1) = 2·(V − M), V the memberships. Each UAV's
+//!   chain counts its free legs f (saturating at [`FREE_LEG_CAP`], which only loosens) and takes
+//!   a prompt leg or, counting one more, a [`LegBounds`] leg at each step. *Prompt walks*: the
+//!   walks above with that count, and T ≥ the least t at which UAVs spending f_k free legs
+//!   make stops q_k with Σ q_k ≥ Σ_j n_j and Σ f_k ≤ 2·(Σ q_k − M) (a mission's own stops and
+//!   spendings pass at its time; the test is monotone in t). *Prompt routes* (at most
+//!   [`MAX_PROMPT_ROUTE_LOCATIONS`] locations and [`MAX_PROMPT_ROUTE_UAVS`] UAVs): give each
+//!   location one of its members, S′_k ⊆ S_k, with e_k = |S_k| − |S′_k| extra visits, so
+//!   Σ e_k = V − M and Σ (f_k − 2 e_k) ≤ 0; T ≥ the least, over such assignments and spendings
+//!   u_k with Σ u_k ≤ 0, of max_k of the least chain through a superset of S′_k spending at
+//!   most u_k. Neither checks resources. Both bound plans and these rules' missions with full
+//!   knowledge; a rule that declines a coverable location to wait is outside them.
+//!
 //! The routes are decided on the legs' values exactly (comparisons, sums and integer flows),
 //! the walks' counts too, and their memberships by the LP, read as infeasible only far above
 //! its tolerances; the sums are shaded past their rounding. A test that fails with every stop
 //! allowed contradicts the transportation relaxation and is an error.
 
 pub(crate) mod cover;
+mod prompt;
 mod walks;
 
 pub use cover::MAX_COVER_NODES;
+pub(crate) use prompt::prompt_bounds;
+pub use prompt::{PromptBounds, FREE_LEG_CAP, MAX_PROMPT_ROUTE_LOCATIONS, MAX_PROMPT_ROUTE_UAVS};
 
 use crate::bound::contradiction;
 use cover::{covers, Demand};
 use uav_coalitions::legs::LegBounds;
+#[cfg(doc)]
+use uav_coalitions::legs::PromptLegs;
 use uav_coalitions::reach::shaded;
 use uav_coalitions::{Scenario, SolveError};
 use walks::{members_needed, stops_feasible, walk_times};

@@ -87,6 +87,20 @@ pub(super) fn members_needed(scenario: &Scenario, j: usize) -> Option<usize> {
     )
 }
 
+/// Offer a chain of `value` whose previous stop is `previous` to the two least chains into one
+/// (location, state) whose previous stops differ, so a walk never returns at once to where it
+/// was.
+pub(super) fn offer(slot: &mut [(f64, usize); 2], value: f64, previous: usize) {
+    if value < slot[0].0 {
+        if slot[0].1 != previous {
+            slot[1] = slot[0];
+        }
+        slot[0] = (value, previous);
+    } else if value < slot[1].0 && slot[0].1 != previous {
+        slot[1] = (value, previous);
+    }
+}
+
 /// Least chain of `q` arrivals, q = 1..=|U_k|, over walks of locations in `serves`, up to the
 /// first value above `limit`; a chain above `limit` is not extended. That keeps every chain of
 /// a mission whose time is at most `limit`: each prefix of its route is a chain no longer than
@@ -130,15 +144,7 @@ pub(super) fn walk_times(legs: &LegBounds, k: usize, serves: &[usize], limit: f6
                 }
                 for to in 0..n {
                     let t = value + legs.leg_time(serves[a], from, serves[b], to);
-                    let slot = &mut next[b * n + to];
-                    if t < slot[0].0 {
-                        if slot[0].1 != a {
-                            slot[1] = slot[0];
-                        }
-                        slot[0] = (t, a);
-                    } else if t < slot[1].0 && slot[0].1 != a {
-                        slot[1] = (t, a);
-                    }
+                    offer(&mut next[b * n + to], t, a);
                 }
             }
         }

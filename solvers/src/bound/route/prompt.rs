@@ -1,0 +1,456 @@
+//! The prompt parts of the route relaxations: walks and routes whose legs into one-member
+//! coalitions are prompt ([`PromptLegs`]), with a budget for the others; the argument is in the
+//! parent module's docs.
+
+use super::walks::{members_needed, offer};
+use crate::bound::contradiction;
+use uav_coalitions::legs::{LegBounds, PromptLegs};
+use uav_coalitions::reach::shaded;
+use uav_coalitions::{Scenario, SolveError};
+
+/// Free legs a chain counts before it stops counting (its state then means "at least this
+/// many"): the tables grow with it, and where few coalitions have several members the budget
+/// 2·(V − M) is small.
+pub const FREE_LEG_CAP: usize = 3;
+
+/// Locations and UAVs up to which the prompt routes part is computed (its partitions number
+/// K^M and its recursion 2^M · M² · S² · cap per UAV).
+pub const MAX_PROMPT_ROUTE_LOCATIONS: usize = 8;
+pub const MAX_PROMPT_ROUTE_UAVS: usize = 3;
+
+/// What the prompt relaxations proved, seconds; `None` where not computed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PromptBounds {
+    pub walks: Option<f64>,
+    pub routes: Option<f64>,
+}
+
+/// One chain step's two least values per (f, location, state) with different previous stops.
+type Slots = Vec<[(f64, usize); 2]>;
+
+/// UAV k's least chains of q arrivals with f free legs (f saturating at [`FREE_LEG_CAP`]),
+/// `[f][q − 1]`, grown while at or below `limit` (as [`super::walks::walk_times`]).
+fn prompt_walk_times(
+    legs: &LegBounds,
+    prompt: &PromptLegs,
+    k: usize,
+    m: usize,
+    limit: f64,
+) -> Vec<Vec<f64>> {
+    let n = legs.states();
+    let cap = FREE_LEG_CAP;
+    let mut current: Vec<Slots> = vec![vec![[(f64::INFINITY, m); 2]; m * n]; cap + 1];
+    for j in 0..m {
+        for b in 0..n {
+            offer(&mut current[0][j * n + b], prompt.first_time(k, j, b), m);
+            offer(&mut current[1][j * n + b], legs.first_time(k, j, b), m);
+        }
+    }
+    let mut times = vec![Vec::with_capacity(m); cap + 1];
+    for step in 0..m {
+        let mut any = false;
+        for f in 0..=cap {
+            let least = current[f]
+                .iter()
+                .map(|c| c[0].0)
+                .fold(f64::INFINITY, f64::min);
+            any |= least <= limit;
+            times[f].push(least);
+        }
+        if step + 1 == m || !any {
+            break;
+        }
+        let mut next: Vec<Slots> = vec![vec![[(f64::INFINITY, m); 2]; m * n]; cap + 1];
+        for f in 0..=cap {
+            for (v, chains) in current[f].iter().enumerate() {
+                let (a, from) = (v / n, v % n);
+                for b in (0..m).filter(|&b| b != a) {
+                    let value = if chains[0].1 != b {
+                        chains[0].0
+                    } else {
+                        chains[1].0
+                    };
+                    if !value.is_finite() || value > limit {
+                        continue;
+                    }
+                    let free = (f + 1).min(cap);
+                    for to in 0..n {
+                        offer(
+                            &mut next[f][b * n + to],
+                            value + prompt.leg_time(a, from, b, to),
+                            a,
+                        );
+                        offer(
+                            &mut next[free][b * n + to],
+                            value + legs.leg_time(a, from, b, to),
+                            a,
+                        );
+                    }
+                }
+            }
+        }
+        current = next;
+    }
+    times
+}
+
+/// The most arrivals a UAV whose chains are `w` (`[f][q − 1]`) makes by `t` with at most `f`
+/// free legs: the least chain of q arrivals over f′ ≤ f, made nondecreasing in q (a chain's
+/// arrivals come in increasing time, so its q-th is at least every shorter chain's least), so
+/// that the count is a prefix.
+fn stops_within(w: &[Vec<f64>], f: usize, t: f64) -> usize {
+    let longest = w.iter().map(Vec::len).max().unwrap_or(0);
+    let mut floor = f64::NEG_INFINITY;
+    let mut stops = 0;
+    for q in 0..longest {
+        let least = w[..=f]
+            .iter()
+            .filter_map(|chains| chains.get(q))
+            .copied()
+            .fold(f64::INFINITY, f64::min);
+        floor = floor.max(least);
+        if floor > t {
+            break;
+        }
+        stops = q + 1;
+    }
+    stops
+}
+
+/// Whether UAVs whose chains are `walks` (`[k][f][q − 1]`) can make `members` stops by `t`
+/// with at most 2·(stops − M) free legs in all (parent module docs).
+fn walks_pass(walks: &[Vec<Vec<f64>>], t: f64, members: usize, m: usize) -> bool {
+    let cap = FREE_LEG_CAP;
+    let total = cap * walks.len();
+    // best[F]: the most stops with F free legs at most in all.
+    let mut best = vec![0usize; total + 1];
+    for w in walks {
+        let stops: Vec<usize> = (0..=cap).map(|f| stops_within(w, f, t)).collect();
+        let mut next = vec![0usize; total + 1];
+        for (budget, slot) in next.iter_mut().enumerate() {
+            for (f, &q) in stops.iter().enumerate().take(budget.min(cap) + 1) {
+                *slot = (*slot).max(best[budget - f] + q);
+            }
+        }
+        best = next;
+    }
+    best.iter()
+        .enumerate()
+        .any(|(free, &stops)| stops >= members && free + 2 * m <= 2 * stops)
+}
+
+/// Both prompt relaxations, for a scenario with full knowledge; `limit` a real (prompt)
+/// mission's time, which a bound above it contradicts (an error).
+pub(crate) fn prompt_bounds(
+    scenario: &Scenario,
+    legs: &LegBounds,
+    prompt: &PromptLegs,
+    limit: f64,
+) -> Result<PromptBounds, SolveError> {
+    let m = scenario.locations.len();
+    let Some(members) = (0..m)
+        .map(|j| members_needed(scenario, j))
+        .sum::<Option<usize>>()
+    else {
+        return Ok(PromptBounds {
+            walks: None,
+            routes: None,
+        });
+    };
+    let walks: Vec<Vec<Vec<f64>>> = (0..scenario.uavs.len())
+        .map(|k| prompt_walk_times(legs, prompt, k, m, limit))
+        .collect();
+    let mut candidates: Vec<f64> = walks
+        .iter()
+        .flatten()
+        .flatten()
+        .copied()
+        .filter(|v| v.is_finite())
+        .collect();
+    candidates.sort_by(f64::total_cmp);
+    candidates.dedup();
+    // Monotone in t: more stops only help.
+    let walk = candidates
+        .iter()
+        .copied()
+        .find(|&t| walks_pass(&walks, t, members, m))
+        .map(shaded);
+    if let Some(value) = walk.filter(|&v| v > limit) {
+        return Err(contradiction(format!(
+            "the prompt walks bound {value} s exceeds a real mission's {limit} s"
+        )));
+    }
+    let routes = (m <= MAX_PROMPT_ROUTE_LOCATIONS && scenario.uavs.len() <= MAX_PROMPT_ROUTE_UAVS)
+        .then(|| prompt_routes(scenario, legs, prompt))
+        .flatten()
+        .map(shaded);
+    if let Some(value) = routes.filter(|&v| v > limit) {
+        return Err(contradiction(format!(
+            "the prompt routes bound {value} s exceeds a real mission's {limit} s"
+        )));
+    }
+    Ok(PromptBounds {
+        walks: walk,
+        routes,
+    })
+}
+
+/// R_k(S, f): UAV k's least chain through the set S (bit j for location j) with f free legs
+/// (saturating), `[f][S]`.
+fn prompt_route_times(legs: &LegBounds, prompt: &PromptLegs, k: usize, m: usize) -> Vec<Vec<f64>> {
+    let n = legs.states();
+    let cap = FREE_LEG_CAP;
+    let states = m * n;
+    let mut chain = vec![vec![f64::INFINITY; (1usize << m) * states]; cap + 1];
+    for j in 0..m {
+        for b in 0..n {
+            let at = (1 << j) * states + j * n + b;
+            chain[0][at] = chain[0][at].min(prompt.first_time(k, j, b));
+            chain[1][at] = chain[1][at].min(legs.first_time(k, j, b));
+        }
+    }
+    // Sets in increasing order of their masks: every chain into a set comes from a subset.
+    for mask in 1usize..1 << m {
+        for f in 0..=cap {
+            let free = (f + 1).min(cap);
+            for s in 0..states {
+                let value = chain[f][mask * states + s];
+                if !value.is_finite() {
+                    continue;
+                }
+                let (a, from) = (s / n, s % n);
+                for b in (0..m).filter(|&b| mask & (1 << b) == 0) {
+                    let target = (mask | (1 << b)) * states + b * n;
+                    for to in 0..n {
+                        let tight = value + prompt.leg_time(a, from, b, to);
+                        let loose = value + legs.leg_time(a, from, b, to);
+                        let slot = &mut chain[f][target + to];
+                        *slot = slot.min(tight);
+                        let slot = &mut chain[free][target + to];
+                        *slot = slot.min(loose);
+                    }
+                }
+            }
+        }
+    }
+    chain
+        .iter()
+        .map(|c| {
+            let mut least: Vec<f64> = c
+                .chunks(states)
+                .map(|row| row.iter().copied().fold(f64::INFINITY, f64::min))
+                .collect();
+            least[0] = 0.0;
+            least
+        })
+        .collect()
+}
+
+/// The prompt routes part: the least, over the ways to give every location one member of its
+/// own among the UAVs' sets and over the free legs each UAV spends, of the longest chain
+/// (parent module docs). `None` when no assignment exists.
+fn prompt_routes(scenario: &Scenario, legs: &LegBounds, prompt: &PromptLegs) -> Option<f64> {
+    let m = scenario.locations.len();
+    let uavs = scenario.uavs.len();
+    let cap = FREE_LEG_CAP as i64;
+    // u = f − 2·(extra visits), in [−(K − 1)·cap, cap]: lower values never matter.
+    let lowest = -(uavs as i64 - 1).max(0) * cap;
+    let span = (cap - lowest + 1) as usize;
+    let full = (1usize << m) - 1;
+    // h[k][u − lowest][S']: the least chain through a superset of S' spending at most u.
+    let h: Vec<Vec<Vec<f64>>> = (0..uavs)
+        .map(|k| {
+            let routes = prompt_route_times(legs, prompt, k, m);
+            let mut h = vec![vec![f64::INFINITY; 1 << m]; span];
+            for sub in 0..=full {
+                let rest = full & !sub;
+                let mut add = rest;
+                loop {
+                    let set = sub | add;
+                    let extra = i64::from(add.count_ones());
+                    for (f, times) in routes.iter().enumerate() {
+                        let value = times[set];
+                        if !value.is_finite() {
+                            continue;
+                        }
+                        let u = (f as i64 - 2 * extra).max(lowest);
+                        for slot in &mut h[(u - lowest) as usize..] {
+                            slot[sub] = slot[sub].min(value);
+                        }
+                    }
+                    if add == 0 {
+                        break;
+                    }
+                    add = (add - 1) & rest;
+                }
+            }
+            h
+        })
+        .collect();
+    let mut best = f64::INFINITY;
+    let mut masks = vec![0usize; uavs];
+    for code in 0..uavs.pow(m as u32) {
+        masks.iter_mut().for_each(|mask| *mask = 0);
+        let mut c = code;
+        for j in 0..m {
+            masks[c % uavs] |= 1 << j;
+            c /= uavs;
+        }
+        // Least longest chain over the spendings with Σu ≤ 0, UAV by UAV.
+        let offset = (-lowest) as usize * uavs;
+        let mut spent = vec![f64::INFINITY; offset + cap as usize * uavs + 1];
+        spent[offset] = 0.0;
+        for (k, hk) in h.iter().enumerate() {
+            let mut next = vec![f64::INFINITY; spent.len()];
+            for (at, &value) in spent.iter().enumerate().filter(|(_, v)| v.is_finite()) {
+                for (ui, row) in hk.iter().enumerate() {
+                    let to = at as i64 + ui as i64 + lowest;
+                    if to < 0 || to as usize >= next.len() {
+                        continue;
+                    }
+                    let longest = value.max(row[masks[k]]);
+                    let slot = &mut next[to as usize];
+                    *slot = slot.min(longest);
+                }
+            }
+            spent = next;
+        }
+        best = spent[..=offset].iter().copied().fold(best, f64::min);
+    }
+    best.is_finite().then_some(best)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Ocfa, Oracle, OracleOptions, Ptcfa};
+    use nalgebra::Point2;
+    use uav_coalitions::geometry::Pose;
+    use uav_coalitions::legs::HeadingIntervals;
+    use uav_coalitions::{generate, GeneratorSettings, Location, Objective, SolveContext, Solver};
+    use uav_coalitions::{Scenario, Uav};
+
+    fn scenario(uavs: &[(f64, f64, f64, &[u32])], locations: &[(f64, f64, &[u32])]) -> Scenario {
+        let s = Scenario {
+            side: 1000.0,
+            margin: 100.0,
+            speed: 10.0,
+            min_turn_radius: 50.0,
+            sensor_range: 5000.0,
+            uavs: uavs
+                .iter()
+                .map(|&(x, y, heading, capacity)| Uav {
+                    pose: Pose::new(x, y, heading),
+                    capacity: capacity.to_vec(),
+                })
+                .collect(),
+            locations: locations
+                .iter()
+                .map(|&(x, y, requirement)| Location {
+                    position: Point2::new(x, y),
+                    requirement: requirement.to_vec(),
+                })
+                .collect(),
+        };
+        s.validate().unwrap();
+        s
+    }
+
+    /// The prompt parts at most plain enumeration's optimum and every online rule's mission,
+    /// where coalitions of several members are forced (every leg free), mixed, or as generated.
+    #[test]
+    fn prompt_parts_are_at_most_the_optimum_and_every_rule_with_shared_coalitions() {
+        let mut cases = vec![
+            // Every location needs both UAVs: all six legs go into two-member coalitions.
+            scenario(
+                &[
+                    (200.0, 200.0, 0.3, &[1, 1, 1]),
+                    (800.0, 300.0, 2.0, &[1, 1, 1]),
+                ],
+                &[
+                    (300.0, 700.0, &[2, 0, 0]),
+                    (600.0, 500.0, &[0, 2, 0]),
+                    (450.0, 250.0, &[0, 0, 2]),
+                ],
+            ),
+            // Mixed: some locations need two members, some one; a location dead ahead of a UAV
+            // and one dead behind another.
+            scenario(
+                &[
+                    (200.0, 500.0, 0.0, &[2, 1]),
+                    (800.0, 500.0, 0.0, &[1, 2]),
+                    (500.0, 800.0, 4.0, &[1, 2]),
+                ],
+                &[
+                    (400.0, 500.0, &[3, 0]),
+                    (650.0, 500.0, &[0, 1]),
+                    (300.0, 300.0, &[1, 1]),
+                    (700.0, 750.0, &[0, 3]),
+                ],
+            ),
+        ];
+        for seed in 1..=4 {
+            let settings = GeneratorSettings {
+                requirement_max: 3,
+                capacity_max: Some(3),
+                ..GeneratorSettings::new(2, 5).unwrap()
+            };
+            cases.push(generate(&settings, seed).unwrap());
+        }
+        let mut binding = 0;
+        for (index, s) in cases.iter().enumerate() {
+            let legs = LegBounds::new(s, HeadingIntervals::new(16).unwrap()).unwrap();
+            let prompt = PromptLegs::new(s, &legs).unwrap();
+            let context = SolveContext::new(Objective::MissionTime);
+            let mut missions = vec![
+                Ptcfa.solve(s, &context).unwrap().mission_time,
+                Ocfa.solve(s, &context).unwrap().mission_time,
+            ];
+            let plain = Oracle::new(OracleOptions {
+                prune: false,
+                ..OracleOptions::default()
+            })
+            .unwrap()
+            .search(s, Objective::MissionTime, None)
+            .unwrap();
+            assert!(plain.finished, "case {index}");
+            missions.push(plain.value);
+            let least = missions.iter().copied().fold(f64::INFINITY, f64::min);
+            let found = prompt_bounds(s, &legs, &prompt, f64::INFINITY).unwrap();
+            // A complete mission's own stops and spendings pass, so the walks find a time.
+            assert!(found.walks.is_some(), "case {index}");
+            for value in [found.walks, found.routes].into_iter().flatten() {
+                assert!(value <= least, "case {index}: {value} > {missions:?}");
+            }
+            let walks = super::super::route_bounds(s, &legs, f64::INFINITY)
+                .unwrap()
+                .unwrap();
+            if found.walks.is_some_and(|v| v > walks.walks)
+                || found.routes.zip(walks.routes).is_some_and(|(p, r)| p > r)
+            {
+                binding += 1;
+            }
+        }
+        // Not a proof of anything: the parts must say more than the waiting ones somewhere.
+        assert!(binding >= 1, "{binding}");
+    }
+
+    #[test]
+    fn stops_count_chains_with_any_number_of_free_legs() {
+        // One arrival with no free leg at 10 s; two with two free legs at 20 s; three with
+        // three (the cap) at 30 s.
+        let inf = f64::INFINITY;
+        let w = vec![
+            vec![10.0, inf, inf],
+            vec![inf, inf, inf],
+            vec![inf, 20.0, inf],
+            vec![inf, inf, 30.0],
+        ];
+        assert_eq!(stops_within(&w, 0, 25.0), 1);
+        assert_eq!(stops_within(&w, 1, 25.0), 1);
+        assert_eq!(stops_within(&w, 2, 25.0), 2);
+        assert_eq!(stops_within(&w, 3, 25.0), 2);
+        assert_eq!(stops_within(&w, 3, 30.0), 3);
+        assert_eq!(stops_within(&w, 3, 5.0), 0);
+    }
+}
