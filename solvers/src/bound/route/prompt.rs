@@ -2,7 +2,7 @@
 //! coalitions are prompt ([`PromptLegs`]), with a budget for the others; the argument is in the
 //! parent module's docs.
 
-use super::walks::{members_needed, offer};
+use super::walks::{members_needed, not_from, offer};
 use crate::bound::contradiction;
 use uav_coalitions::legs::{LegBounds, PromptLegs};
 use uav_coalitions::reach::shaded;
@@ -65,11 +65,7 @@ fn prompt_walk_times(
             for (v, chains) in current[f].iter().enumerate() {
                 let (a, from) = (v / n, v % n);
                 for b in (0..m).filter(|&b| b != a) {
-                    let value = if chains[0].1 != b {
-                        chains[0].0
-                    } else {
-                        chains[1].0
-                    };
+                    let value = not_from(chains, b);
                     if !value.is_finite() || value > limit {
                         continue;
                     }
@@ -175,10 +171,19 @@ pub(crate) fn prompt_bounds(
         .copied()
         .find(|&t| walks_pass(&walks, t, members, m))
         .map(shaded);
-    if let Some(value) = walk.filter(|&v| v > limit) {
-        return Err(contradiction(format!(
-            "the prompt walks bound {value} s exceeds a real mission's {limit} s"
-        )));
+    match walk {
+        Some(value) if value > limit => {
+            return Err(contradiction(format!(
+                "the prompt walks bound {value} s exceeds a real mission's {limit} s"
+            )))
+        }
+        // A real mission's own stops and spendings pass at its time.
+        None if limit.is_finite() => {
+            return Err(contradiction(format!(
+                "no prompt walks pass up to a real mission's {limit} s"
+            )))
+        }
+        _ => {}
     }
     let routes = (m <= MAX_PROMPT_ROUTE_LOCATIONS && scenario.uavs.len() <= MAX_PROMPT_ROUTE_UAVS)
         .then(|| prompt_routes(scenario, legs, prompt))

@@ -101,6 +101,16 @@ pub(super) fn offer(slot: &mut [(f64, usize); 2], value: f64, previous: usize) {
     }
 }
 
+/// The least of a slot's two chains whose previous stop is not `next`: the best way into its
+/// location that may go on to `next` (no immediate return).
+pub(super) fn not_from(slot: &[(f64, usize); 2], next: usize) -> f64 {
+    if slot[0].1 != next {
+        slot[0].0
+    } else {
+        slot[1].0
+    }
+}
+
 /// Least chain of `q` arrivals, q = 1..=|U_k|, over walks of locations in `serves`, up to the
 /// first value above `limit`; a chain above `limit` is not extended. That keeps every chain of
 /// a mission whose time is at most `limit`: each prefix of its route is a chain no longer than
@@ -133,12 +143,7 @@ pub(super) fn walk_times(legs: &LegBounds, k: usize, serves: &[usize], limit: f6
         for (s, chains) in current.iter().enumerate() {
             let (a, from) = (s / n, s % n);
             for b in (0..u).filter(|&b| b != a) {
-                // The best chain into a that did not come from b.
-                let value = if chains[0].1 != b {
-                    chains[0].0
-                } else {
-                    chains[1].0
-                };
+                let value = not_from(chains, b);
                 if !value.is_finite() || value > limit {
                     continue;
                 }
