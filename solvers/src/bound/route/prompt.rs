@@ -25,7 +25,7 @@ pub struct PromptBounds {
     pub routes: Option<f64>,
 }
 
-/// One chain step's two least values per (f, location, state) with different previous stops.
+/// One chain step's two least values per (location, state) whose previous stops differ (one per count of free legs).
 type Slots = Vec<[(f64, usize); 2]>;
 
 /// UAV k's least chains of q arrivals with f free legs (f saturating at [`FREE_LEG_CAP`]),
