@@ -23,8 +23,9 @@
 //!   exact route covers where the instance has at most [`MAX_ROUTE_LOCATIONS`] locations and
 //!   [`MAX_ROUTE_UAVS`] UAVs, and, up to [`MAX_WALK_LOCATIONS`] locations, walks whose stops must
 //!   give every location its members and resources; with full knowledge also by the same
-//!   relaxations with prompt legs into one-member coalitions and a budget for the others
-//!   ([`route`] module docs: they bound plans and PTCFA's and OCFA's missions, not a rule that
+//!   relaxations with prompt legs into one-member coalitions (walks with a budget for the
+//!   other legs; routes over every location's member set, capacities checked) ([`route`]
+//!   module docs: they bound plans and PTCFA's and OCFA's missions, not a rule that
 //!   declines a coverable location to wait). It is the largest of its parts, so never
 //!   below `dlp-sequencing`.
 //!
@@ -176,7 +177,8 @@ pub enum BoundPart {
     Walks,
     /// The walks with prompt legs into one-member coalitions and a budget of free legs.
     PromptWalks,
-    /// Each UAV's routes with prompt legs and the budget, one member per location.
+    /// Each UAV's routes over every location's member set, capacities checked, with prompt
+    /// legs into one-member coalitions.
     PromptRoutes,
 }
 

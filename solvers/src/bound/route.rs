@@ -42,17 +42,31 @@
 //!   point). So a coalition with one member departs at that member's release, from its release
 //!   pose, unstretched, or at t = 0 from its start pose for its first coalition: its leg is a
 //!   prompt leg ([`PromptLegs`]). Every other leg goes into a coalition of c ≥ 2 members, and
-//!   those number Σ_{c_j ≥ 2} c_j ≤ 2·Σ_j (c_j − 1) = 2·(V − M), V the memberships. Each UAV's
-//!   chain counts its free legs f (saturating at [`FREE_LEG_CAP`], which only loosens) and takes
-//!   a prompt leg or, counting one more, a [`LegBounds`] leg at each step. *Prompt walks*: the
-//!   walks above with that count, and T ≥ the least t at which UAVs spending f_k free legs
+//!   those number Σ_{c_j ≥ 2} c_j ≤ 2·Σ_j (c_j − 1) = 2·(V − M), V the memberships. *Prompt walks*:
+//!   each UAV's chain counts its free legs f (saturating at [`FREE_LEG_CAP`], which only
+//!   loosens) and takes a prompt leg or, counting one more, a [`LegBounds`] leg at each step;
+//!   the walks above with that count, and T ≥ the least t at which UAVs spending f_k free legs
 //!   make stops q_k with Σ q_k ≥ Σ_j n_j and Σ f_k ≤ 2·(Σ q_k − M) (a mission's own stops and
 //!   spendings pass at its time; the test is monotone in t). *Prompt routes* (at most
-//!   [`MAX_PROMPT_ROUTE_LOCATIONS`] locations and [`MAX_PROMPT_ROUTE_UAVS`] UAVs): give each
-//!   location one of its members, S′_k ⊆ S_k, with e_k = |S_k| − |S′_k| extra visits, so
-//!   Σ e_k = V − M and Σ (f_k − 2 e_k) ≤ 0; T ≥ the least, over such assignments and spendings
-//!   u_k with Σ u_k ≤ 0, of max_k of the least chain through a superset of S′_k spending at
-//!   most u_k. Neither checks resources. Both bound plans and these rules' missions with full
+//!   [`MAX_PROMPT_ROUTE_LOCATIONS`] locations and [`MAX_PROMPT_ROUTE_UAVS`] UAVs): a mission
+//!   gives every location j its coalition's member set C_j, one of the sets of UAVs whose
+//!   capacities together reach j's requirement (the members' holdings then, which cover it, are
+//!   at most their capacities), and the UAVs' gifts along these memberships are a feasible transportation
+//!   problem per type (the routes' check). UAV k's chain then visits S_k = {j : k ∈ C_j}, and
+//!   its legs into the locations of F = {j : |C_j| ≥ 2} are [`LegBounds`] legs, the others
+//!   prompt: at least R_k(S_k, S_k ∩ F), the least such chain over the orders of S_k and the
+//!   heading states (a Held–Karp recursion over (S, F ⊆ S), last location and state: 3^M
+//!   pairs). T ≥ the least, over the member sets C_j whose gifts are feasible, of
+//!   max_k R_k(S_k, S_k ∩ F). A depth-first search over the locations' member sets finds it,
+//!   pruned where max_k of the least R_k over every completion of the sets decided so far is
+//!   at least the best found (a completion's value is at least that), or where Gale's
+//!   condition already fails on the locations decided (it depends only on their memberships,
+//!   which every completion keeps); past
+//!   [`MAX_PROMPT_ROUTE_NODES`] nodes it is not reported at all, since a partial search proves
+//!   nothing. Its legs are the routes' legs or prompt ones at least as long, on the same
+//!   capacities, so it is at least the exact routes part; where the UAVs' capacities admit no
+//!   member sets yet a mission exists, that is a contradiction (an error). The walks do not
+//!   check resources. Both bound plans and these rules' missions with full
 //!   knowledge; a rule that declines a coverable location to wait is outside them.
 //!
 //! The routes are decided on the legs' values exactly (comparisons, sums and integer flows),
@@ -62,11 +76,15 @@
 
 pub(crate) mod cover;
 mod prompt;
+mod prompt_routes;
 mod walks;
 
 pub use cover::MAX_COVER_NODES;
 pub(crate) use prompt::prompt_bounds;
-pub use prompt::{PromptBounds, FREE_LEG_CAP, MAX_PROMPT_ROUTE_LOCATIONS, MAX_PROMPT_ROUTE_UAVS};
+pub use prompt::{PromptBounds, FREE_LEG_CAP};
+pub use prompt_routes::{
+    MAX_PROMPT_ROUTE_LOCATIONS, MAX_PROMPT_ROUTE_NODES, MAX_PROMPT_ROUTE_UAVS,
+};
 
 use crate::bound::contradiction;
 use cover::{covers, Demand};

@@ -1,7 +1,8 @@
-//! The prompt parts of the route relaxations: walks and routes whose legs into one-member
-//! coalitions are prompt ([`PromptLegs`]), with a budget for the others; the argument is in the
-//! parent module's docs.
+//! The prompt parts of the route relaxations ([`prompt_bounds`]): walks whose legs into
+//! one-member coalitions are prompt ([`PromptLegs`]), with a budget for the others, and the
+//! prompt routes ([`super::prompt_routes`]); the argument is in the parent module's docs.
 
+use super::prompt_routes::{prompt_routes, MAX_PROMPT_ROUTE_LOCATIONS};
 use super::walks::{members_needed, not_from, offer};
 use crate::bound::contradiction;
 use uav_coalitions::legs::{LegBounds, PromptLegs};
@@ -12,11 +13,6 @@ use uav_coalitions::{Scenario, SolveError};
 /// many"): the tables grow with it, and where few coalitions have several members the budget
 /// 2·(V − M) is small.
 pub const FREE_LEG_CAP: usize = 3;
-
-/// Locations and UAVs up to which the prompt routes part is computed (its partitions number
-/// K^M and its recursion 2^M · M² · S² · cap per UAV).
-pub const MAX_PROMPT_ROUTE_LOCATIONS: usize = 8;
-pub const MAX_PROMPT_ROUTE_UAVS: usize = 3;
 
 /// What the prompt relaxations proved, seconds; `None` where not computed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -185,10 +181,19 @@ pub(crate) fn prompt_bounds(
         }
         _ => {}
     }
-    let routes = (m <= MAX_PROMPT_ROUTE_LOCATIONS && scenario.uavs.len() <= MAX_PROMPT_ROUTE_UAVS)
+    let routes = match (m <= MAX_PROMPT_ROUTE_LOCATIONS)
         .then(|| prompt_routes(scenario, legs, prompt))
         .flatten()
-        .map(shaded);
+    {
+        Some(Some(value)) => Some(shaded(value)),
+        // A real mission's own member sets give every location what it requires.
+        Some(None) if limit.is_finite() => {
+            return Err(contradiction(format!(
+                "the prompt routes find no member sets that give every location what it requires on finite chains, yet a real mission of {limit} s exists"
+            )))
+        }
+        _ => None,
+    };
     if let Some(value) = routes.filter(|&v| v > limit) {
         return Err(contradiction(format!(
             "the prompt routes bound {value} s exceeds a real mission's {limit} s"
@@ -198,131 +203,6 @@ pub(crate) fn prompt_bounds(
         walks: walk,
         routes,
     })
-}
-
-/// R_k(S, f): UAV k's least chain through the set S (bit j for location j) with f free legs
-/// (saturating), `[f][S]`.
-fn prompt_route_times(legs: &LegBounds, prompt: &PromptLegs, k: usize, m: usize) -> Vec<Vec<f64>> {
-    let n = legs.states();
-    let cap = FREE_LEG_CAP;
-    let states = m * n;
-    let mut chain = vec![vec![f64::INFINITY; (1usize << m) * states]; cap + 1];
-    for j in 0..m {
-        for b in 0..n {
-            let at = (1 << j) * states + j * n + b;
-            chain[0][at] = chain[0][at].min(prompt.first_time(k, j, b));
-            chain[1][at] = chain[1][at].min(legs.first_time(k, j, b));
-        }
-    }
-    // Sets in increasing order of their masks: every chain into a set comes from a subset.
-    for mask in 1usize..1 << m {
-        for f in 0..=cap {
-            let free = (f + 1).min(cap);
-            for s in 0..states {
-                let value = chain[f][mask * states + s];
-                if !value.is_finite() {
-                    continue;
-                }
-                let (a, from) = (s / n, s % n);
-                for b in (0..m).filter(|&b| mask & (1 << b) == 0) {
-                    let target = (mask | (1 << b)) * states + b * n;
-                    for to in 0..n {
-                        let tight = value + prompt.leg_time(a, from, b, to);
-                        let loose = value + legs.leg_time(a, from, b, to);
-                        let slot = &mut chain[f][target + to];
-                        *slot = slot.min(tight);
-                        let slot = &mut chain[free][target + to];
-                        *slot = slot.min(loose);
-                    }
-                }
-            }
-        }
-    }
-    chain
-        .iter()
-        .map(|c| {
-            let mut least: Vec<f64> = c
-                .chunks(states)
-                .map(|row| row.iter().copied().fold(f64::INFINITY, f64::min))
-                .collect();
-            least[0] = 0.0;
-            least
-        })
-        .collect()
-}
-
-/// The prompt routes part: the least, over the ways to give every location one member of its
-/// own among the UAVs' sets and over the free legs each UAV spends, of the longest chain
-/// (parent module docs). `None` when no assignment exists.
-fn prompt_routes(scenario: &Scenario, legs: &LegBounds, prompt: &PromptLegs) -> Option<f64> {
-    let m = scenario.locations.len();
-    let uavs = scenario.uavs.len();
-    let cap = FREE_LEG_CAP as i64;
-    // u = f − 2·(extra visits), in [−(K − 1)·cap, cap]: lower values never matter.
-    let lowest = -(uavs as i64 - 1).max(0) * cap;
-    let span = (cap - lowest + 1) as usize;
-    let full = (1usize << m) - 1;
-    // h[k][u − lowest][S']: the least chain through a superset of S' spending at most u.
-    let h: Vec<Vec<Vec<f64>>> = (0..uavs)
-        .map(|k| {
-            let routes = prompt_route_times(legs, prompt, k, m);
-            let mut h = vec![vec![f64::INFINITY; 1 << m]; span];
-            for sub in 0..=full {
-                let rest = full & !sub;
-                let mut add = rest;
-                loop {
-                    let set = sub | add;
-                    let extra = i64::from(add.count_ones());
-                    for (f, times) in routes.iter().enumerate() {
-                        let value = times[set];
-                        if !value.is_finite() {
-                            continue;
-                        }
-                        let u = (f as i64 - 2 * extra).max(lowest);
-                        for slot in &mut h[(u - lowest) as usize..] {
-                            slot[sub] = slot[sub].min(value);
-                        }
-                    }
-                    if add == 0 {
-                        break;
-                    }
-                    add = (add - 1) & rest;
-                }
-            }
-            h
-        })
-        .collect();
-    let mut best = f64::INFINITY;
-    let mut masks = vec![0usize; uavs];
-    for code in 0..uavs.pow(m as u32) {
-        masks.iter_mut().for_each(|mask| *mask = 0);
-        let mut c = code;
-        for j in 0..m {
-            masks[c % uavs] |= 1 << j;
-            c /= uavs;
-        }
-        // Least longest chain over the spendings with Σu ≤ 0, UAV by UAV.
-        let offset = (-lowest) as usize * uavs;
-        let mut spent = vec![f64::INFINITY; offset + cap as usize * uavs + 1];
-        spent[offset] = 0.0;
-        for (k, hk) in h.iter().enumerate() {
-            let mut next = vec![f64::INFINITY; spent.len()];
-            for (at, &value) in spent.iter().enumerate().filter(|(_, v)| v.is_finite()) {
-                for (ui, row) in hk.iter().enumerate() {
-                    let to = at as i64 + ui as i64 + lowest;
-                    if to < 0 || to as usize >= next.len() {
-                        continue;
-                    }
-                    let longest = value.max(row[masks[k]]);
-                    let slot = &mut next[to as usize];
-                    *slot = slot.min(longest);
-                }
-            }
-            spent = next;
-        }
-        best = spent[..=offset].iter().copied().fold(best, f64::min);
-    }
-    best.is_finite().then_some(best)
 }
 
 #[cfg(test)]
@@ -393,14 +273,29 @@ mod tests {
                     (700.0, 750.0, &[0, 3]),
                 ],
             ),
+            // Capacities that bind: no UAV can give its one unit of a type to two locations,
+            // so the cheap one-member-per-location routes are short of resources.
+            scenario(
+                &[
+                    (300.0, 300.0, 1.0, &[1, 0]),
+                    (700.0, 300.0, 2.0, &[1, 1]),
+                    (500.0, 700.0, 5.0, &[0, 1]),
+                ],
+                &[
+                    (350.0, 450.0, &[1, 0]),
+                    (400.0, 500.0, &[1, 0]),
+                    (650.0, 650.0, &[0, 1]),
+                    (600.0, 600.0, &[0, 1]),
+                ],
+            ),
         ];
-        for seed in 1..=4 {
+        for (uavs, locations, seeds) in [(2, 5, 1..=4), (3, 4, 1..=3)] {
             let settings = GeneratorSettings {
                 requirement_max: 3,
                 capacity_max: Some(3),
-                ..GeneratorSettings::new(2, 5).unwrap()
+                ..GeneratorSettings::new(uavs, locations).unwrap()
             };
-            cases.push(generate(&settings, seed).unwrap());
+            cases.extend(seeds.map(|seed| generate(&settings, seed).unwrap()));
         }
         let mut binding = 0;
         for (index, s) in cases.iter().enumerate() {
@@ -430,6 +325,10 @@ mod tests {
             let walks = super::super::route_bounds(s, &legs, f64::INFINITY)
                 .unwrap()
                 .unwrap();
+            // Its legs are the routes' legs or prompt ones at least as long, on the same
+            // capacities.
+            let (routes, exact) = (found.routes.unwrap(), walks.routes.unwrap());
+            assert!(routes >= exact, "case {index}: {routes} < {exact}");
             if found.walks.is_some_and(|v| v > walks.walks)
                 || found.routes.zip(walks.routes).is_some_and(|(p, r)| p > r)
             {
