@@ -2,7 +2,7 @@
 //! one-member coalitions are prompt ([`PromptLegs`]), with a budget for the others, and the
 //! prompt routes ([`super::prompt_routes`]); the argument is in the parent module's docs.
 
-use super::prompt_routes::{prompt_routes, MAX_PROMPT_ROUTE_LOCATIONS};
+use super::prompt_routes::prompt_routes;
 use super::walks::{members_needed, not_from, offer};
 use crate::bound::contradiction;
 use uav_coalitions::legs::{LegBounds, PromptLegs};
@@ -181,10 +181,7 @@ pub(crate) fn prompt_bounds(
         }
         _ => {}
     }
-    let routes = match (m <= MAX_PROMPT_ROUTE_LOCATIONS)
-        .then(|| prompt_routes(scenario, legs, prompt))
-        .flatten()
-    {
+    let routes = match prompt_routes(scenario, legs, prompt) {
         Some(Some(value)) => Some(shaded(value)),
         // A real mission's own member sets give every location what it requires.
         Some(None) if limit.is_finite() => {

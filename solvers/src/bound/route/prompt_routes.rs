@@ -105,8 +105,8 @@ fn member_sets(scenario: &Scenario, j: usize) -> Vec<usize> {
 /// The prompt routes part: the least, over the coalitions' member sets that the UAVs'
 /// capacities can give what every location requires, of the longest member's chain, its legs
 /// into the coalitions of one member prompt (parent module docs). `None` when not computed
-/// (more than [`MAX_PROMPT_ROUTE_UAVS`] UAVs, or a search past [`MAX_PROMPT_ROUTE_NODES`]
-/// nodes); `Some(None)` when no member sets give every location what it requires on chains
+/// (more than [`MAX_PROMPT_ROUTE_LOCATIONS`] locations or [`MAX_PROMPT_ROUTE_UAVS`] UAVs, or a
+/// search past [`MAX_PROMPT_ROUTE_NODES`] nodes); `Some(None)` when no member sets give every location what it requires on chains
 /// the leg tables reach.
 pub(super) fn prompt_routes(
     scenario: &Scenario,
@@ -115,7 +115,7 @@ pub(super) fn prompt_routes(
 ) -> Option<Option<f64>> {
     let m = scenario.locations.len();
     let uavs = scenario.uavs.len();
-    if uavs > MAX_PROMPT_ROUTE_UAVS {
+    if m > MAX_PROMPT_ROUTE_LOCATIONS || uavs > MAX_PROMPT_ROUTE_UAVS {
         return None;
     }
     let choices: Vec<Vec<usize>> = (0..m).map(|j| member_sets(scenario, j)).collect();
