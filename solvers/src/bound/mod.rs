@@ -178,7 +178,7 @@ pub enum BoundPart {
     /// The walks with prompt legs into one-member coalitions and a budget of free legs.
     PromptWalks,
     /// Each UAV's routes over every location's member set, capacities checked, with prompt
-    /// legs into one-member coalitions.
+    /// legs into one-member coalitions and each coalition's members arriving together.
     PromptRoutes,
 }
 

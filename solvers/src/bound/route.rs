@@ -63,8 +63,18 @@
 //!   condition already fails on the locations decided (it depends only on their memberships,
 //!   which every completion keeps); past
 //!   [`MAX_PROMPT_ROUTE_NODES`] nodes it is not reported at all, since a partial search proves
-//!   nothing. Its legs are the routes' legs or prompt ones at least as long, on the same
-//!   capacities, so it is at least the exact routes part; where the UAVs' capacities admit no
+//!   nothing (a search with the synchronisation below that passes it is run again without). At each assignment with a coalition of several members the members are also made to
+//!   arrive together (`together`, where the UAVs' orders combine in at most
+//!   [`MAX_SYNCHRONISED_ORDERS`] ways): in a mission each UAV visits S_k in the order its
+//!   coalitions form, each at a time T_j at which every member of j arrives, landing in its own heading
+//!   state, and it leaves j at T_j. So along any orders whose union has no cycle (the
+//!   mission's own have none), the least arrival A_k(j, b) of member k at j in state b, from
+//!   its previous location p, is min_a max(τ_p, A_k(p, a)) + leg(p, a, j, b) (its first leg's
+//!   table at its first location), and τ_j = max over the members of min_b A_k(j, b); by
+//!   induction along the orders A_k(j, b_kj) ≤ T_j and τ_j ≤ T_j, so T ≥ max_j τ_j for the
+//!   mission's orders, and the assignment's value is the larger of its longest chain and the
+//!   least of max_j τ_j over the orders. Its legs are the routes' legs or prompt ones at least
+//!   as long, on the same capacities, so it is at least the exact routes part; where the UAVs' capacities admit no
 //!   member sets yet a mission exists, that is a contradiction (an error). The walks do not
 //!   check resources. Both bound plans and these rules' missions with full
 //!   knowledge; a rule that declines a coverable location to wait is outside them.
@@ -77,6 +87,7 @@
 pub(crate) mod cover;
 mod prompt;
 mod prompt_routes;
+mod together;
 mod walks;
 
 pub use cover::MAX_COVER_NODES;
@@ -85,6 +96,7 @@ pub use prompt::{PromptBounds, FREE_LEG_CAP};
 pub use prompt_routes::{
     MAX_PROMPT_ROUTE_LOCATIONS, MAX_PROMPT_ROUTE_NODES, MAX_PROMPT_ROUTE_UAVS,
 };
+pub use together::MAX_SYNCHRONISED_ORDERS;
 
 use crate::bound::contradiction;
 use cover::{covers, Demand};

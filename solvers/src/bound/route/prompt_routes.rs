@@ -3,6 +3,7 @@
 //! argument is in the parent module's docs.
 
 use super::cover::{resources_suffice, submasks, Demand};
+use super::together::synchronised_time;
 use uav_coalitions::legs::{LegBounds, PromptLegs};
 use uav_coalitions::Scenario;
 
@@ -16,8 +17,10 @@ pub const MAX_PROMPT_ROUTE_LOCATIONS: usize = 8;
 pub const MAX_PROMPT_ROUTE_UAVS: usize = 6;
 
 /// Nodes of the member-set search beyond which the prompt routes part is not computed (a
-/// partial search proves nothing): about 15 ns each, the capacities checked at every node. At
-/// 6 UAVs × 8 locations two generated instances took 0.7 and 4.8 million nodes.
+/// partial search proves nothing), once with the leaves' chains synchronised and, should that
+/// pass it, once more with the longest chains alone: about 15 ns each, the capacities checked
+/// at every node, plus the synchronisation at the leaves. At 6 UAVs × 8 locations two
+/// generated instances took 0.7 and 4.8 million nodes (0.02 and 0.1 s).
 pub const MAX_PROMPT_ROUTE_NODES: usize = 20_000_000;
 
 /// R_k(S, F) for every F ⊆ S ⊆ the locations: UAV k's least chain through S whose legs into
@@ -104,9 +107,10 @@ fn member_sets(scenario: &Scenario, j: usize) -> Vec<usize> {
 
 /// The prompt routes part: the least, over the coalitions' member sets that the UAVs'
 /// capacities can give what every location requires, of the longest member's chain, its legs
-/// into the coalitions of one member prompt (parent module docs). `None` when not computed
-/// (more than [`MAX_PROMPT_ROUTE_LOCATIONS`] locations or [`MAX_PROMPT_ROUTE_UAVS`] UAVs, or a
-/// search past [`MAX_PROMPT_ROUTE_NODES`] nodes); `Some(None)` when no member sets give every location what it requires on chains
+/// into the coalitions of one member prompt, its coalitions' members arriving together where
+/// the orders are few (parent module docs). `None` when not computed (more than
+/// [`MAX_PROMPT_ROUTE_LOCATIONS`] locations or [`MAX_PROMPT_ROUTE_UAVS`] UAVs, or both searches
+/// past [`MAX_PROMPT_ROUTE_NODES`] nodes); `Some(None)` when no member sets give every location what it requires on chains
 /// the leg tables reach.
 pub(super) fn prompt_routes(
     scenario: &Scenario,
@@ -123,15 +127,27 @@ pub(super) fn prompt_routes(
         .map(|k| least_completions(prompt_route_times(legs, prompt, k, m), m))
         .collect();
     let mut search = Assignment {
+        legs,
+        prompt,
         choices: &choices,
         completions: &completions,
         demand: Demand::of_scenario(scenario),
         digits: vec![0; uavs],
         sets: vec![0; uavs],
+        members: vec![0; m],
         best: f64::INFINITY,
         nodes: 0,
+        synchronise: true,
     };
     search.assign(0);
+    if search.nodes > MAX_PROMPT_ROUTE_NODES {
+        // The synchronised leaves raise the best found more slowly, so the search visits more
+        // nodes: again with the longest chains alone, on a budget of its own.
+        search.synchronise = false;
+        search.best = f64::INFINITY;
+        search.nodes = 0;
+        search.assign(0);
+    }
     (search.nodes <= MAX_PROMPT_ROUTE_NODES).then(|| search.best.is_finite().then_some(search.best))
 }
 
@@ -155,6 +171,8 @@ fn least_completions(routes: Vec<f64>, m: usize) -> Vec<Vec<f64>> {
 /// every completion's longest chain is at least the best found, or where the locations decided
 /// so far already fail the capacities.
 struct Assignment<'a> {
+    legs: &'a LegBounds,
+    prompt: &'a PromptLegs,
     choices: &'a [Vec<usize>],
     /// Each UAV's [`least_completions`].
     completions: &'a [Vec<Vec<f64>>],
@@ -163,8 +181,12 @@ struct Assignment<'a> {
     digits: Vec<usize>,
     /// Each UAV's set S so far (bit j for location j).
     sets: Vec<usize>,
+    /// Each location's member set so far (bit k for UAV k).
+    members: Vec<usize>,
     best: f64,
     nodes: usize,
+    /// Whether the leaves' chains are synchronised ([`synchronised_time`]).
+    synchronise: bool,
 }
 
 impl Assignment<'_> {
@@ -189,11 +211,20 @@ impl Assignment<'_> {
             return;
         }
         if j == self.choices.len() {
-            self.best = least;
+            // Its members arrive together: at least the longest chain, often more. With one
+            // member everywhere, the chains wait for no one, and that is the longest chain.
+            let uavs = self.sets.len();
+            let shared = self.synchronise && self.members.iter().any(|set| set.count_ones() >= 2);
+            let value = shared
+                .then(|| synchronised_time(self.legs, self.prompt, &self.members, uavs, self.best))
+                .flatten()
+                .map_or(least, |time| time.max(least));
+            self.best = self.best.min(value);
             return;
         }
         let digit = 3usize.pow(j as u32);
         for &members in &self.choices[j] {
+            self.members[j] = members;
             // Digit 1 for the only member, 2 for each of several.
             let step = if members.count_ones() == 1 {
                 digit
@@ -322,7 +353,8 @@ mod tests {
     }
 
     /// Capacities that bind raise the part: with every UAV holding plenty it is lower, and the
-    /// search (pruned) equals every assignment's least written out.
+    /// search (pruned) equals the least over every assignment written out, each at the larger
+    /// of its longest chain and its synchronised chains.
     #[test]
     fn binding_capacities_raise_the_part_and_pruning_loses_nothing() {
         use nalgebra::Point2;
@@ -365,7 +397,7 @@ mod tests {
             .collect();
         let choices: Vec<Vec<usize>> = (0..m).map(|j| member_sets(&s, j)).collect();
         let demand = Demand::of_scenario(&s);
-        let mut least = f64::INFINITY;
+        let (mut least, mut waited) = (f64::INFINITY, 0);
         let mut code = vec![0usize; m];
         'assignments: loop {
             let (mut digits, mut sets) = (vec![0; s.uavs.len()], vec![0; s.uavs.len()]);
@@ -381,7 +413,12 @@ mod tests {
                 let longest = (0..s.uavs.len())
                     .map(|k| routes[k][digits[k]])
                     .fold(0.0, f64::max);
-                least = least.min(longest);
+                let members: Vec<usize> = (0..m).map(|j| choices[j][code[j]]).collect();
+                // Where the orders are too many, the longest chain alone.
+                let together =
+                    synchronised_time(&legs, &prompt, &members, 3, f64::INFINITY).unwrap_or(0.0);
+                least = least.min(longest.max(together));
+                waited += usize::from(together > longest);
             }
             for j in 0..m {
                 code[j] += 1;
@@ -393,6 +430,8 @@ mod tests {
             break;
         }
         assert_eq!(bound, least);
+        // Somewhere a coalition's members arriving together say more than the chains alone.
+        assert!(waited > 0);
         for uav in &mut s.uavs {
             uav.capacity = vec![9, 9];
         }
