@@ -110,8 +110,8 @@ fn member_sets(scenario: &Scenario, j: usize) -> Vec<usize> {
 /// into the coalitions of one member prompt, its coalitions' members arriving together where
 /// the orders are few (parent module docs). `None` when not computed (more than
 /// [`MAX_PROMPT_ROUTE_LOCATIONS`] locations or [`MAX_PROMPT_ROUTE_UAVS`] UAVs, or both searches
-/// past [`MAX_PROMPT_ROUTE_NODES`] nodes); `Some(None)` when no member sets give every location what it requires on chains
-/// the leg tables reach.
+/// past [`MAX_PROMPT_ROUTE_NODES`] nodes); `Some(None)` when no member sets give every location
+/// what it requires on chains the leg tables reach.
 pub(super) fn prompt_routes(
     scenario: &Scenario,
     legs: &LegBounds,
@@ -253,6 +253,7 @@ fn for_each_bit(mut mask: usize, mut visit: impl FnMut(usize)) {
 
 #[cfg(test)]
 mod tests {
+    use super::super::together::permutations;
     use super::*;
     use uav_coalitions::legs::HeadingIntervals;
     use uav_coalitions::{generate, GeneratorSettings};
@@ -287,22 +288,6 @@ mod tests {
         at.into_iter().fold(f64::INFINITY, f64::min)
     }
 
-    fn orders(set: &[usize]) -> Vec<Vec<usize>> {
-        if set.is_empty() {
-            return vec![vec![]];
-        }
-        (0..set.len())
-            .flat_map(|i| {
-                let mut rest = set.to_vec();
-                let first = rest.remove(i);
-                orders(&rest).into_iter().map(move |mut order| {
-                    order.insert(0, first);
-                    order
-                })
-            })
-            .collect()
-    }
-
     /// The recursion's every (S, F) against every order of S written out, and the least
     /// completions against every completion.
     #[test]
@@ -324,7 +309,7 @@ mod tests {
                 for set in 1usize..1 << m {
                     let members: Vec<usize> = (0..m).filter(|&j| set & (1 << j) != 0).collect();
                     for free in submasks(set) {
-                        let written = orders(&members)
+                        let written = permutations(&members)
                             .iter()
                             .map(|order| chain(&legs, &prompt, k, order, free))
                             .fold(f64::INFINITY, f64::min);

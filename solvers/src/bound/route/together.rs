@@ -58,7 +58,7 @@ pub(super) fn synchronised_time(
 }
 
 /// Every order of `set`.
-fn permutations(set: &[usize]) -> Vec<Vec<usize>> {
+pub(super) fn permutations(set: &[usize]) -> Vec<Vec<usize>> {
     if set.is_empty() {
         return vec![Vec::new()];
     }
