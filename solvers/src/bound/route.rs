@@ -33,50 +33,50 @@
 //!   memberships are such a point; the LP is in `walks`). Both tests are monotone in t, which
 //!   is bisected over the walk values.
 //!
-//! - **prompt walks and prompt routes** (full knowledge only: every location is known at t = 0).
-//!   A coalition forms at the latest instant one of its members became free: in a plan by the
-//!   engine's rule (every location known, each member free and done with the coalitions before
-//!   it), and with PTCFA's and OCFA's rules because when the last member is released the
+//! - **prompt walks and prompt routes** (full knowledge only: every location is known at
+//!   t = 0). A coalition forms at the latest instant one of its members became free: in a plan
+//!   by the engine's rule (every location known, each member free and done with the coalitions
+//!   before it), and with PTCFA's and OCFA's rules because when the last member is released the
 //!   location is pending and the free UAVs, all of the coalition among them, cover it, so the
 //!   rule forms a coalition for it then (OCFA's MILP holds the covering prefix as a feasible
 //!   point). So a coalition with one member departs at that member's release, from its release
 //!   pose, unstretched, or at t = 0 from its start pose for its first coalition: its leg is a
 //!   prompt leg ([`PromptLegs`]). Every other leg goes into a coalition of c ≥ 2 members, and
-//!   those number Σ_{c_j ≥ 2} c_j ≤ 2·Σ_j (c_j − 1) = 2·(V − M), V the memberships. *Prompt walks*:
-//!   each UAV's chain counts its free legs f (saturating at [`FREE_LEG_CAP`], which only
-//!   loosens) and takes a prompt leg or, counting one more, a [`LegBounds`] leg at each step;
-//!   the walks above with that count, and T ≥ the least t at which UAVs spending f_k free legs
-//!   make stops q_k with Σ q_k ≥ Σ_j n_j and Σ f_k ≤ 2·(Σ q_k − M) (a mission's own stops and
-//!   spendings pass at its time; the test is monotone in t). *Prompt routes* (at most
+//!   those number Σ_{c_j ≥ 2} c_j ≤ 2·Σ_j (c_j − 1) = 2·(V − M), V the memberships. *Prompt
+//!   walks*: each UAV's chain counts its free legs f (saturating at [`FREE_LEG_CAP`], which
+//!   only loosens) and takes a prompt leg or, counting one more, a [`LegBounds`] leg at each
+//!   step; the walks above with that count, and T ≥ the least t at which UAVs spending f_k free
+//!   legs make stops q_k with Σ q_k ≥ Σ_j n_j and Σ f_k ≤ 2·(Σ q_k − M) (a mission's own stops
+//!   and spendings pass at its time; the test is monotone in t). *Prompt routes* (at most
 //!   [`MAX_PROMPT_ROUTE_LOCATIONS`] locations and [`MAX_PROMPT_ROUTE_UAVS`] UAVs): a mission
 //!   gives every location j its coalition's member set C_j, one of the sets of UAVs whose
 //!   capacities together reach j's requirement (the members' holdings then, which cover it, are
-//!   at most their capacities), and the UAVs' gifts along these memberships are a feasible transportation
-//!   problem per type (the routes' check). UAV k's chain then visits S_k = {j : k ∈ C_j}, and
-//!   its legs into the locations of F = {j : |C_j| ≥ 2} are [`LegBounds`] legs, the others
-//!   prompt: at least R_k(S_k, S_k ∩ F), the least such chain over the orders of S_k and the
-//!   heading states (a Held–Karp recursion over (S, F ⊆ S), last location and state: 3^M
-//!   pairs). T ≥ the least, over the member sets C_j whose gifts are feasible, of
-//!   max_k R_k(S_k, S_k ∩ F). A depth-first search over the locations' member sets finds it,
-//!   pruned where max_k of the least R_k over every completion of the sets decided so far is
-//!   at least the best found (a completion's value is at least that), or where Gale's
-//!   condition already fails on the locations decided (it depends only on their memberships,
-//!   which every completion keeps); past
-//!   [`MAX_PROMPT_ROUTE_NODES`] nodes it is not reported at all, since a partial search proves
-//!   nothing (a search with the synchronisation below that passes it is run again without). At each assignment with a coalition of several members the members are also made to
-//!   arrive together (`together`, where the UAVs' orders combine in at most
+//!   at most their capacities), and the UAVs' gifts along these memberships are a feasible
+//!   transportation problem per type (the routes' check). UAV k's chain then visits
+//!   S_k = {j : k ∈ C_j}, and its legs into the locations of F = {j : |C_j| ≥ 2} are [`LegBounds`] legs,
+//!   the others prompt: at least R_k(S_k, S_k ∩ F), the least such chain over the orders of S_k
+//!   and the heading states (a Held–Karp recursion over (S, F ⊆ S), last location and state:
+//!   3^M pairs). T ≥ the least, over the member sets C_j whose gifts are feasible, of
+//!   max_k R_k(S_k, S_k ∩ F). A depth-first search over the locations' member sets finds it, pruned
+//!   where max_k of the least R_k over every completion of the sets decided so far is at least
+//!   the best found (a completion's value is at least that), or where Gale's condition already
+//!   fails on the locations decided (it depends only on their memberships, which every
+//!   completion keeps); past [`MAX_PROMPT_ROUTE_NODES`] nodes it is not reported at all, since
+//!   a partial search proves nothing (a search with the synchronisation below that passes it is
+//!   run again without). At each assignment with a coalition of several members the members are
+//!   also made to arrive together (`together`, where the UAVs' orders combine in at most
 //!   [`MAX_SYNCHRONISED_ORDERS`] ways): in a mission each UAV visits S_k in the order its
-//!   coalitions form, each at a time T_j at which every member of j arrives, landing in its own heading
-//!   state, and it leaves j at T_j. So along any orders whose union has no cycle (the
+//!   coalitions form, each at a time T_j at which every member of j arrives, landing in its own
+//!   heading state, and it leaves j at T_j. So along any orders whose union has no cycle (the
 //!   mission's own have none), the least arrival A_k(j, b) of member k at j in state b, from
 //!   its previous location p, is min_a max(τ_p, A_k(p, a)) + leg(p, a, j, b) (its first leg's
 //!   table at its first location), and τ_j = max over the members of min_b A_k(j, b); by
 //!   induction along the orders A_k(j, b_kj) ≤ T_j and τ_j ≤ T_j, so T ≥ max_j τ_j for the
 //!   mission's orders, and the assignment's value is the larger of its longest chain and the
 //!   least of max_j τ_j over the orders. Its legs are the routes' legs or prompt ones at least
-//!   as long, on the same capacities, so it is at least the exact routes part; where the UAVs' capacities admit no
-//!   member sets yet a mission exists, that is a contradiction (an error). The walks do not
-//!   check resources. Both bound plans and these rules' missions with full
+//!   as long, on the same capacities, so it is at least the exact routes part; where the UAVs'
+//!   capacities admit no member sets yet a mission exists, that is a contradiction (an error).
+//!   The walks do not check resources. Both bound plans and these rules' missions with full
 //!   knowledge; a rule that declines a coverable location to wait is outside them.
 //!
 //! The routes are decided on the legs' values exactly (comparisons, sums and integer flows),

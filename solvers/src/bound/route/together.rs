@@ -191,14 +191,15 @@ mod tests {
             .map(|k| (0..n).map(|b| legs.first_time(k, 0, b)).collect())
             .collect();
         let formed = least(first[0].iter().copied()).max(least(first[1].iter().copied()));
-        let next = |k: usize, j: usize| {
+        // UAV k's prompt leg from location 0 to j, leaving at `leaves` at the earliest.
+        let next = |k: usize, j: usize, leaves: f64| {
             least((0..n).flat_map(|to| {
                 let first = &first[k];
                 let prompt = &prompt;
-                (0..n).map(move |from| formed.max(first[from]) + prompt.leg_time(0, from, j, to))
+                (0..n).map(move |from| leaves.max(first[from]) + prompt.leg_time(0, from, j, to))
             }))
         };
-        let written = formed.max(next(0, 1)).max(next(1, 2));
+        let written = formed.max(next(0, 1, formed)).max(next(1, 2, formed));
         let mut chains = Chains::new(&legs, &prompt, &members, 2);
         assert_eq!(
             chains.latest(&[&[0, 1], &[0, 2]], f64::INFINITY),
@@ -211,30 +212,19 @@ mod tests {
             [[0, 1], [2, 0]],
             [[1, 0], [2, 0]],
         ];
-        let every = least(
-            combinations
-                .iter()
-                .map(|[a, b]| chains.latest(&[a, b], f64::INFINITY).unwrap()),
-        );
+        let values: Vec<f64> = combinations
+            .iter()
+            .map(|[a, b]| chains.latest(&[a, b], f64::INFINITY).unwrap())
+            .collect();
+        let every = least(values.iter().copied());
         assert_eq!(found, every);
         // The coalition waits for its later member, and that delays the other's next leg.
-        let alone = |k: usize, j: usize| {
-            least((0..n).flat_map(|to| {
-                let first = &first[k];
-                let prompt = &prompt;
-                (0..n).map(move |from| first[from] + prompt.leg_time(0, from, j, to))
-            }))
-        };
-        let unsynchronised = formed.max(alone(0, 1)).max(alone(1, 2));
+        let unsynchronised = formed.max(next(0, 1, 0.0)).max(next(1, 2, 0.0));
         assert!(
             written > unsynchronised,
             "{written} against {unsynchronised}"
         );
         // A cutoff above the least combination leaves the least.
-        let values: Vec<f64> = combinations
-            .iter()
-            .map(|[a, b]| chains.latest(&[a, b], f64::INFINITY).unwrap())
-            .collect();
         let most = values.iter().copied().fold(0.0, f64::max);
         assert!(most > every, "{values:?}");
         let between = (every + most) / 2.0;
