@@ -180,6 +180,9 @@ pub enum BoundPart {
     /// Each UAV's routes over every location's member set, capacities checked, with prompt
     /// legs into one-member coalitions and each coalition's members arriving together.
     PromptRoutes,
+    /// The prompt walks' count with a price on every location (a Lagrangian relaxation of the
+    /// members every location needs).
+    PrizeWalks,
 }
 
 impl BoundPart {
@@ -191,6 +194,7 @@ impl BoundPart {
             BoundPart::Walks => "walks",
             BoundPart::PromptWalks => "prompt-walks",
             BoundPart::PromptRoutes => "prompt-routes",
+            BoundPart::PrizeWalks => "prize-walks",
         }
     }
 }
@@ -456,6 +460,9 @@ pub fn lower_bound_with(
             }
             if let Some(value) = found.walks {
                 bound.parts.push((BoundPart::PromptWalks, value));
+            }
+            if let Some(value) = found.prizes {
+                bound.parts.push((BoundPart::PrizeWalks, value));
             }
         }
     }

@@ -1,7 +1,9 @@
 //! The prompt parts of the route relaxations ([`prompt_bounds`]): walks whose legs into
-//! one-member coalitions are prompt ([`PromptLegs`]), with a budget for the others, and the
-//! prompt routes ([`super::prompt_routes`]); the argument is in the parent module's docs.
+//! one-member coalitions are prompt ([`PromptLegs`]), with a budget for the others, the
+//! prompt routes ([`super::prompt_routes`]) and the prize walks ([`super::prizes`]); the
+//! argument is in the parent module's docs.
 
+use super::prizes::prize_walks;
 use super::prompt_routes::prompt_routes;
 use super::walks::{members_needed, not_from, offer};
 use crate::bound::contradiction;
@@ -14,11 +16,13 @@ use uav_coalitions::{Scenario, SolveError};
 /// 2·(V − M) is small.
 pub const FREE_LEG_CAP: usize = 3;
 
-/// What the prompt relaxations proved, seconds; `None` where not computed.
+/// What the prompt relaxations proved, seconds; `None` where not computed: the prompt walks,
+/// the prompt routes and the prize walks ([`super::prizes`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PromptBounds {
     pub walks: Option<f64>,
     pub routes: Option<f64>,
+    pub prizes: Option<f64>,
 }
 
 /// One chain step's two least values per (location, state) whose previous stops differ (one per count of free legs).
@@ -140,15 +144,17 @@ pub(crate) fn prompt_bounds(
     limit: f64,
 ) -> Result<PromptBounds, SolveError> {
     let m = scenario.locations.len();
-    let Some(members) = (0..m)
+    let Some(needed) = (0..m)
         .map(|j| members_needed(scenario, j))
-        .sum::<Option<usize>>()
+        .collect::<Option<Vec<usize>>>()
     else {
         return Ok(PromptBounds {
             walks: None,
             routes: None,
+            prizes: None,
         });
     };
+    let members: usize = needed.iter().sum();
     let walks: Vec<Vec<Vec<f64>>> = (0..scenario.uavs.len())
         .map(|k| prompt_walk_times(legs, prompt, k, m, limit))
         .collect();
@@ -196,9 +202,17 @@ pub(crate) fn prompt_bounds(
             "the prompt routes bound {value} s exceeds a real mission's {limit} s"
         )));
     }
+    let prizes = walk
+        .and_then(|start| prize_walks(legs, prompt, scenario.uavs.len(), &needed, start, limit));
+    if let Some(value) = prizes.filter(|&v| v > limit) {
+        return Err(contradiction(format!(
+            "the prize walks bound {value} s exceeds a real mission's {limit} s"
+        )));
+    }
     Ok(PromptBounds {
         walks: walk,
         routes,
+        prizes,
     })
 }
 
@@ -316,7 +330,11 @@ mod tests {
             let found = prompt_bounds(s, &legs, &prompt, f64::INFINITY).unwrap();
             // A complete mission's own stops and spendings pass, so the walks find a time.
             assert!(found.walks.is_some(), "case {index}");
-            for value in [found.walks, found.routes].into_iter().flatten() {
+            assert!(found.prizes.is_some(), "case {index}");
+            for value in [found.walks, found.routes, found.prizes]
+                .into_iter()
+                .flatten()
+            {
                 assert!(value <= least, "case {index}: {value} > {missions:?}");
             }
             let walks = super::super::route_bounds(s, &legs, f64::INFINITY)

@@ -1,0 +1,420 @@
+//! The prize walks of the route relaxations ([`prize_walks`]): the prompt walks' counting test
+//! with a price on every location, a Lagrangian relaxation of "every location gets its
+//! members"; the argument is in the parent module's docs.
+
+use std::cmp::Ordering;
+use uav_coalitions::legs::{LegBounds, PromptLegs};
+use uav_coalitions::reach::shaded;
+
+/// Price rounds the prize walks try: every round's prices give a bound, the best is kept.
+pub const PRIZE_ROUNDS: usize = 8;
+
+/// Label extensions after which no further round starts: a round costs about the UAVs times
+/// the levels its scores reach times (M · S)², S the heading states, and the levels grow with
+/// the prices (at 5 UAVs × 20 locations, 16 intervals, about 0.2 s a round).
+pub const PRIZE_WORK: usize = 1_500_000_000;
+
+/// How far above the bound it starts from (the prompt walks) the prize walks look: their chains
+/// are grown up to this multiple of it, and where none of them passes below it, it is the
+/// bound (parent module docs). Longer chains cost more levels and more labels.
+pub const PRIZE_REACH: f64 = 1.5;
+
+/// The prices: one per location, π_j, and one per free leg, σ ≥ 1 (so every arrival scores at
+/// least 1 and the levels only grow).
+#[derive(Debug, Clone, PartialEq)]
+struct Prices {
+    location: Vec<usize>,
+    free: usize,
+}
+
+impl Prices {
+    /// What the locations' members and the free-leg budget are worth: Σ_j π_j·n_j + 2σ·M.
+    fn demand(&self, members: &[usize]) -> usize {
+        let priced: usize = self.location.iter().zip(members).map(|(p, n)| p * n).sum();
+        priced + 2 * self.free * members.len()
+    }
+}
+
+/// One chain into a (level, location, state): its time, its previous stop (`m` for none), the
+/// label it extends ([`NONE`] for a first leg) and whether its last leg was free.
+#[derive(Debug, Clone, Copy)]
+struct Label {
+    time: f64,
+    previous: usize,
+    from: u32,
+    free: bool,
+}
+
+const NONE: u32 = u32::MAX;
+
+/// Keep the two least chains whose previous stops differ (as [`super::walks::offer`]).
+fn offer(slot: &mut [Label; 2], label: Label) {
+    if label.time < slot[0].time {
+        if slot[0].previous != label.previous {
+            slot[1] = slot[0];
+        }
+        slot[0] = label;
+    } else if label.time < slot[1].time && slot[0].previous != label.previous {
+        slot[1] = label;
+    }
+}
+
+/// One UAV's chains by score: `least[s]`, the least time of a chain scoring at least s (made
+/// nondecreasing in s) and the label it ends at, over `labels` laid out by (level, location,
+/// state, slot).
+struct Scores {
+    least: Vec<(f64, u32)>,
+    labels: Vec<[Label; 2]>,
+    /// Label extensions made.
+    work: usize,
+}
+
+impl Scores {
+    /// The most a chain ending by `t` scores (an empty chain scores 0), and its last label.
+    fn within(&self, t: f64) -> (usize, u32) {
+        let s = self.least.partition_point(|&(time, _)| time <= t);
+        match s {
+            0 => (0, NONE),
+            _ => (s, self.least[s - 1].1),
+        }
+    }
+
+    /// Count the arrivals of the best chain ending by `t` into `visits` (per location, the
+    /// states `n` per location) and return its free legs.
+    fn visits(&self, t: f64, visits: &mut [usize], n: usize) -> usize {
+        let width = visits.len() * n;
+        let mut free = 0;
+        let mut index = self.within(t).1;
+        while index != NONE {
+            let label = self.labels[index as usize / 2][index as usize % 2];
+            visits[(index as usize / 2) % width / n] += 1;
+            free += usize::from(label.free);
+            index = label.from;
+        }
+        free
+    }
+}
+
+/// UAV k's chains by score up to `cap` (saturating: the cap level means "at least"): an arrival
+/// at j scores π_j + 2σ by a prompt leg and π_j + σ by a free one; chains above `reach` are
+/// not extended (a mission's own chains up to `reach` all are).
+fn score_chains(
+    legs: &LegBounds,
+    prompt: &PromptLegs,
+    k: usize,
+    prices: &Prices,
+    cap: usize,
+    reach: f64,
+) -> Scores {
+    let (m, n) = (prices.location.len(), legs.states());
+    let width = m * n;
+    let empty = Label {
+        time: f64::INFINITY,
+        previous: m,
+        from: NONE,
+        free: false,
+    };
+    let mut labels = vec![[empty; 2]; (cap + 1) * width];
+    let gain = |j: usize, free: bool| {
+        let legs = if free { 1 } else { 2 };
+        (prices.location[j] + legs * prices.free).min(cap)
+    };
+    for j in 0..m {
+        for b in 0..n {
+            for (free, time) in [
+                (false, prompt.first_time(k, j, b)),
+                (true, legs.first_time(k, j, b)),
+            ] {
+                let label = Label {
+                    time,
+                    previous: m,
+                    from: NONE,
+                    free,
+                };
+                offer(&mut labels[gain(j, free) * width + j * n + b], label);
+            }
+        }
+    }
+    // Every arrival scores at least σ ≥ 1, so a level is final before it is read.
+    let mut work = 0;
+    for s in 1..cap {
+        for v in 0..width {
+            let slots = labels[s * width + v];
+            if slots[0].time > reach {
+                continue;
+            }
+            let (a, from) = (v / n, v % n);
+            for b in (0..m).filter(|&b| b != a) {
+                let slot = usize::from(slots[0].previous == b);
+                let value = slots[slot].time;
+                if value > reach {
+                    continue;
+                }
+                let extends = ((s * width + v) * 2 + slot) as u32;
+                work += 2 * n;
+                for free in [false, true] {
+                    let level = (s + gain(b, free)).min(cap);
+                    for to in 0..n {
+                        let leg = if free {
+                            legs.leg_time(a, from, b, to)
+                        } else {
+                            prompt.leg_time(a, from, b, to)
+                        };
+                        let label = Label {
+                            time: value + leg,
+                            previous: a,
+                            from: extends,
+                            free,
+                        };
+                        offer(&mut labels[level * width + b * n + to], label);
+                    }
+                }
+            }
+        }
+    }
+    let mut least = vec![(f64::INFINITY, NONE); cap + 1];
+    for (s, slot) in least.iter_mut().enumerate().skip(1) {
+        for v in 0..width {
+            let time = labels[s * width + v][0].time;
+            if time < slot.0 {
+                *slot = (time, ((s * width + v) * 2) as u32);
+            }
+        }
+    }
+    for s in (1..cap).rev() {
+        if least[s + 1].0 <= least[s].0 {
+            least[s] = least[s + 1];
+        }
+    }
+    least.remove(0);
+    Scores {
+        least,
+        labels,
+        work,
+    }
+}
+
+/// The least chain time at which the UAVs' best scores reach the demand, if one at most `reach`
+/// does.
+fn passing_time(scores: &[Scores], demand: usize, reach: f64) -> Option<f64> {
+    let mut candidates: Vec<f64> = scores
+        .iter()
+        .flat_map(|s| s.least.iter().map(|&(t, _)| t))
+        .filter(|&t| t <= reach)
+        .collect();
+    candidates.sort_by(f64::total_cmp);
+    candidates.dedup();
+    candidates
+        .into_iter()
+        .find(|&t| scores.iter().map(|s| s.within(t).0).sum::<usize>() >= demand)
+}
+
+/// The prize walks' bound (parent module docs): over at most [`PRIZE_ROUNDS`] rounds of
+/// prices (fewer once [`PRIZE_WORK`] label extensions are spent), moved by the subgradient of
+/// the chains that pass, the largest least passing time, or the reach `start`·[`PRIZE_REACH`]
+/// (at most `limit`) where nothing passes up to it; `members[j]` the fewest members location j
+/// needs. `None` where it proves nothing.
+pub(super) fn prize_walks(
+    legs: &LegBounds,
+    prompt: &PromptLegs,
+    uavs: usize,
+    members: &[usize],
+    start: f64,
+    limit: f64,
+) -> Option<f64> {
+    let (m, n) = (members.len(), legs.states());
+    let reach = (start * PRIZE_REACH).min(limit);
+    if !(reach.is_finite() && reach > 0.0) || m == 0 {
+        return None;
+    }
+    let mut prices = Prices {
+        location: vec![3; m],
+        free: 2,
+    };
+    let (mut best, mut work) = (f64::NEG_INFINITY, 0);
+    for _ in 0..PRIZE_ROUNDS {
+        let demand = prices.demand(members);
+        // Label indices are u32.
+        if (demand + 1) * m * n * 2 >= NONE as usize {
+            break;
+        }
+        let scores: Vec<Scores> = (0..uavs)
+            .map(|k| score_chains(legs, prompt, k, &prices, demand, reach))
+            .collect();
+        work += scores.iter().map(|s| s.work).sum::<usize>();
+        let Some(passing) = passing_time(&scores, demand, reach) else {
+            // Nothing passes up to the reach, so every mission ends after it.
+            return Some(shaded(reach));
+        };
+        best = best.max(passing);
+        if work > PRIZE_WORK {
+            break;
+        }
+        // The chains that pass at the least passing time: raise the prices of the locations
+        // they leave short of members and lower the others', and the free legs' price where
+        // they spend more than the budget 2·(V − M), lower where less.
+        let (mut visits, mut free) = (vec![0usize; m], 0);
+        for s in &scores {
+            free += s.visits(passing, &mut visits, n);
+        }
+        let stops: usize = visits.iter().sum();
+        let mut next = prices.clone();
+        for ((price, &visited), &needed) in next.location.iter_mut().zip(&visits).zip(members) {
+            match visited.cmp(&needed) {
+                Ordering::Less => *price += 1,
+                Ordering::Greater => *price = price.saturating_sub(1),
+                Ordering::Equal => {}
+            }
+        }
+        match (free + 2 * m).cmp(&(2 * stops)) {
+            Ordering::Greater => next.free += 1,
+            Ordering::Less => next.free = (next.free - 1).max(1),
+            Ordering::Equal => {}
+        }
+        if next == prices {
+            break;
+        }
+        prices = next;
+    }
+    best.is_finite().then(|| shaded(best))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Alns, Ptcfa};
+    use uav_coalitions::legs::HeadingIntervals;
+    use uav_coalitions::{generate, GeneratorSettings, Objective, SolveContext, Solver};
+
+    /// Every walk of at most `arrivals` arrivals without an immediate return, over every
+    /// heading state and every choice of prompt or free leg: (score, time) with the time summed
+    /// in the chain's order, as the labelling sums it.
+    fn walks(
+        legs: &LegBounds,
+        prompt: &PromptLegs,
+        k: usize,
+        prices: &Prices,
+        arrivals: usize,
+    ) -> Vec<(usize, f64)> {
+        let (m, n) = (prices.location.len(), legs.states());
+        let gain =
+            |j: usize, free: bool| prices.location[j] + if free { 1 } else { 2 } * prices.free;
+        // (previous stop, location, state, score, time)
+        let mut layer: Vec<(usize, usize, usize, usize, f64)> = Vec::new();
+        for j in 0..m {
+            for b in 0..n {
+                layer.push((m, j, b, gain(j, false), prompt.first_time(k, j, b)));
+                layer.push((m, j, b, gain(j, true), legs.first_time(k, j, b)));
+            }
+        }
+        let mut all = Vec::new();
+        for step in 0..arrivals {
+            all.extend(layer.iter().map(|&(_, _, _, s, t)| (s, t)));
+            if step + 1 == arrivals {
+                break;
+            }
+            let mut next = Vec::new();
+            for &(previous, a, from, score, time) in &layer {
+                for b in (0..m).filter(|&b| b != a && b != previous) {
+                    for to in 0..n {
+                        next.push((
+                            a,
+                            b,
+                            to,
+                            score + gain(b, false),
+                            time + prompt.leg_time(a, from, b, to),
+                        ));
+                        next.push((
+                            a,
+                            b,
+                            to,
+                            score + gain(b, true),
+                            time + legs.leg_time(a, from, b, to),
+                        ));
+                    }
+                }
+            }
+            layer = next;
+        }
+        all
+    }
+
+    /// The labelling's least time per score equals brute force over every walk, level by level
+    /// below the cap, and the chain it reports scores what it claims.
+    #[test]
+    fn score_chains_match_every_walk() {
+        let settings = GeneratorSettings::new(2, 4).unwrap();
+        for seed in 1..=3 {
+            let s = generate(&settings, seed).unwrap();
+            let legs = LegBounds::new(&s, HeadingIntervals::new(4).unwrap()).unwrap();
+            let prompt = PromptLegs::new(&s, &legs).unwrap();
+            let prices = Prices {
+                location: vec![1, 0, 3, 2],
+                free: 1,
+            };
+            // Every arrival scores at least 1 (σ on a free leg into a location priced 0), so a
+            // score below the cap of 5 takes at most 4 arrivals.
+            let cap = 5;
+            for k in 0..2 {
+                let scores = score_chains(&legs, &prompt, k, &prices, cap, f64::INFINITY);
+                let every = walks(&legs, &prompt, k, &prices, 4);
+                for s in 1..cap {
+                    let least = every
+                        .iter()
+                        .filter(|&&(score, _)| score >= s)
+                        .map(|&(_, t)| t)
+                        .fold(f64::INFINITY, f64::min);
+                    assert_eq!(
+                        scores.least[s - 1].0,
+                        least,
+                        "seed {seed} UAV {k} score {s}"
+                    );
+                    // The chain behind it scores at least s.
+                    let (best, _) = scores.within(least);
+                    assert!(best >= s, "seed {seed} UAV {k} score {s}: {best}");
+                    let mut visits = vec![0; 4];
+                    let free = scores.visits(least, &mut visits, legs.states());
+                    let arrivals: usize = visits.iter().sum();
+                    let scored: usize = visits
+                        .iter()
+                        .zip(&prices.location)
+                        .map(|(v, p)| v * p)
+                        .sum::<usize>()
+                        + 2 * prices.free * arrivals
+                        - prices.free * free;
+                    assert_eq!(scored.min(cap), best, "seed {seed} UAV {k} score {s}");
+                }
+                assert_eq!(scores.within(f64::NEG_INFINITY), (0, NONE));
+            }
+        }
+    }
+
+    /// Where few UAVs serve many locations the prices raise the prompt walks' bound, and it stays
+    /// at or below what PTCFA and ALNS fly.
+    #[test]
+    fn prices_raise_the_prompt_walks_and_stay_below_real_missions() {
+        let settings = GeneratorSettings {
+            capacity_max: Some(7),
+            ..GeneratorSettings::new(5, 15).unwrap()
+        };
+        let mut raised = 0;
+        for seed in [1, 2] {
+            let s = generate(&settings, seed).unwrap();
+            let context = SolveContext::new(Objective::MissionTime);
+            let mission = [
+                Ptcfa.solve(&s, &context).unwrap().mission_time,
+                Alns::default().solve(&s, &context).unwrap().mission_time,
+            ]
+            .into_iter()
+            .fold(f64::INFINITY, f64::min);
+            let legs = LegBounds::new(&s, HeadingIntervals::new(16).unwrap()).unwrap();
+            let prompt = PromptLegs::new(&s, &legs).unwrap();
+            let found = super::super::prompt_bounds(&s, &legs, &prompt, mission).unwrap();
+            let (walks, prizes) = (found.walks.unwrap(), found.prizes.unwrap());
+            assert!(prizes <= mission, "seed {seed}: {prizes} > {mission}");
+            raised += usize::from(prizes > walks);
+        }
+        // Not a proof of anything: the prices must say more than the plain count somewhere.
+        assert!(raised >= 1);
+    }
+}
