@@ -82,23 +82,24 @@
 //! - **prize walks** (full knowledge): the prompt walks' count with a price on every location,
 //!   a Lagrangian relaxation of "location j has at least n_j members" and of the free-leg
 //!   budget. For integer prices π_j ≥ 0 and σ ≥ 1, an arrival at j scores π_j + 2σ on a prompt
-//!   leg and π_j + σ on a free one. A mission's chain for UAV k scores
-//!   Σ_{j ∈ S_k} π_j + 2σ·q_k − σ·f_k, so its UAVs together score
-//!   Σ_j π_j·c_j + 2σ·V − σ·Σ_k f_k ≥ Σ_j π_j·n_j + 2σ·M =: D (c_j ≥ n_j, Σ_k f_k ≤ 2·(V − M)).
-//!   So T ≥ the least t at which the UAVs' best scores by t sum to D, each the most a walk (no
-//!   immediate return, a prompt or a [`LegBounds`] leg at each step) arriving by t scores: a
-//!   labelling over (score, location, state), two labels per cell with different previous
-//!   stops as in the walks; every arrival scores at least 1, so the scores are final in
-//!   increasing order, and a score of D stands for "at least D". Walks are grown up to a reach
-//!   ρ, [`PRIZE_REACH`] times the prompt walks' value and at most a real mission's time: if
-//!   T ≤ ρ the mission's own chains, each prefix at most its arrival, are all kept and pass at
-//!   T, so where no chain time up to ρ passes, T > ρ and ρ is the value. Every choice of
-//!   prices gives a bound; each round moves them by a subgradient step from the walks that
-//!   pass (a location they visit fewer than n_j times rises by one, more often falls by one;
-//!   σ rises where they spend more than 2·(V − M) free legs, falls where less), for at most
-//!   [`PRIZE_ROUNDS`] rounds and [`PRIZE_WORK`] label extensions, and the best is kept. The
-//!   scores are integers, so the test is exact; the times are the legs' sums, shaded. It rests
-//!   on the prompt legs and the budget, so it holds where the prompt walks do.
+//!   leg and π_j + σ on a free one. A mission's chain for UAV k scores Σ_{j ∈ S_k} π_j + 2σ·q_k
+//!   − σ·f_k, so its UAVs together score Σ_j π_j·c_j + 2σ·V − σ·Σ_k f_k ≥ Σ_j π_j·n_j + 2σ·M =:
+//!   D (c_j ≥ n_j, Σ_k f_k ≤ 2·(V − M)). So T ≥ the least t at which the UAVs' best scores by t
+//!   sum to D, each the most a walk (no immediate return, a prompt or a [`LegBounds`] leg at
+//!   each step) arriving by t scores: a labelling over (score, location, state), two labels per
+//!   cell with different previous stops as in the walks; every arrival scores at least 1, so
+//!   the scores are final in increasing order, and a score of D stands for "at least D". Walks
+//!   are grown up to a reach ρ, [`PRIZE_REACH`] times the prompt walks' value and at most a
+//!   real mission's time: if T ≤ ρ the mission's own chains, each prefix at most its arrival,
+//!   are all kept and pass at T, so where no chain time up to ρ passes, T > ρ and ρ is the
+//!   value (where ρ is the real mission's time, that is a contradiction, an error). Every
+//!   choice of prices gives a bound; each round moves them by a subgradient step from the walks
+//!   that pass (a location they visit fewer than n_j times rises by one, more often falls by
+//!   one; σ rises where they spend more than 2·(V − M) free legs, falls where less), for at
+//!   most [`PRIZE_ROUNDS`] rounds and [`PRIZE_WORK`] label extensions in all (a round cut short
+//!   is dropped), and the best is kept. The scores are integers, so the test is exact; the
+//!   times are the legs' sums, shaded. It rests on the prompt legs and the budget, so it holds
+//!   where the prompt walks do.
 //!
 //! The routes are decided on the legs' values exactly (comparisons, sums and integer flows),
 //! the walks' counts too, and their memberships by the LP, read as infeasible only far above

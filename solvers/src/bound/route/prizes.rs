@@ -2,17 +2,19 @@
 //! with a price on every location, a Lagrangian relaxation of "every location gets its
 //! members"; the argument is in the parent module's docs.
 
+use crate::bound::contradiction;
 use std::cmp::Ordering;
 use uav_coalitions::legs::{LegBounds, PromptLegs};
 use uav_coalitions::reach::shaded;
+use uav_coalitions::SolveError;
 
 /// Price rounds the prize walks try: every round's prices give a bound, the best is kept.
 pub const PRIZE_ROUNDS: usize = 8;
 
-/// Label extensions after which no further round starts: a round costs about the UAVs times
-/// the levels its scores reach times (M · S)², S the heading states, and the levels grow with
-/// the prices (at 5 UAVs × 20 locations, 16 intervals, about 0.2 s a round).
-pub const PRIZE_WORK: usize = 1_500_000_000;
+/// Label extensions the prize walks make in all, over every round and UAV: a round costs about
+/// the UAVs times the levels its scores reach times (M · S)², S the heading states, and the
+/// levels grow with the prices (at 5 UAVs × 20 locations and 16 intervals, about 0.2 s a round).
+pub const PRIZE_WORK: usize = 1_200_000_000;
 
 /// How far above the bound it starts from (the prompt walks) the prize walks look: their chains
 /// are grown up to this multiple of it, and where none of them passes below it, it is the
@@ -59,45 +61,32 @@ fn offer(slot: &mut [Label; 2], label: Label) {
     }
 }
 
-/// One UAV's chains by score: `least[s]`, the least time of a chain scoring at least s (made
-/// nondecreasing in s) and the label it ends at, over `labels` laid out by (level, location,
-/// state, slot).
+/// One UAV's chains by score: `least[s − 1]`, the least time of a chain scoring at least s
+/// (made nondecreasing in s), and `chains[s − 1]`, what that chain does: its arrivals per
+/// location and its free legs.
 struct Scores {
-    least: Vec<(f64, u32)>,
-    labels: Vec<[Label; 2]>,
+    least: Vec<f64>,
+    chains: Vec<(Vec<usize>, usize)>,
     /// Label extensions made.
     work: usize,
 }
 
 impl Scores {
-    /// The most a chain ending by `t` scores (an empty chain scores 0), and its last label.
-    fn within(&self, t: f64) -> (usize, u32) {
-        let s = self.least.partition_point(|&(time, _)| time <= t);
-        match s {
-            0 => (0, NONE),
-            _ => (s, self.least[s - 1].1),
-        }
+    /// The most a chain ending by `t` scores (an empty chain scores 0).
+    fn within(&self, t: f64) -> usize {
+        self.least.partition_point(|&time| time <= t)
     }
 
-    /// Count the arrivals of the best chain ending by `t` into `visits` (per location, the
-    /// states `n` per location) and return its free legs.
-    fn visits(&self, t: f64, visits: &mut [usize], n: usize) -> usize {
-        let width = visits.len() * n;
-        let mut free = 0;
-        let mut index = self.within(t).1;
-        while index != NONE {
-            let label = self.labels[index as usize / 2][index as usize % 2];
-            visits[(index as usize / 2) % width / n] += 1;
-            free += usize::from(label.free);
-            index = label.from;
-        }
-        free
+    /// The arrivals per location and the free legs of the best chain ending by `t`.
+    fn chain(&self, t: f64) -> Option<&(Vec<usize>, usize)> {
+        self.within(t).checked_sub(1).map(|s| &self.chains[s])
     }
 }
 
 /// UAV k's chains by score up to `cap` (saturating: the cap level means "at least"): an arrival
 /// at j scores π_j + 2σ by a prompt leg and π_j + σ by a free one; chains above `reach` are
-/// not extended (a mission's own chains up to `reach` all are).
+/// not extended (a mission's own chains up to `reach` all are). `None` past `budget` label
+/// extensions.
 fn score_chains(
     legs: &LegBounds,
     prompt: &PromptLegs,
@@ -105,7 +94,8 @@ fn score_chains(
     prices: &Prices,
     cap: usize,
     reach: f64,
-) -> Scores {
+    budget: usize,
+) -> Option<Scores> {
     let (m, n) = (prices.location.len(), legs.states());
     let width = m * n;
     let empty = Label {
@@ -152,6 +142,9 @@ fn score_chains(
                 }
                 let extends = ((s * width + v) * 2 + slot) as u32;
                 work += 2 * n;
+                if work > budget {
+                    return None;
+                }
                 for free in [false, true] {
                     let level = (s + gain(b, free)).min(cap);
                     for to in 0..n {
@@ -186,12 +179,25 @@ fn score_chains(
             least[s] = least[s + 1];
         }
     }
-    least.remove(0);
-    Scores {
-        least,
-        labels,
+    // Each level's chain, followed back along the labels it extends (all at lower levels).
+    let chains = least[1..]
+        .iter()
+        .map(|&(_, mut index)| {
+            let (mut visits, mut free) = (vec![0; m], 0);
+            while index != NONE {
+                let label = labels[index as usize / 2][index as usize % 2];
+                visits[(index as usize / 2) % width / n] += 1;
+                free += usize::from(label.free);
+                index = label.from;
+            }
+            (visits, free)
+        })
+        .collect();
+    Some(Scores {
+        least: least[1..].iter().map(|&(time, _)| time).collect(),
+        chains,
         work,
-    }
+    })
 }
 
 /// The least chain time at which the UAVs' best scores reach the demand, if one at most `reach`
@@ -199,21 +205,22 @@ fn score_chains(
 fn passing_time(scores: &[Scores], demand: usize, reach: f64) -> Option<f64> {
     let mut candidates: Vec<f64> = scores
         .iter()
-        .flat_map(|s| s.least.iter().map(|&(t, _)| t))
+        .flat_map(|s| s.least.iter().copied())
         .filter(|&t| t <= reach)
         .collect();
     candidates.sort_by(f64::total_cmp);
     candidates.dedup();
     candidates
         .into_iter()
-        .find(|&t| scores.iter().map(|s| s.within(t).0).sum::<usize>() >= demand)
+        .find(|&t| scores.iter().map(|s| s.within(t)).sum::<usize>() >= demand)
 }
 
 /// The prize walks' bound (parent module docs): over at most [`PRIZE_ROUNDS`] rounds of
-/// prices (fewer once [`PRIZE_WORK`] label extensions are spent), moved by the subgradient of
-/// the chains that pass, the largest least passing time, or the reach `start`·[`PRIZE_REACH`]
-/// (at most `limit`) where nothing passes up to it; `members[j]` the fewest members location j
-/// needs. `None` where it proves nothing.
+/// prices, within [`PRIZE_WORK`] label extensions in all (a round cut short proves nothing and
+/// ends the search), moved by the subgradient of the chains that pass, the largest least
+/// passing time, or the reach `start`·[`PRIZE_REACH`] where nothing passes up to it;
+/// `members[j]` the fewest members location j needs. Nothing passing up to `limit`, a real
+/// mission's time, is a contradiction (an error). `None` where no round finished.
 pub(super) fn prize_walks(
     legs: &LegBounds,
     prompt: &PromptLegs,
@@ -221,11 +228,11 @@ pub(super) fn prize_walks(
     members: &[usize],
     start: f64,
     limit: f64,
-) -> Option<f64> {
+) -> Result<Option<f64>, SolveError> {
     let (m, n) = (members.len(), legs.states());
     let reach = (start * PRIZE_REACH).min(limit);
     if !(reach.is_finite() && reach > 0.0) || m == 0 {
-        return None;
+        return Ok(None);
     }
     let mut prices = Prices {
         location: vec![3; m],
@@ -238,24 +245,35 @@ pub(super) fn prize_walks(
         if (demand + 1) * m * n * 2 >= NONE as usize {
             break;
         }
-        let scores: Vec<Scores> = (0..uavs)
-            .map(|k| score_chains(legs, prompt, k, &prices, demand, reach))
-            .collect();
-        work += scores.iter().map(|s| s.work).sum::<usize>();
+        let Some(scores) = (0..uavs)
+            .map(|k| {
+                let scores =
+                    score_chains(legs, prompt, k, &prices, demand, reach, PRIZE_WORK - work)?;
+                work += scores.work;
+                Some(scores)
+            })
+            .collect::<Option<Vec<Scores>>>()
+        else {
+            break;
+        };
         let Some(passing) = passing_time(&scores, demand, reach) else {
+            if reach >= limit {
+                // A real mission's own chains pass at its time.
+                return Err(contradiction(format!(
+                    "no prize walks pass up to a real mission's {limit} s"
+                )));
+            }
             // Nothing passes up to the reach, so every mission ends after it.
-            return Some(shaded(reach));
+            return Ok(Some(shaded(reach)));
         };
         best = best.max(passing);
-        if work > PRIZE_WORK {
-            break;
-        }
         // The chains that pass at the least passing time: raise the prices of the locations
         // they leave short of members and lower the others', and the free legs' price where
         // they spend more than the budget 2·(V − M), lower where less.
         let (mut visits, mut free) = (vec![0usize; m], 0);
-        for s in &scores {
-            free += s.visits(passing, &mut visits, n);
+        for (chain, spent) in scores.iter().filter_map(|s| s.chain(passing)) {
+            visits.iter_mut().zip(chain).for_each(|(v, c)| *v += c);
+            free += spent;
         }
         let stops: usize = visits.iter().sum();
         let mut next = prices.clone();
@@ -276,7 +294,7 @@ pub(super) fn prize_walks(
         }
         prices = next;
     }
-    best.is_finite().then(|| shaded(best))
+    Ok(best.is_finite().then(|| shaded(best)))
 }
 
 #[cfg(test)]
@@ -287,14 +305,16 @@ mod tests {
     use uav_coalitions::{generate, GeneratorSettings, Objective, SolveContext, Solver};
 
     /// Every walk of at most `arrivals` arrivals without an immediate return, over every
-    /// heading state and every choice of prompt or free leg: (score, time) with the time summed
-    /// in the chain's order, as the labelling sums it.
+    /// heading state and every choice of prompt or free leg, extending only walks at most
+    /// `reach`: (score, time) with the time summed in the chain's order, as the labelling sums
+    /// it.
     fn walks(
         legs: &LegBounds,
         prompt: &PromptLegs,
         k: usize,
         prices: &Prices,
         arrivals: usize,
+        reach: f64,
     ) -> Vec<(usize, f64)> {
         let (m, n) = (prices.location.len(), legs.states());
         let gain =
@@ -308,89 +328,108 @@ mod tests {
             }
         }
         let mut all = Vec::new();
-        for step in 0..arrivals {
+        for _ in 1..arrivals {
             all.extend(layer.iter().map(|&(_, _, _, s, t)| (s, t)));
-            if step + 1 == arrivals {
-                break;
-            }
             let mut next = Vec::new();
-            for &(previous, a, from, score, time) in &layer {
+            for &(previous, a, from, score, time) in layer.iter().filter(|w| w.4 <= reach) {
                 for b in (0..m).filter(|&b| b != a && b != previous) {
                     for to in 0..n {
-                        next.push((
-                            a,
-                            b,
-                            to,
-                            score + gain(b, false),
-                            time + prompt.leg_time(a, from, b, to),
-                        ));
-                        next.push((
-                            a,
-                            b,
-                            to,
-                            score + gain(b, true),
-                            time + legs.leg_time(a, from, b, to),
-                        ));
+                        let prompt_leg = time + prompt.leg_time(a, from, b, to);
+                        next.push((a, b, to, score + gain(b, false), prompt_leg));
+                        let free_leg = time + legs.leg_time(a, from, b, to);
+                        next.push((a, b, to, score + gain(b, true), free_leg));
                     }
                 }
             }
             layer = next;
         }
+        all.extend(layer.iter().map(|&(_, _, _, s, t)| (s, t)));
         all
     }
 
     /// The labelling's least time per score equals brute force over every walk, level by level
-    /// below the cap, and the chain it reports scores what it claims.
+    /// below the cap, with and without a reach, and the chain it reports scores what it
+    /// claims.
     #[test]
     fn score_chains_match_every_walk() {
         let settings = GeneratorSettings::new(2, 4).unwrap();
+        let mut pruned = 0;
         for seed in 1..=3 {
             let s = generate(&settings, seed).unwrap();
             let legs = LegBounds::new(&s, HeadingIntervals::new(4).unwrap()).unwrap();
             let prompt = PromptLegs::new(&s, &legs).unwrap();
-            let prices = Prices {
-                location: vec![1, 0, 3, 2],
-                free: 1,
-            };
-            // Every arrival scores at least 1 (σ on a free leg into a location priced 0), so a
-            // score below the cap of 5 takes at most 4 arrivals.
-            let cap = 5;
-            for k in 0..2 {
-                let scores = score_chains(&legs, &prompt, k, &prices, cap, f64::INFINITY);
-                let every = walks(&legs, &prompt, k, &prices, 4);
-                for s in 1..cap {
-                    let least = every
-                        .iter()
-                        .filter(|&&(score, _)| score >= s)
-                        .map(|&(_, t)| t)
+            // Every arrival scores at least σ (a free leg into a location priced 0), so a score
+            // below the cap takes at most cap − 1 arrivals (σ = 1) or fewer.
+            for (prices, cap) in [
+                (vec![1, 0, 3, 2], 1),
+                (vec![1, 0, 3, 2], 2),
+                (vec![0, 4, 1, 0], 2),
+                (vec![0, 0, 0, 0], 1),
+            ]
+            .map(|(location, free)| (Prices { location, free }, 5))
+            {
+                for k in 0..2 {
+                    let first = (0..4)
+                        .flat_map(|j| (0..legs.states()).map(move |b| (j, b)))
+                        .map(|(j, b)| prompt.first_time(k, j, b).min(legs.first_time(k, j, b)))
                         .fold(f64::INFINITY, f64::min);
-                    assert_eq!(
-                        scores.least[s - 1].0,
-                        least,
-                        "seed {seed} UAV {k} score {s}"
-                    );
-                    // The chain behind it scores at least s.
-                    let (best, _) = scores.within(least);
-                    assert!(best >= s, "seed {seed} UAV {k} score {s}: {best}");
-                    let mut visits = vec![0; 4];
-                    let free = scores.visits(least, &mut visits, legs.states());
-                    let arrivals: usize = visits.iter().sum();
-                    let scored: usize = visits
-                        .iter()
-                        .zip(&prices.location)
-                        .map(|(v, p)| v * p)
-                        .sum::<usize>()
-                        + 2 * prices.free * arrivals
-                        - prices.free * free;
-                    assert_eq!(scored.min(cap), best, "seed {seed} UAV {k} score {s}");
+                    let mut unpruned = Vec::new();
+                    for reach in [f64::INFINITY, 1.5 * first] {
+                        let scores =
+                            score_chains(&legs, &prompt, k, &prices, cap, reach, usize::MAX)
+                                .unwrap();
+                        let every = walks(&legs, &prompt, k, &prices, cap - 1, reach);
+                        for s in 1..cap {
+                            let least = every
+                                .iter()
+                                .filter(|&&(score, _)| score >= s)
+                                .map(|&(_, t)| t)
+                                .fold(f64::INFINITY, f64::min);
+                            let case =
+                                format!("seed {seed} UAV {k} {prices:?} reach {reach} score {s}");
+                            assert_eq!(scores.least[s - 1], least, "{case}");
+                            if reach.is_finite() {
+                                pruned += usize::from(least != unpruned[s - 1]);
+                            } else {
+                                unpruned.push(least);
+                            }
+                            if !least.is_finite() {
+                                continue;
+                            }
+                            let best = scores.within(least);
+                            assert!(best >= s, "{case}: {best}");
+                            let (visits, free) = scores.chain(least).unwrap();
+                            let arrivals: usize = visits.iter().sum();
+                            let scored = visits
+                                .iter()
+                                .zip(&prices.location)
+                                .map(|(v, p)| v * p)
+                                .sum::<usize>()
+                                + 2 * prices.free * arrivals
+                                - prices.free * free;
+                            assert_eq!(scored.min(cap), best, "{case}");
+                        }
+                        assert_eq!(scores.within(f64::NEG_INFINITY), 0);
+                        assert!(scores.chain(f64::NEG_INFINITY).is_none());
+                    }
                 }
-                assert_eq!(scores.within(f64::NEG_INFINITY), (0, NONE));
             }
         }
+        // The reach must have cut some scores off, or it was not tested.
+        assert!(pruned >= 1, "{pruned}");
+        // A budget too small for one round is reported, not taken as a bound.
+        let s = generate(&settings, 1).unwrap();
+        let legs = LegBounds::new(&s, HeadingIntervals::new(4).unwrap()).unwrap();
+        let prompt = PromptLegs::new(&s, &legs).unwrap();
+        let prices = Prices {
+            location: vec![1; 4],
+            free: 1,
+        };
+        assert!(score_chains(&legs, &prompt, 0, &prices, 5, f64::INFINITY, 10).is_none());
     }
 
     /// Where few UAVs serve many locations the prices raise the prompt walks' bound, and it stays
-    /// at or below what PTCFA and ALNS fly.
+    /// at or below what PTCFA and ALNS fly; a real mission's own chains pass at its time.
     #[test]
     fn prices_raise_the_prompt_walks_and_stay_below_real_missions() {
         let settings = GeneratorSettings {
@@ -407,9 +446,28 @@ mod tests {
             ]
             .into_iter()
             .fold(f64::INFINITY, f64::min);
+            // Padded as the bound pads PTCFA's mission.
+            let limit = mission * (1.0 + 1e-9) + 1e-6;
             let legs = LegBounds::new(&s, HeadingIntervals::new(16).unwrap()).unwrap();
             let prompt = PromptLegs::new(&s, &legs).unwrap();
-            let found = super::super::prompt_bounds(&s, &legs, &prompt, mission).unwrap();
+            let needed: Vec<usize> = (0..15)
+                .map(|j| super::super::walks::members_needed(&s, j).unwrap())
+                .collect();
+            let prices = Prices {
+                location: vec![3; 15],
+                free: 2,
+            };
+            let demand = prices.demand(&needed);
+            let scores: Vec<Scores> = (0..5)
+                .map(|k| score_chains(&legs, &prompt, k, &prices, demand, limit, usize::MAX))
+                .collect::<Option<_>>()
+                .unwrap();
+            let passing = passing_time(&scores, demand, limit);
+            assert!(
+                passing.is_some_and(|t| t <= mission),
+                "seed {seed}: {passing:?}"
+            );
+            let found = super::super::prompt_bounds(&s, &legs, &prompt, limit).unwrap();
             let (walks, prizes) = (found.walks.unwrap(), found.prizes.unwrap());
             assert!(prizes <= mission, "seed {seed}: {prizes} > {mission}");
             raised += usize::from(prizes > walks);

@@ -202,8 +202,10 @@ pub(crate) fn prompt_bounds(
             "the prompt routes bound {value} s exceeds a real mission's {limit} s"
         )));
     }
-    let prizes = walk
-        .and_then(|start| prize_walks(legs, prompt, scenario.uavs.len(), &needed, start, limit));
+    let prizes = match walk {
+        Some(start) => prize_walks(legs, prompt, scenario.uavs.len(), &needed, start, limit)?,
+        None => None,
+    };
     if let Some(value) = prizes.filter(|&v| v > limit) {
         return Err(contradiction(format!(
             "the prize walks bound {value} s exceeds a real mission's {limit} s"
