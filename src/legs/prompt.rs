@@ -257,6 +257,13 @@ impl PromptLegs {
         self.legs[((i * s + from) * m + j) * s + to]
     }
 
+    /// [`Self::leg_time`] from `i` in state `from` to `j`, for every arrival state in turn.
+    pub fn leg_times(&self, i: usize, from: usize, j: usize) -> &[f64] {
+        let (s, m) = (self.states, self.locations);
+        let start = ((i * s + from) * m + j) * s;
+        &self.legs[start..start + s]
+    }
+
     /// Seconds at least, for UAV `k`'s first coalition formed at t = 0 with it alone, landing
     /// at `j` in state `to` (+∞ where it cannot).
     pub fn first_time(&self, k: usize, j: usize, to: usize) -> f64 {

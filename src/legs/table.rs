@@ -136,6 +136,13 @@ impl LegBounds {
         self.legs[((i * s + from) * m + j) * s + to]
     }
 
+    /// [`Self::leg_time`] from `i` in state `from` to `j`, for every arrival state in turn.
+    pub fn leg_times(&self, i: usize, from: usize, j: usize) -> &[f64] {
+        let (s, m) = (self.states(), self.locations);
+        let start = ((i * s + from) * m + j) * s;
+        &self.legs[start..start + s]
+    }
+
     /// Seconds at least, from UAV `k`'s start to its first coalition's arrival at location `j`
     /// in heading state `to`.
     pub fn first_time(&self, k: usize, j: usize, to: usize) -> f64 {

@@ -14,12 +14,12 @@ pub const PRIZE_ROUNDS: usize = 8;
 /// Label extensions the prize walks make in all, over every round and UAV: a round costs about
 /// the UAVs times the levels its scores reach times (M · S)², S the heading states, and the
 /// levels grow with the prices (at 5 UAVs × 20 locations and 16 intervals, about 0.2 s a round).
-pub const PRIZE_WORK: usize = 1_200_000_000;
+pub const PRIZE_WORK: usize = 800_000_000;
 
 /// How far above the bound it starts from (the prompt walks) the prize walks look: their chains
 /// are grown up to this multiple of it, and where none of them passes below it, it is the
 /// bound (parent module docs). Longer chains cost more levels and more labels.
-pub const PRIZE_REACH: f64 = 1.5;
+pub const PRIZE_REACH: f64 = 1.25;
 
 /// The prices: one per location, π_j, and one per free leg, σ ≥ 1 (so every arrival scores at
 /// least 1 and the levels only grow).
@@ -42,8 +42,8 @@ impl Prices {
 #[derive(Debug, Clone, Copy)]
 struct Label {
     time: f64,
-    previous: usize,
     from: u32,
+    previous: u16,
     free: bool,
 }
 
@@ -100,7 +100,7 @@ fn score_chains(
     let width = m * n;
     let empty = Label {
         time: f64::INFINITY,
-        previous: m,
+        previous: m as u16,
         from: NONE,
         free: false,
     };
@@ -117,7 +117,7 @@ fn score_chains(
             ] {
                 let label = Label {
                     time,
-                    previous: m,
+                    previous: m as u16,
                     from: NONE,
                     free,
                 };
@@ -135,7 +135,7 @@ fn score_chains(
             }
             let (a, from) = (v / n, v % n);
             for b in (0..m).filter(|&b| b != a) {
-                let slot = usize::from(slots[0].previous == b);
+                let slot = usize::from(usize::from(slots[0].previous) == b);
                 let value = slots[slot].time;
                 if value > reach {
                     continue;
@@ -145,21 +145,24 @@ fn score_chains(
                 if work > budget {
                     return None;
                 }
-                for free in [false, true] {
-                    let level = (s + gain(b, free)).min(cap);
-                    for to in 0..n {
-                        let leg = if free {
-                            legs.leg_time(a, from, b, to)
-                        } else {
-                            prompt.leg_time(a, from, b, to)
-                        };
+                let tables = [
+                    (false, prompt.leg_times(a, from, b)),
+                    (true, legs.leg_times(a, from, b)),
+                ];
+                for (free, times) in tables {
+                    let cells = (s + gain(b, free)).min(cap) * width + b * n;
+                    for (cell, &leg) in labels[cells..cells + n].iter_mut().zip(times) {
+                        // No leg lands there: +∞ is never below a label.
+                        if leg == f64::INFINITY {
+                            continue;
+                        }
                         let label = Label {
                             time: value + leg,
-                            previous: a,
+                            previous: a as u16,
                             from: extends,
                             free,
                         };
-                        offer(&mut labels[level * width + b * n + to], label);
+                        offer(cell, label);
                     }
                 }
             }
@@ -231,7 +234,8 @@ pub(super) fn prize_walks(
 ) -> Result<Option<f64>, SolveError> {
     let (m, n) = (members.len(), legs.states());
     let reach = (start * PRIZE_REACH).min(limit);
-    if !(reach.is_finite() && reach > 0.0) || m == 0 {
+    // Stops are held as u16.
+    if !(reach.is_finite() && reach > 0.0) || m == 0 || m >= usize::from(u16::MAX) {
         return Ok(None);
     }
     let mut prices = Prices {
