@@ -35,7 +35,8 @@
 //!   (`bound_5x20`, where each UAV serves several locations): ≤ 5 s per instance each.
 //!   Measured 2.40–2.74 s and 3.01–3.57 s with the prize walks (a work budget of their own;
 //!   the first version, with 1.5 times the reach and 1.2·10⁹ extensions, took 3.94–4.32 s at
-//!   5 × 20, 2.33–2.36 s at 20 × 20); 2.12–2.26 s and 1.91–2.06 s with the couplings' parts found once per release,
+//!   5 × 20, 2.33–2.36 s at 20 × 20); 2.12–2.26 s and 1.91–2.06 s with the couplings' parts
+//!   found once per release,
 //!   target and landing (2.46–2.55 s and 1.96–2.09 s in an earlier run), against 2.59–2.88 s
 //!   and 2.30–2.46 s for the code before the same day (−8 to −20 % and −15 to −17 %);
 //!   2.64–3.31 s and 2.20–2.47 s when the leg floors were first coupled to their landings (the

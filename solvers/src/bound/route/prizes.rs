@@ -42,7 +42,7 @@ impl Prices {
 #[derive(Debug, Clone, Copy)]
 struct Label {
     time: f64,
-    from: u32,
+    extends: u32,
     previous: u16,
     free: bool,
 }
@@ -101,13 +101,13 @@ fn score_chains(
     let empty = Label {
         time: f64::INFINITY,
         previous: m as u16,
-        from: NONE,
+        extends: NONE,
         free: false,
     };
     let mut labels = vec![[empty; 2]; (cap + 1) * width];
     let gain = |j: usize, free: bool| {
-        let legs = if free { 1 } else { 2 };
-        (prices.location[j] + legs * prices.free).min(cap)
+        let times = if free { 1 } else { 2 };
+        (prices.location[j] + times * prices.free).min(cap)
     };
     for j in 0..m {
         for b in 0..n {
@@ -118,7 +118,7 @@ fn score_chains(
                 let label = Label {
                     time,
                     previous: m as u16,
-                    from: NONE,
+                    extends: NONE,
                     free,
                 };
                 offer(&mut labels[gain(j, free) * width + j * n + b], label);
@@ -159,7 +159,7 @@ fn score_chains(
                         let label = Label {
                             time: value + leg,
                             previous: a as u16,
-                            from: extends,
+                            extends,
                             free,
                         };
                         offer(cell, label);
@@ -191,7 +191,7 @@ fn score_chains(
                 let label = labels[index as usize / 2][index as usize % 2];
                 visits[(index as usize / 2) % width / n] += 1;
                 free += usize::from(label.free);
-                index = label.from;
+                index = label.extends;
             }
             (visits, free)
         })
@@ -223,7 +223,8 @@ fn passing_time(scores: &[Scores], demand: usize, reach: f64) -> Option<f64> {
 /// ends the search), moved by the subgradient of the chains that pass, the largest least
 /// passing time, or the reach `start`·[`PRIZE_REACH`] where nothing passes up to it;
 /// `members[j]` the fewest members location j needs. Nothing passing up to `limit`, a real
-/// mission's time, is a contradiction (an error). `None` where no round finished.
+/// mission's time, is a contradiction (an error). `None` where no round finished, or where
+/// there is nothing to price (no locations, no positive reach).
 pub(super) fn prize_walks(
     legs: &LegBounds,
     prompt: &PromptLegs,
@@ -364,14 +365,14 @@ mod tests {
             let prompt = PromptLegs::new(&s, &legs).unwrap();
             // Every arrival scores at least σ (a free leg into a location priced 0), so a score
             // below the cap takes at most cap − 1 arrivals (σ = 1) or fewer.
-            for (prices, cap) in [
+            let cap = 5;
+            let price_sets = [
                 (vec![1, 0, 3, 2], 1),
                 (vec![1, 0, 3, 2], 2),
                 (vec![0, 4, 1, 0], 2),
                 (vec![0, 0, 0, 0], 1),
-            ]
-            .map(|(location, free)| (Prices { location, free }, 5))
-            {
+            ];
+            for prices in price_sets.map(|(location, free)| Prices { location, free }) {
                 for k in 0..2 {
                     let first = (0..4)
                         .flat_map(|j| (0..legs.states()).map(move |b| (j, b)))

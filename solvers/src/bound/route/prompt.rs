@@ -17,7 +17,7 @@ use uav_coalitions::{Scenario, SolveError};
 pub const FREE_LEG_CAP: usize = 3;
 
 /// What the prompt relaxations proved, seconds; `None` where not computed: the prompt walks,
-/// the prompt routes and the prize walks ([`super::prizes`]).
+/// the prompt routes and the prize walks (module `prizes`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PromptBounds {
     pub walks: Option<f64>,
