@@ -273,8 +273,9 @@ pub(super) fn prize_walks(
         };
         best = best.max(passing);
         // The chains that pass at the least passing time: raise the prices of the locations
-        // they leave short of members and lower the others', and the free legs' price where
-        // they spend more than the budget 2·(V − M), lower where less.
+        // they leave short of members, lower those they visit more often than needed, and move
+        // the free legs' price up where they spend more than the budget 2·(V − M), down where
+        // less.
         let (mut visits, mut free) = (vec![0usize; m], 0);
         for (chain, spent) in scores.iter().filter_map(|s| s.chain(passing)) {
             visits.iter_mut().zip(chain).for_each(|(v, c)| *v += c);
