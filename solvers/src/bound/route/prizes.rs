@@ -233,6 +233,18 @@ pub(super) fn prize_walks(
     start: f64,
     limit: f64,
 ) -> Result<Option<f64>, SolveError> {
+    prize_walks_within(legs, prompt, uavs, members, (start, limit), PRIZE_WORK)
+}
+
+/// [`prize_walks`] within `budget` label extensions; `(start, limit)` as there.
+fn prize_walks_within(
+    legs: &LegBounds,
+    prompt: &PromptLegs,
+    uavs: usize,
+    members: &[usize],
+    (start, limit): (f64, f64),
+    budget: usize,
+) -> Result<Option<f64>, SolveError> {
     let (m, n) = (members.len(), legs.states());
     let reach = (start * PRIZE_REACH).min(limit);
     // Stops are held as u16.
@@ -252,8 +264,7 @@ pub(super) fn prize_walks(
         }
         let Some(scores) = (0..uavs)
             .map(|k| {
-                let scores =
-                    score_chains(legs, prompt, k, &prices, demand, reach, PRIZE_WORK - work)?;
+                let scores = score_chains(legs, prompt, k, &prices, demand, reach, budget - work)?;
                 work += scores.work;
                 Some(scores)
             })
@@ -432,6 +443,35 @@ mod tests {
             free: 1,
         };
         assert!(score_chains(&legs, &prompt, 0, &prices, 5, f64::INFINITY, 10).is_none());
+    }
+
+    /// A search whose first round runs out of work reports nothing; one where nothing passes up
+    /// to a real mission's time reports a contradiction, not a bound.
+    #[test]
+    fn a_cut_round_proves_nothing_and_nothing_passing_under_a_mission_is_an_error() {
+        let s = generate(&GeneratorSettings::new(3, 5).unwrap(), 4).unwrap();
+        let legs = LegBounds::new(&s, HeadingIntervals::new(16).unwrap()).unwrap();
+        let prompt = PromptLegs::new(&s, &legs).unwrap();
+        let needed: Vec<usize> = (0..5)
+            .map(|j| super::super::walks::members_needed(&s, j).unwrap())
+            .collect();
+        let start = super::super::prompt_bounds(&s, &legs, &prompt, f64::INFINITY)
+            .unwrap()
+            .walks
+            .unwrap();
+        let within = |limit: f64, budget: usize| {
+            prize_walks_within(&legs, &prompt, 3, &needed, (start, limit), budget)
+        };
+        assert_eq!(within(f64::INFINITY, 10).unwrap(), None);
+        let mission = Ptcfa
+            .solve(&s, &SolveContext::new(Objective::MissionTime))
+            .unwrap()
+            .mission_time;
+        let found = within(f64::INFINITY, PRIZE_WORK).unwrap().unwrap();
+        assert!(found > 0.0 && found <= mission, "{found} against {mission}");
+        // No chain arrives within a microsecond, so a "mission" that short contradicts them.
+        let err = within(1e-6, PRIZE_WORK).unwrap_err().to_string();
+        assert!(err.contains("no prize walks pass"), "{err}");
     }
 
     /// Where few UAVs serve many locations the prices raise the prompt walks' bound, and it stays
