@@ -106,6 +106,8 @@
 //! its tolerances; the sums are shaded past their rounding. A test that fails with every stop
 //! allowed contradicts the transportation relaxation and is an error.
 
+#[cfg(test)]
+mod cases;
 pub(crate) mod cover;
 mod prizes;
 mod prompt;

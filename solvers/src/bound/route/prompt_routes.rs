@@ -342,36 +342,7 @@ mod tests {
     /// of its longest chain and its synchronised chains.
     #[test]
     fn binding_capacities_raise_the_part_and_pruning_loses_nothing() {
-        use nalgebra::Point2;
-        use uav_coalitions::geometry::Pose;
-        use uav_coalitions::{Location, Uav};
-        let uav = |x, y, heading, capacity: [u32; 2]| Uav {
-            pose: Pose::new(x, y, heading),
-            capacity: capacity.to_vec(),
-        };
-        let location = |x, y, requirement: [u32; 2]| Location {
-            position: Point2::new(x, y),
-            requirement: requirement.to_vec(),
-        };
-        let mut s = Scenario {
-            side: 1000.0,
-            margin: 100.0,
-            speed: 10.0,
-            min_turn_radius: 50.0,
-            sensor_range: 5000.0,
-            uavs: vec![
-                uav(300.0, 300.0, 1.0, [1, 0]),
-                uav(700.0, 300.0, 2.0, [1, 1]),
-                uav(500.0, 700.0, 5.0, [0, 1]),
-            ],
-            locations: vec![
-                location(350.0, 450.0, [1, 0]),
-                location(400.0, 500.0, [1, 0]),
-                location(650.0, 650.0, [0, 1]),
-                location(600.0, 600.0, [0, 1]),
-            ],
-        };
-        s.validate().unwrap();
+        let mut s = super::super::cases::binding_capacities();
         let legs = LegBounds::new(&s, HeadingIntervals::new(8).unwrap()).unwrap();
         let prompt = PromptLegs::new(&s, &legs).unwrap();
         let bound = prompt_routes(&s, &legs, &prompt).unwrap().unwrap();
