@@ -331,37 +331,21 @@ pub fn route_bounds(
 mod tests {
     use super::cover::{resources_suffice, Demand};
     use super::*;
-    use nalgebra::Point2;
-    use uav_coalitions::geometry::Pose;
     use uav_coalitions::legs::HeadingIntervals;
-    use uav_coalitions::{Location, Uav};
 
+    /// UAVs in a row and locations on a slope, with the capacities and requirements given.
     fn scenario(capacities: &[&[u32]], requirements: &[&[u32]]) -> Scenario {
-        let s = Scenario {
-            side: 1000.0,
-            margin: 100.0,
-            speed: 10.0,
-            min_turn_radius: 50.0,
-            sensor_range: 5000.0,
-            uavs: capacities
-                .iter()
-                .enumerate()
-                .map(|(k, c)| Uav {
-                    pose: Pose::new(200.0 + 100.0 * k as f64, 200.0, 0.5),
-                    capacity: c.to_vec(),
-                })
-                .collect(),
-            locations: requirements
-                .iter()
-                .enumerate()
-                .map(|(j, r)| Location {
-                    position: Point2::new(300.0 + 150.0 * j as f64, 600.0 - 60.0 * j as f64),
-                    requirement: r.to_vec(),
-                })
-                .collect(),
-        };
-        s.validate().unwrap();
-        s
+        let uavs: Vec<(f64, f64, f64, &[u32])> = capacities
+            .iter()
+            .enumerate()
+            .map(|(k, &c)| (200.0 + 100.0 * k as f64, 200.0, 0.5, c))
+            .collect();
+        let locations: Vec<(f64, f64, &[u32])> = requirements
+            .iter()
+            .enumerate()
+            .map(|(j, &r)| (300.0 + 150.0 * j as f64, 600.0 - 60.0 * j as f64, r))
+            .collect();
+        super::cases::scenario(&uavs, &locations)
     }
 
     #[test]
