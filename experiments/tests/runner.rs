@@ -918,6 +918,71 @@ fn solver_seeds_add_runs_and_keep_the_first_seed_as_it_was() {
     }
 }
 
+/// A `[[variant]]`'s own `seeds = K` runs that configuration alone K times per instance, its
+/// first seed's rows those of the default configuration it replaces, and the gap table's best
+/// known is the best single mission of any of its runs.
+#[test]
+fn a_variants_own_seeds_run_it_alone_again() {
+    let dir = tempfile::tempdir().unwrap();
+    let one = "name = \"own\"\nkind = \"gap\"\nrepetitions = 2\nseed = 8\noracle_max_uavs = 0\n\
+               solvers = [\"ptcfa\", \"pso\", \"alns\"]\n\
+               [generator]\nuavs = 3\nlocations = 5\nsensor_range = 1500.0\n\
+               [solver.pso]\niterations = 10\n[solver.alns]\nformations = 5000\n";
+    let (out_one, _) = support::run_manifest(dir.path(), one);
+    let own_dir = tempfile::tempdir().unwrap();
+    let own = one.replace("\"pso\", \"alns\"]", "\"pso\"]").replace(
+        "[solver.pso]",
+        "[[variant]]\nname = \"alns\"\nsolver = \"alns\"\nseeds = 3\n[solver.pso]",
+    );
+    let (out_own, _) = support::run_manifest(own_dir.path(), &own);
+    let (a, b) = (
+        support::csv_rows(&out_one.join("results.csv")),
+        support::csv_rows(&out_own.join("results.csv")),
+    );
+    // ptcfa, pso, alns and the bound per instance, then alns twice more.
+    assert_eq!((a.len(), b.len()), (2 * 4, 2 * (4 + 2)));
+    for r in &b {
+        let runs = if r["variant"] == "alns" { 3 } else { 1 };
+        assert!(r["solver_rep"].parse::<usize>().unwrap() < runs, "{r:?}");
+    }
+    let measured = |r: &std::collections::HashMap<String, String>| {
+        ["variant", "seed", "status", "mission_time"].map(|k| r[k].clone())
+    };
+    let mut first: Vec<_> = b
+        .iter()
+        .filter(|r| r["solver_rep"] == "0")
+        .map(measured)
+        .collect();
+    let mut unchanged: Vec<_> = a.iter().map(measured).collect();
+    first.sort();
+    unchanged.sort();
+    assert_eq!(first, unchanged);
+    // The best known over more runs, against the same bound, is proven at least as close.
+    let best_known = |out: &std::path::Path| {
+        let rows = support::csv_rows(&out.join("gap.csv"));
+        let row = rows.iter().find(|r| r["solver"] == "best-known").unwrap();
+        row["certified_gap_mean_pct"].parse::<f64>().unwrap()
+    };
+    let (before, after) = (best_known(&out_one), best_known(&out_own));
+    assert!(after <= before, "{after} > {before}");
+    // Per instance, the least mission over every run.
+    for rep in ["0", "1"] {
+        let least = |rows: &[std::collections::HashMap<String, String>]| {
+            rows.iter()
+                .filter(|r| r["rep"] == rep && r["solver"] != "bound")
+                .filter_map(|r| r["mission_time"].parse::<f64>().ok())
+                .fold(f64::INFINITY, f64::min)
+        };
+        assert!(least(&b) <= least(&a), "rep {rep}");
+    }
+    let summary = std::fs::read_to_string(out_own.join("summary.csv")).unwrap();
+    assert!(summary
+        .lines()
+        .next()
+        .unwrap()
+        .contains("mission_time_seed_std"));
+}
+
 /// `traces = true` keeps every solve's improvements: `traces.parquet` and `traces.csv` beside
 /// the results, the convergence chart, and `uavc plot` redraws it from the journal. A trace
 /// only ever improves, and its last incumbent is the mission the solver reported.

@@ -414,7 +414,7 @@ pub fn summary_frame(experiment: &Experiment, summary: &[SummaryRow]) -> PolarsR
             .map(|s| s.statuses.clone())
             .collect::<Vec<String>>(),
     ));
-    if experiment.solver_seeds > 1 {
+    if experiment.runs_several_seeds() {
         columns.push(Column::new(
             SEED_STD_COLUMN.into(),
             summary

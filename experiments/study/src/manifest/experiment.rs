@@ -47,14 +47,19 @@ impl Experiment {
         runs.max(1) * self.objectives.len() + bound
     }
 
-    /// How many solver seeds `variant` runs with on each instance: [`Self::solver_seeds`] if
-    /// it is seeded, else one.
+    /// How many solver seeds `variant` runs with on each instance: its own `seeds`, else
+    /// [`Self::solver_seeds`], if it is seeded; else one.
     pub fn seeds_of(&self, variant: &Variant) -> usize {
         if variant.seeded {
-            self.solver_seeds
+            variant.seeds.unwrap_or(self.solver_seeds)
         } else {
             1
         }
+    }
+
+    /// Whether some configuration runs with more than one solver seed.
+    pub fn runs_several_seeds(&self) -> bool {
+        self.run_variants().any(|v| self.seeds_of(v) > 1)
     }
 
     /// Whether the sweep lists a solver parameter (it makes configurations, not cells).

@@ -406,6 +406,7 @@ pub fn parse(
             swept: Vec::new(),
             own_keys: Vec::new(),
             seeded: false,
+            seeds: None,
         })
     } else {
         None
@@ -548,6 +549,17 @@ pub fn parse(
             span,
             "solver_seeds",
             "a trace or energy experiment runs each solver once: solver_seeds must be 1",
+        ));
+    }
+    if let Some(v) = experiment
+        .variants
+        .iter()
+        .find(|v| matches!(kind, Kind::Trace | Kind::Energy) && v.seeds.is_some_and(|k| k != 1))
+    {
+        return Err(cx.error(
+            0..0,
+            &format!("variant.{}.seeds", v.name),
+            "a trace or energy experiment runs each solver once: seeds must be 1",
         ));
     }
     if kind == Kind::Trace && reps != 1 {

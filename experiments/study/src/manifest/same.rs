@@ -42,6 +42,13 @@ impl Experiment {
                             theirs.solver.to_string(),
                         )
                         .or_else(|| {
+                            differs(
+                                &format!("the solver seeds of configuration {}", ours.name),
+                                self.seeds_of(ours).to_string(),
+                                stored.seeds_of(theirs).to_string(),
+                            )
+                        })
+                        .or_else(|| {
                             // Both are resolved: every parameter of the solver is in each.
                             ours.parameters.iter().find_map(|(name, value)| {
                                 let theirs = theirs.parameters.get(name);

@@ -11,6 +11,8 @@
 //! A configuration's parameters are, from weakest to strongest: the solver's defaults, the
 //! `[solver.NAME]` table, the `[[variant]]`'s own keys, the swept values. A key a `[[variant]]`
 //! sets may not be swept too (which would win is a guess a reader should not have to make).
+//! A `[[variant]]` of a seeded solver may also set `seeds = K`: it runs K times per instance,
+//! in place of the manifest's `solver_seeds`.
 
 use super::raw::{Context, RawSolverTable, SweepEntry};
 use super::sweep::{SweepKey, Value};
@@ -33,6 +35,8 @@ pub struct Variant {
     pub own_keys: Vec<String>,
     /// Its solver draws random numbers from the solve's seed: it runs once per solver seed.
     pub seeded: bool,
+    /// The solver seeds its `[[variant]]` sets (`seeds = K`), in place of the manifest's.
+    pub seeds: Option<usize>,
 }
 
 impl Variant {
@@ -52,6 +56,8 @@ pub(super) struct Declared {
     pub(super) solver: &'static str,
     /// Its own parameter keys, with where each stands.
     own: Vec<(Spanned<String>, serde_json::Value)>,
+    /// Its own solver seeds (`seeds = K`).
+    seeds: Option<usize>,
     span: std::ops::Range<usize>,
 }
 
@@ -85,6 +91,7 @@ pub(super) fn declared(
             name: descriptor.name().to_string(),
             solver: descriptor.name(),
             own: Vec::new(),
+            seeds: None,
             span: s.span(),
         });
     }
@@ -143,8 +150,38 @@ pub(super) fn declared(
             ));
         }
         let mut own = Vec::new();
+        let mut seeds = None;
         for (k, v) in table.get_ref() {
             if matches!(k.get_ref().as_str(), "name" | "solver") {
+                continue;
+            }
+            if k.get_ref() == "seeds" {
+                let max = crate::seeds::MAX_SOLVER_SEEDS;
+                let count = match v.get_ref() {
+                    toml::Value::Integer(i) => usize::try_from(*i).ok(),
+                    _ => None,
+                };
+                let count = count.filter(|c| (1..=max).contains(c)).ok_or_else(|| {
+                    cx.error(
+                        v.span(),
+                        &key("seeds"),
+                        format!(
+                            "must be a whole number from 1 to {max}, got {}",
+                            v.get_ref()
+                        ),
+                    )
+                })?;
+                if count > 1 && !descriptor.info.seeded {
+                    return Err(cx.error(
+                        v.span(),
+                        &key("seeds"),
+                        format!(
+                            "{} draws no random numbers: more seeds would run it again for nothing",
+                            descriptor.name()
+                        ),
+                    ));
+                }
+                seeds = Some(count);
                 continue;
             }
             if descriptor.parameter(k.get_ref()).is_none() {
@@ -168,6 +205,7 @@ pub(super) fn declared(
             name: n.clone(),
             solver: descriptor.name(),
             own,
+            seeds,
             span: table.span(),
         });
     }
@@ -317,6 +355,7 @@ pub(super) fn expand(
                 swept,
                 own_keys: d.own.iter().map(|(k, _)| k.get_ref().clone()).collect(),
                 seeded: descriptor.info.seeded,
+                seeds: d.seeds,
             });
         }
     }
@@ -556,6 +595,64 @@ uavs = [3, 4]
         let trace = "name = \"t\"\nkind = \"trace\"\nrepetitions = 1\nsolver_seeds = 2\n\
                      solvers = [\"pso\"]\n";
         assert_eq!(parsed(trace).unwrap_err().key, "solver_seeds");
+    }
+
+    #[test]
+    fn a_variants_own_seeds_replace_solver_seeds_for_it_alone() {
+        let own = |seeds: &str, solver_seeds: usize| {
+            BASE.replace(
+                "iterations = 400",
+                &format!("iterations = 400\nseeds = {seeds}"),
+            )
+            .replace(
+                "repetitions = 2",
+                &format!("repetitions = 2\nsolver_seeds = {solver_seeds}"),
+            )
+        };
+        for (solver_seeds, runs) in [(1, [1, 1, 5]), (3, [1, 3, 5])] {
+            let e = parsed(&own("5", solver_seeds)).unwrap();
+            let counted: Vec<usize> = e.variants.iter().map(|v| e.seeds_of(v)).collect();
+            assert_eq!(
+                counted, runs,
+                "ptcfa, pso, pso-400 at solver_seeds {solver_seeds}"
+            );
+            assert_eq!(e.units_per_repetition(), runs.iter().sum::<usize>());
+            assert!(e.runs_several_seeds());
+            // The seeds are not a parameter: no results column, no own key.
+            let v = &e.variants[2];
+            assert!(v.parameters.get("seeds").is_none() && v.own_keys == ["iterations"]);
+        }
+        assert!(!parsed(&own("1", 1)).unwrap().runs_several_seeds());
+        // A resumed run with other seeds would make other rows.
+        let (five, six) = (parsed(&own("5", 1)).unwrap(), parsed(&own("6", 1)).unwrap());
+        let difference = five.first_difference(&six).unwrap();
+        assert!(
+            difference.contains("solver seeds of configuration pso-400"),
+            "{difference}"
+        );
+        assert!(five
+            .first_difference(&parsed(&own("5", 1)).unwrap())
+            .is_none());
+        for bad in ["0", "-2", "1001", "2.5", "\"two\""] {
+            let e = parsed(&own(bad, 1)).unwrap_err();
+            assert_eq!(e.key, "variant.pso-400.seeds", "{bad}: {e}");
+        }
+        // An unseeded solver's configuration would run again for nothing.
+        let unseeded = BASE.replace(
+            "solver = \"pso\"\niterations = 400",
+            "solver = \"ocfa\"\nseeds = 2",
+        );
+        let e = parsed(&unseeded).unwrap_err();
+        assert_eq!(e.key, "variant.pso-400.seeds", "{e}");
+        assert!(e.message.contains("random"), "{e}");
+        let once = BASE.replace(
+            "solver = \"pso\"\niterations = 400",
+            "solver = \"ocfa\"\nseeds = 1",
+        );
+        assert!(parsed(&once).is_ok());
+        let trace = "name = \"t\"\nkind = \"trace\"\nrepetitions = 1\nsolvers = [\"ptcfa\"]\n\
+                     [[variant]]\nname = \"p\"\nsolver = \"pso\"\nseeds = 2\n";
+        assert_eq!(parsed(trace).unwrap_err().key, "variant.p.seeds");
     }
 
     #[test]
