@@ -25,9 +25,6 @@ pub struct PromptBounds {
     pub prizes: Option<f64>,
 }
 
-/// One chain step's two least values per (location, state) whose previous stops differ (one per count of free legs).
-type Slots = Vec<[(f64, usize); 2]>;
-
 /// UAV k's least chains of q arrivals with f free legs (f saturating at [`FREE_LEG_CAP`]),
 /// `[f][q − 1]`, grown while at or below `limit` (as [`super::walks::walk_times`]).
 fn prompt_walk_times(
@@ -39,53 +36,52 @@ fn prompt_walk_times(
 ) -> Vec<Vec<f64>> {
     let n = legs.states();
     let cap = FREE_LEG_CAP;
-    let mut current: Vec<Slots> = vec![vec![[(f64::INFINITY, m); 2]; m * n]; cap + 1];
+    let width = m * n;
+    // One step's two least values per (free legs, location, state) whose previous stops
+    // differ, by `[f·M·S + j·S + b]`.
+    let empty = [(f64::INFINITY, m); 2];
+    let mut current = vec![empty; (cap + 1) * width];
+    let mut next = current.clone();
     for j in 0..m {
         for b in 0..n {
-            offer(&mut current[0][j * n + b], prompt.first_time(k, j, b), m);
-            offer(&mut current[1][j * n + b], legs.first_time(k, j, b), m);
+            offer(&mut current[j * n + b], prompt.first_time(k, j, b), m);
+            offer(&mut current[width + j * n + b], legs.first_time(k, j, b), m);
         }
     }
     let mut times = vec![Vec::with_capacity(m); cap + 1];
     for step in 0..m {
         let mut any = false;
-        for f in 0..=cap {
-            let least = current[f]
-                .iter()
-                .map(|c| c[0].0)
-                .fold(f64::INFINITY, f64::min);
+        for (f, chains) in current.chunks(width).enumerate() {
+            let least = chains.iter().map(|c| c[0].0).fold(f64::INFINITY, f64::min);
             any |= least <= limit;
             times[f].push(least);
         }
         if step + 1 == m || !any {
             break;
         }
-        let mut next: Vec<Slots> = vec![vec![[(f64::INFINITY, m); 2]; m * n]; cap + 1];
-        for f in 0..=cap {
-            for (v, chains) in current[f].iter().enumerate() {
-                let (a, from) = (v / n, v % n);
-                for b in (0..m).filter(|&b| b != a) {
-                    let value = not_from(chains, b);
-                    if !value.is_finite() || value > limit {
-                        continue;
+        next.fill(empty);
+        for (index, chains) in current.iter().enumerate() {
+            let (f, v) = (index / width, index % width);
+            let (a, from) = (v / n, v % n);
+            let free = (f + 1).min(cap);
+            for b in (0..m).filter(|&b| b != a) {
+                let value = not_from(chains, b);
+                if !value.is_finite() || value > limit {
+                    continue;
+                }
+                let (promptly, waiting) =
+                    (prompt.leg_times(a, from, b), legs.leg_times(a, from, b));
+                let (kept, spent) = (f * width + b * n, free * width + b * n);
+                for (to, (&prompt_leg, &waiting_leg)) in promptly.iter().zip(waiting).enumerate() {
+                    // No prompt leg lands there: +∞ is never below a chain.
+                    if prompt_leg != f64::INFINITY {
+                        offer(&mut next[kept + to], value + prompt_leg, a);
                     }
-                    let free = (f + 1).min(cap);
-                    for to in 0..n {
-                        offer(
-                            &mut next[f][b * n + to],
-                            value + prompt.leg_time(a, from, b, to),
-                            a,
-                        );
-                        offer(
-                            &mut next[free][b * n + to],
-                            value + legs.leg_time(a, from, b, to),
-                            a,
-                        );
-                    }
+                    offer(&mut next[spent + to], value + waiting_leg, a);
                 }
             }
         }
-        current = next;
+        std::mem::swap(&mut current, &mut next);
     }
     times
 }
