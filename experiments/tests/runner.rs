@@ -941,12 +941,16 @@ fn a_variants_own_seeds_run_it_alone_again() {
     );
     // ptcfa, pso, alns and the bound per instance, then alns twice more.
     assert_eq!((a.len(), b.len()), (2 * 4, 2 * (4 + 2)));
-    for r in &b {
-        let runs = if r["variant"] == "alns" { 3 } else { 1 };
-        assert!(r["solver_rep"].parse::<usize>().unwrap() < runs, "{r:?}");
-    }
-    let measured = |r: &std::collections::HashMap<String, String>| {
-        ["variant", "seed", "status", "mission_time"].map(|k| r[k].clone())
+    type Row = std::collections::HashMap<String, String>;
+    // Every column but the unit index (the units per repetition grew) and the compute time.
+    let measured = |r: &Row| {
+        let mut kept: Vec<(String, String)> = r
+            .iter()
+            .filter(|(k, _)| !["unit", "compute_ms"].contains(&k.as_str()))
+            .map(|(k, v)| (k.clone(), v.clone()))
+            .collect();
+        kept.sort();
+        kept
     };
     let mut first: Vec<_> = b
         .iter()
@@ -957,24 +961,52 @@ fn a_variants_own_seeds_run_it_alone_again() {
     first.sort();
     unchanged.sort();
     assert_eq!(first, unchanged);
-    // The best known over more runs, against the same bound, is proven at least as close.
-    let best_known = |out: &std::path::Path| {
-        let rows = support::csv_rows(&out.join("gap.csv"));
-        let row = rows.iter().find(|r| r["solver"] == "best-known").unwrap();
-        row["certified_gap_mean_pct"].parse::<f64>().unwrap()
-    };
-    let (before, after) = (best_known(&out_one), best_known(&out_own));
-    assert!(after <= before, "{after} > {before}");
-    // Per instance, the least mission over every run.
     for rep in ["0", "1"] {
-        let least = |rows: &[std::collections::HashMap<String, String>]| {
-            rows.iter()
-                .filter(|r| r["rep"] == rep && r["solver"] != "bound")
-                .filter_map(|r| r["mission_time"].parse::<f64>().ok())
-                .fold(f64::INFINITY, f64::min)
+        let runs = |variant: &str| {
+            let mut runs: Vec<(String, String)> = b
+                .iter()
+                .filter(|r| r["rep"] == rep && r["variant"] == variant)
+                .map(|r| (r["solver_rep"].clone(), r["solver_seed"].clone()))
+                .collect();
+            runs.sort();
+            runs
         };
-        assert!(least(&b) <= least(&a), "rep {rep}");
+        let alns = runs("alns");
+        let reps: Vec<&str> = alns.iter().map(|(k, _)| k.as_str()).collect();
+        assert_eq!(reps, ["0", "1", "2"], "rep {rep}");
+        let mut seeds: Vec<&String> = alns.iter().map(|(_, s)| s).collect();
+        seeds.sort();
+        seeds.dedup();
+        assert_eq!(seeds.len(), 3, "rep {rep}: {alns:?}");
+        assert_eq!(runs("pso").len(), 1, "rep {rep}");
     }
+    // The gap table's best known is the best single mission of every run, against the bound.
+    let best_known = |rows: &[Row]| {
+        let mut gaps = Vec::new();
+        for rep in ["0", "1"] {
+            let of = |r: &&Row| r["rep"] == rep;
+            let bound = rows.iter().filter(of).find(|r| r["solver"] == "bound");
+            let bound: f64 = bound.unwrap()["mission_time"].parse().unwrap();
+            let best = rows
+                .iter()
+                .filter(of)
+                .filter(|r| r["solver"] != "bound")
+                .filter_map(|r| r["mission_time"].parse::<f64>().ok())
+                .fold(f64::INFINITY, f64::min);
+            gaps.push(100.0 * (best - bound) / best);
+        }
+        gaps.iter().sum::<f64>() / gaps.len() as f64
+    };
+    let table = support::csv_rows(&out_own.join("gap.csv"));
+    let row = table.iter().find(|r| r["solver"] == "best-known").unwrap();
+    let tabled: f64 = row["certified_gap_mean_pct"].parse().unwrap();
+    let expected = best_known(&b);
+    let tolerance = 1e-9 * expected.abs().max(1.0);
+    assert!(
+        (tabled - expected).abs() <= tolerance,
+        "{tabled} against {expected}"
+    );
+    assert!(expected <= best_known(&a));
     let summary = std::fs::read_to_string(out_own.join("summary.csv")).unwrap();
     assert!(summary
         .lines()

@@ -32,8 +32,8 @@ pub struct ResultRow {
     /// written before configurations existed have none: read as the solver's name.
     #[serde(default)]
     pub variant: String,
-    /// Which of the configuration's solver seeds ran (0 to `solver_seeds` − 1; always 0 for an
-    /// unseeded solver).
+    /// Which of the configuration's solver seeds ran (0 to its seeds − 1: its `[[variant]]`'s
+    /// `seeds`, else `solver_seeds`; always 0 for an unseeded solver).
     #[serde(default)]
     pub solver_rep: usize,
     /// The seed of the solve's own draws ([`crate::seeds::solver_seed`]); journals written

@@ -23,7 +23,8 @@
 //! 0 of an instance is the instance seed itself (as every run had before `solver_seeds`
 //! existed); solver seed `k ≥ 1` is `derive_seed(instance_seed, [fnv1a64("solver-seed"), k])`
 //! ([`solver_seed`]). A manifest's `solver_seeds = K` runs each seeded configuration with
-//! seeds 0 to K − 1 on every instance; unseeded ones (PTCFA, OCFA, the oracle) run once. So
+//! seeds 0 to K − 1 on every instance (a `[[variant]]` with its own `seeds = K` runs K of
+//! them whatever `solver_seeds` is); unseeded ones (PTCFA, OCFA, the oracle) run once. So
 //! `solver_seeds = 1`, the default, gives exactly the seeds of before, and raising K only adds
 //! runs.
 //!
@@ -133,7 +134,8 @@ pub fn instance_seed(master: u64, settings: &GeneratorSettings, rep: usize) -> u
 /// The tag that keeps solver seeds apart from every other derivation of an instance seed.
 const SOLVER_SEED_DOMAIN: &[u8] = b"solver-seed";
 
-/// Most solver seeds a manifest may ask for per instance (`solver_seeds`).
+/// Most solver seeds a manifest may ask for per instance (`solver_seeds`, or a
+/// `[[variant]]`'s `seeds`).
 pub const MAX_SOLVER_SEEDS: usize = 1000;
 
 /// Solver seed `k` of the instance with `instance_seed`: the instance seed itself for `k = 0`,

@@ -204,8 +204,9 @@ pub struct Experiment {
     /// Generator settings along which the instances are held fixed (`pair_over`; seed
     /// contract version 2, see [`crate::seeds`]).
     pub pair_over: Vec<String>,
-    /// Solver seeds per instance for each seeded configuration (`solver_seeds`, default 1;
-    /// see [`crate::seeds::solver_seed`]).
+    /// Solver seeds per instance for each seeded configuration without seeds of its own
+    /// (`solver_seeds`, default 1; see [`Experiment::seeds_of`] and
+    /// [`crate::seeds::solver_seed`]).
     pub solver_seeds: usize,
     /// Keep every solve's incumbent trace (`traces = true`): `traces.parquet` and a
     /// convergence chart beside the results.
@@ -343,7 +344,8 @@ pub fn parse(
             _ => {}
         }
     }
-    let declared = variants::declared(&cx, listed, &raw.variant, registry)?;
+    let runs_once = matches!(kind, Kind::Trace | Kind::Energy);
+    let declared = variants::declared(&cx, listed, &raw.variant, registry, runs_once)?;
     let mut solvers: Vec<String> = Vec::new();
     for d in &declared {
         if !solvers.iter().any(|s| s == d.solver) {
@@ -535,12 +537,17 @@ pub fn parse(
             "only a sweep or gap experiment keeps incumbent traces",
         ));
     }
-    if experiment.solver_seeds > 1 && !experiment.run_variants().any(|v| v.seeded) {
+    // Only the seeded configurations without seeds of their own run with it.
+    if experiment.solver_seeds > 1
+        && !experiment
+            .run_variants()
+            .any(|v| v.seeded && v.seeds.is_none())
+    {
         let span = raw.solver_seeds.as_ref().map_or(0..0, |k| k.span());
         return Err(cx.error(
             span,
             "solver_seeds",
-            "no configuration here draws random numbers (PSO and ALNS do): more seeds would run nothing",
+            "no configuration here runs with it: none draws random numbers (PSO and ALNS do), or each that does sets its own seeds; more seeds would run nothing",
         ));
     }
     if matches!(kind, Kind::Trace | Kind::Energy) && experiment.solver_seeds != 1 {
@@ -549,17 +556,6 @@ pub fn parse(
             span,
             "solver_seeds",
             "a trace or energy experiment runs each solver once: solver_seeds must be 1",
-        ));
-    }
-    if let Some(v) = experiment
-        .variants
-        .iter()
-        .find(|v| matches!(kind, Kind::Trace | Kind::Energy) && v.seeds.is_some_and(|k| k != 1))
-    {
-        return Err(cx.error(
-            0..0,
-            &format!("variant.{}.seeds", v.name),
-            "a trace or energy experiment runs each solver once: seeds must be 1",
         ));
     }
     if kind == Kind::Trace && reps != 1 {

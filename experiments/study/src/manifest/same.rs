@@ -71,13 +71,6 @@ impl Experiment {
             .or_else(|| differs("traces", self.traces.to_string(), stored.traces.to_string()))
             .or_else(|| {
                 differs(
-                    "solver_seeds",
-                    self.solver_seeds.to_string(),
-                    stored.solver_seeds.to_string(),
-                )
-            })
-            .or_else(|| {
-                differs(
                     "pair_over",
                     debug(&self.pair_over),
                     debug(&stored.pair_over),

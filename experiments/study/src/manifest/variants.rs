@@ -68,12 +68,14 @@ fn is_name_char(c: char) -> bool {
 }
 
 /// The configurations the manifest declares: one per listed solver, then each `[[variant]]`
-/// in file order; names unique, solvers registered.
+/// in file order; names unique, solvers registered; `runs_once` for an experiment that runs
+/// each configuration once (trace, energy), where a `[[variant]]`'s seeds must be 1.
 pub(super) fn declared(
     cx: &Context<'_>,
     solvers: &[Spanned<String>],
     tables: &[Spanned<RawSolverTable>],
     registry: &Registry,
+    runs_once: bool,
 ) -> Result<Vec<Declared>, ManifestError> {
     let mut out: Vec<Declared> = Vec::new();
     for s in solvers {
@@ -156,6 +158,17 @@ pub(super) fn declared(
                 continue;
             }
             if k.get_ref() == "seeds" {
+                if descriptor.parameter("seeds").is_some() {
+                    return Err(cx.error(
+                        k.span(),
+                        &key("seeds"),
+                        format!(
+                            "a [[variant]]'s seeds are its solver seeds, so {}'s own parameter 'seeds' cannot be set here; set it in [solver.{}]",
+                            descriptor.name(),
+                            descriptor.name()
+                        ),
+                    ));
+                }
                 let max = crate::seeds::MAX_SOLVER_SEEDS;
                 let count = match v.get_ref() {
                     toml::Value::Integer(i) => usize::try_from(*i).ok(),
@@ -171,6 +184,13 @@ pub(super) fn declared(
                         ),
                     )
                 })?;
+                if runs_once && count != 1 {
+                    return Err(cx.error(
+                        v.span(),
+                        &key("seeds"),
+                        "a trace or energy experiment runs each solver once: seeds must be 1",
+                    ));
+                }
                 if count > 1 && !descriptor.info.seeded {
                     return Err(cx.error(
                         v.span(),
@@ -633,10 +653,28 @@ uavs = [3, 4]
         assert!(five
             .first_difference(&parsed(&own("5", 1)).unwrap())
             .is_none());
-        for bad in ["0", "-2", "1001", "2.5", "\"two\""] {
-            let e = parsed(&own(bad, 1)).unwrap_err();
-            assert_eq!(e.key, "variant.pso-400.seeds", "{bad}: {e}");
+        for bad in ["0", "-2", "1001", "2.5", "\"two\"", "-9223372036854775808"] {
+            let text = own(bad, 1);
+            let line = 1 + text
+                .lines()
+                .position(|l| l.starts_with("seeds = "))
+                .unwrap();
+            let e = parsed(&text).unwrap_err();
+            assert_eq!(
+                (e.key.as_str(), e.line),
+                ("variant.pso-400.seeds", line),
+                "{bad}: {e}"
+            );
         }
+        // Where every seeded configuration has seeds of its own, solver_seeds runs nothing.
+        let overridden =
+            own("5", 3).replace("solvers = [\"ptcfa\", \"pso\"]", "solvers = [\"ptcfa\"]");
+        let e = parsed(&overridden).unwrap_err();
+        assert_eq!(e.key, "solver_seeds", "{e}");
+        assert!(parsed(
+            &own("5", 1).replace("solvers = [\"ptcfa\", \"pso\"]", "solvers = [\"ptcfa\"]")
+        )
+        .is_ok());
         // An unseeded solver's configuration would run again for nothing.
         let unseeded = BASE.replace(
             "solver = \"pso\"\niterations = 400",
@@ -650,9 +688,18 @@ uavs = [3, 4]
             "solver = \"ocfa\"\nseeds = 1",
         );
         assert!(parsed(&once).is_ok());
-        let trace = "name = \"t\"\nkind = \"trace\"\nrepetitions = 1\nsolvers = [\"ptcfa\"]\n\
-                     [[variant]]\nname = \"p\"\nsolver = \"pso\"\nseeds = 2\n";
-        assert_eq!(parsed(trace).unwrap_err().key, "variant.p.seeds");
+        for kind in ["trace", "energy"] {
+            let text = format!(
+                "name = \"t\"\nkind = \"{kind}\"\nrepetitions = 1\nsolvers = [\"ptcfa\"]\n\
+                 [[variant]]\nname = \"p\"\nsolver = \"pso\"\nseeds = 2\n"
+            );
+            let e = parsed(&text).unwrap_err();
+            assert_eq!(
+                (e.key.as_str(), e.line),
+                ("variant.p.seeds", 8),
+                "{kind}: {e}"
+            );
+        }
     }
 
     #[test]

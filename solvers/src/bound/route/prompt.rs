@@ -71,6 +71,7 @@ fn prompt_walk_times(
                 }
                 let (promptly, waiting) =
                     (prompt.leg_times(a, from, b), legs.leg_times(a, from, b));
+                debug_assert!(promptly.len() == n && waiting.len() == n);
                 let (kept, spent) = (f * width + b * n, free * width + b * n);
                 for (to, (&prompt_leg, &waiting_leg)) in promptly.iter().zip(waiting).enumerate() {
                     // No prompt leg lands there: +∞ is never below a chain.
