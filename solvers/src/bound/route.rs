@@ -109,6 +109,7 @@
 #[cfg(test)]
 mod cases;
 pub(crate) mod cover;
+mod finite_legs;
 mod prizes;
 mod prompt;
 mod prompt_routes;

@@ -2,6 +2,7 @@
 //! with a price on every location, a Lagrangian relaxation of "every location gets its
 //! members"; the argument is in the parent module's docs.
 
+use super::finite_legs::FiniteLegs;
 use crate::bound::contradiction;
 use std::cmp::Ordering;
 use uav_coalitions::legs::{LegBounds, PromptLegs};
@@ -13,7 +14,10 @@ pub const PRIZE_ROUNDS: usize = 8;
 
 /// Label extensions the prize walks make in all, over every round and UAV: a round costs about
 /// the UAVs times the levels its scores reach times (M · S)², S the heading states, and the
-/// levels grow with the prices (at 5 UAVs × 20 locations and 16 intervals, about 0.2 s a round).
+/// levels grow with the prices (at 5 UAVs × 20 locations and 16 intervals, about 0.15 s a
+/// round). An extension counts every arrival state of both tables, also those no leg lands in
+/// (which the labelling skips without reading), so the budget, and with it the bound, does not
+/// depend on how the tables are held.
 pub const PRIZE_WORK: usize = 800_000_000;
 
 /// How far above the bound it starts from (the prompt walks) the prize walks look: their chains
@@ -88,14 +92,14 @@ impl Scores {
 /// not extended (a mission's own chains up to `reach` all are). `None` past `budget` label
 /// extensions.
 fn score_chains(
-    legs: &LegBounds,
-    prompt: &PromptLegs,
+    tables: &FiniteLegs,
     k: usize,
     prices: &Prices,
     cap: usize,
     reach: f64,
     budget: usize,
 ) -> Option<Scores> {
+    let (legs, prompt) = (tables.legs, tables.prompt);
     let (m, n) = (prices.location.len(), legs.states());
     let width = m * n;
     let empty = Label {
@@ -145,24 +149,19 @@ fn score_chains(
                 if work > budget {
                     return None;
                 }
-                let tables = [
-                    (false, prompt.leg_times(a, from, b)),
-                    (true, legs.leg_times(a, from, b)),
-                ];
-                for (free, times) in tables {
+                // The prompt legs, then the free ones; only the states a leg lands in (+∞ is
+                // never below a label), each cell offered at most once.
+                for free in [false, true] {
                     let cells = (s + gain(b, free)).min(cap) * width + b * n;
-                    for (cell, &leg) in labels[cells..cells + n].iter_mut().zip(times) {
-                        // No leg lands there: +∞ is never below a label.
-                        if leg == f64::INFINITY {
-                            continue;
-                        }
+                    let (states, times) = tables.from(a, from, b, free);
+                    for (&to, &leg) in states.iter().zip(times) {
                         let label = Label {
                             time: value + leg,
                             previous: a as u16,
                             extends,
                             free,
                         };
-                        offer(cell, label);
+                        offer(&mut labels[cells + usize::from(to)], label);
                     }
                 }
             }
@@ -247,10 +246,13 @@ fn prize_walks_within(
 ) -> Result<Option<f64>, SolveError> {
     let (m, n) = (members.len(), legs.states());
     let reach = (start * PRIZE_REACH).min(limit);
-    // Stops are held as u16.
-    if !(reach.is_finite() && reach > 0.0) || m == 0 || m >= usize::from(u16::MAX) {
+    if !(reach.is_finite() && reach > 0.0) || m == 0 {
         return Ok(None);
     }
+    // Stops and states are held as u16.
+    let Some(tables) = FiniteLegs::new(legs, prompt, m) else {
+        return Ok(None);
+    };
     let mut prices = Prices {
         location: vec![3; m],
         free: 2,
@@ -264,7 +266,7 @@ fn prize_walks_within(
         }
         let Some(scores) = (0..uavs)
             .map(|k| {
-                let scores = score_chains(legs, prompt, k, &prices, demand, reach, budget - work)?;
+                let scores = score_chains(&tables, k, &prices, demand, reach, budget - work)?;
                 work += scores.work;
                 Some(scores)
             })
@@ -375,6 +377,7 @@ mod tests {
             let s = generate(&settings, seed).unwrap();
             let legs = LegBounds::new(&s, HeadingIntervals::new(4).unwrap()).unwrap();
             let prompt = PromptLegs::new(&s, &legs).unwrap();
+            let tables = FiniteLegs::new(&legs, &prompt, 4).unwrap();
             // Every arrival scores at least σ (a free leg into a location priced 0), so a score
             // below the cap takes at most cap − 1 arrivals (σ = 1) or fewer.
             let cap = 5;
@@ -393,8 +396,7 @@ mod tests {
                     let mut unpruned = Vec::new();
                     for reach in [f64::INFINITY, 1.5 * first] {
                         let scores =
-                            score_chains(&legs, &prompt, k, &prices, cap, reach, usize::MAX)
-                                .unwrap();
+                            score_chains(&tables, k, &prices, cap, reach, usize::MAX).unwrap();
                         let every = walks(&legs, &prompt, k, &prices, cap - 1, reach);
                         for s in 1..cap {
                             let least = every
@@ -442,7 +444,8 @@ mod tests {
             location: vec![1; 4],
             free: 1,
         };
-        assert!(score_chains(&legs, &prompt, 0, &prices, 5, f64::INFINITY, 10).is_none());
+        let tables = FiniteLegs::new(&legs, &prompt, 4).unwrap();
+        assert!(score_chains(&tables, 0, &prices, 5, f64::INFINITY, 10).is_none());
     }
 
     /// A search whose first round runs out of work reports nothing; one where nothing passes up
@@ -496,6 +499,7 @@ mod tests {
             let limit = mission * (1.0 + 1e-9) + 1e-6;
             let legs = LegBounds::new(&s, HeadingIntervals::new(16).unwrap()).unwrap();
             let prompt = PromptLegs::new(&s, &legs).unwrap();
+            let tables = FiniteLegs::new(&legs, &prompt, 15).unwrap();
             let needed: Vec<usize> = (0..15)
                 .map(|j| super::super::walks::members_needed(&s, j).unwrap())
                 .collect();
@@ -505,7 +509,7 @@ mod tests {
             };
             let demand = prices.demand(&needed);
             let scores: Vec<Scores> = (0..5)
-                .map(|k| score_chains(&legs, &prompt, k, &prices, demand, limit, usize::MAX))
+                .map(|k| score_chains(&tables, k, &prices, demand, limit, usize::MAX))
                 .collect::<Option<_>>()
                 .unwrap();
             let passing = passing_time(&scores, demand, limit);
