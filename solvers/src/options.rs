@@ -1,4 +1,4 @@
-//! Solver parameters: typed options structs declared once with [`solver_options!`], which
+//! Solver parameters: typed options structs declared once with [`solver_options!`](crate::solver_options), which
 //! derives serde (defaults for omitted keys, unknown keys rejected), `Default`, and the table of
 //! [`Parameter`]s (name, type, doc) that `uavc solvers`, manifests and result columns read.
 
@@ -94,7 +94,7 @@ impl ParameterError {
     }
 }
 
-/// The table of parameters of an options type (written by [`solver_options!`]).
+/// The table of parameters of an options type (written by [`solver_options!`](crate::solver_options)).
 pub trait Parameters {
     const PARAMETERS: &'static [Parameter];
 }

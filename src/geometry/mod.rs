@@ -17,8 +17,8 @@
 //! ([`dubins_pose_to_pose_length`]), Manathara's θ-based ETA ([`manathara_eta`]) and radius
 //! stretching ([`stretch_to_length`]).
 //!
-//! The module is split by topic: [`two_segment`] (DLP, DSP), [`shortest`] (free-heading
-//! shortest distance, full Dubins), [`manathara`] (the θ-based ETA), [`stretch`] (radius
+//! The module is split by topic: `two_segment` (DLP, DSP), `shortest` (free-heading
+//! shortest distance, full Dubins), `manathara` (the θ-based ETA), `stretch` (radius
 //! stretching); the shared types live here.
 //!
 //! Headings are radians counter-clockwise from +x; lengths are metres.

@@ -125,9 +125,9 @@ pub(super) const COUPLING_TOLERANCE: f64 = 2.0;
 ///   and the outer arc's tangent corner (s1 / cos(w/2) along the middle direction); its
 ///   distances to `to` and to the landing lines bound both terms from below. A piece inside
 ///   another has a pentagon inside the other's, so splitting never lowers a floor. The piece
-///   whose floor is least is split in half, at most [`COUPLING_SPLITS`] times, until that
+///   whose floor is least is split in half, at most `COUPLING_SPLITS` times, until that
 ///   floor reaches `cap` (a cheaper way the leg may be flown, past which the turning floor no
-///   longer matters) or comes within [`COUPLING_TOLERANCE`] of the least floor at a single
+///   longer matters) or comes within `COUPLING_TOLERANCE` of the least floor at a single
 ///   distance (what splitting could reach at best); the least floor over the pieces is
 ///   returned, so the stopping rule only decides how tight it is.
 ///

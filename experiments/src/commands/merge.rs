@@ -16,7 +16,7 @@ pub struct MergeArgs {
     /// Shard output folders of one manifest.
     #[arg(required = true)]
     dirs: Vec<PathBuf>,
-    /// Where to write the merged tables and charts (default: merged/<manifest name>).
+    /// Where to write the merged tables and charts (default: the manifest's name under merged/).
     #[arg(long)]
     out: Option<PathBuf>,
 }

@@ -14,7 +14,7 @@ use uav_coalitions_solvers::Registry;
 pub struct RunArgs {
     /// The manifest (TOML).
     manifest: PathBuf,
-    /// Output folder (default: results/<manifest name>).
+    /// Output folder (default: the manifest's name under results/).
     #[arg(long)]
     out: Option<PathBuf>,
     /// Override the manifest's repetitions.

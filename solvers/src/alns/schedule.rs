@@ -27,7 +27,7 @@
 //! formed afresh on the preview's simulator, after its members' states are copied there from
 //! where they are kept. By induction over the tail every member state a formation reads is bit
 //! for bit the one a full re-simulation would have, and the cost's totals are summed in the same
-//! order as the simulator sums them ([`Totals`]), so the preview's outcome and counts are those
+//! order as the simulator sums them (`Totals`), so the preview's outcome and counts are those
 //! of forming every coalition.
 //!
 //! # Pruning a preview

@@ -6,7 +6,7 @@
 //! requirement)·y_kj that meet every requirement within every capacity; and, for each UAV and
 //! pair of locations it may serve, an order bit. Constraints:
 //!
-//! - a_j ≥ reach_kj · y_kj (the DLP-aware reach of [`super::reach_times`]);
+//! - a_j ≥ reach_kj · y_kj (the DLP-aware reach of `reach_times` in the parent module);
 //! - if k serves both i and j, one follows the other by at least the straight flight:
 //!   a_j ≥ a_i + |ij|/v or a_i ≥ a_j + |ij|/v (big-M on the order bit and the y's);
 //! - T ≥ a_j, and T ≥ min(reach_ki, reach_kj) + |ij|/v when k serves both (a cut the big-M rows
@@ -81,7 +81,7 @@ pub fn binaries(scenario: &Scenario) -> usize {
 }
 
 /// The MILP's optimum, or `None` when it is too large. `upper` is a real mission's time
-/// ([`mission_upper_bound`]). A reach above it, or an infeasible MILP, contradicts the proofs
+/// (`mission_upper_bound` in the parent module). A reach above it, or an infeasible MILP, contradicts the proofs
 /// and is an error.
 pub fn sequencing_bound(
     scenario: &Scenario,
