@@ -33,7 +33,11 @@
 //!   24.8–27.8 ms for the code before in the same session);
 //! - the default lower bound (`dlp-route`) on 20 × 20 (`bound_20x20`) and on 5 × 20
 //!   (`bound_5x20`, where each UAV serves several locations): ≤ 5 s per instance each.
-//!   Measured 2.29–2.51 s and 2.92–3.41 s with the prize walks reading only the finite legs,
+//!   Measured 2.41–2.54 s and 3.12–3.84 s with the prize walks' rounds after the first grown
+//!   only a little past the best so far, up to 16 rounds (at 5 × 20 the work budget binds, so
+//!   the time stays and the rounds grow), against 2.45–2.64 s and 3.37–3.93 s for the code
+//!   before both changes, on the same noisy day; 2.29–2.51 s and 2.92–3.41 s with the prize
+//!   walks reading only the finite legs,
 //!   against 2.45–2.64 s and 3.37–3.93 s for the code before in the same session (a noisy one:
 //!   `bound_transport_20x20`, which it does not touch, read 47 % slower than before); earlier
 //!   2.40–2.74 s and 3.01–3.57 s with the prize walks (a work budget of their own;

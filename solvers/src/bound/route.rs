@@ -97,9 +97,15 @@
 //!   that pass (a location they visit fewer than n_j times rises by one, more often falls by
 //!   one; σ rises where they spend more than 2·(V − M) free legs, falls where less), for at
 //!   most [`PRIZE_ROUNDS`] rounds and [`PRIZE_WORK`] label extensions in all (a round cut short
-//!   is dropped), and the best is kept. The scores are integers, so the test is exact; the
-//!   times are the legs' sums, shaded. It rests on the prompt legs and the budget, so it holds
-//!   where the prompt walks do.
+//!   is dropped), and the best is kept. After the first round the walks are grown only up to
+//!   ρ' = min(ρ, [`PRIZE_NEAR`] × the best so far). That changes nothing where a round passes
+//!   at some t ≤ ρ': a chain's time only grows along it, so every chain up to ρ' and every
+//!   label it extends are those of the reach ρ, each score's least time up to ρ' is too, and
+//!   so are the passing time and the chains at it, which move the prices. Where nothing passes
+//!   up to ρ', T > ρ' by the argument above, so ρ' is a bound, and the round is grown again up
+//!   to ρ for its chains. The scores are integers, so the test is exact; the times are the
+//!   legs' sums, shaded. It rests on the prompt legs and the budget, so it holds where the
+//!   prompt walks do.
 //!
 //! The routes are decided on the legs' values exactly (comparisons, sums and integer flows),
 //! the walks' counts too, and their memberships by the LP, read as infeasible only far above
@@ -117,7 +123,7 @@ mod together;
 mod walks;
 
 pub use cover::MAX_COVER_NODES;
-pub use prizes::{PRIZE_REACH, PRIZE_ROUNDS, PRIZE_WORK};
+pub use prizes::{PRIZE_NEAR, PRIZE_REACH, PRIZE_ROUNDS, PRIZE_WORK};
 pub(crate) use prompt::prompt_bounds;
 pub use prompt::{PromptBounds, FREE_LEG_CAP};
 pub use prompt_routes::{

@@ -10,7 +10,7 @@ use uav_coalitions::reach::shaded;
 use uav_coalitions::SolveError;
 
 /// Price rounds the prize walks try: every round's prices give a bound, the best is kept.
-pub const PRIZE_ROUNDS: usize = 8;
+pub const PRIZE_ROUNDS: usize = 16;
 
 /// Label extensions the prize walks make in all, over every round and UAV: a round costs about
 /// the UAVs times the levels its scores reach times (M · S)², S the heading states, and the
@@ -19,6 +19,12 @@ pub const PRIZE_ROUNDS: usize = 8;
 /// (which the labelling skips without reading), so the budget, and with it the bound, does not
 /// depend on how the tables are held.
 pub const PRIZE_WORK: usize = 800_000_000;
+
+/// How far above the best passing time so far the prize walks grow their chains after the first
+/// round (a multiple of it): the least passing times of the rounds after the first stay within
+/// a few per cent of each other, and the chains past the passing time are most of a round's
+/// labels.
+pub const PRIZE_NEAR: f64 = 1.1;
 
 /// How far above the bound it starts from (the prompt walks) the prize walks look: their chains
 /// are grown up to this multiple of it, and where none of them passes below it, it is the
@@ -232,17 +238,33 @@ pub(super) fn prize_walks(
     start: f64,
     limit: f64,
 ) -> Result<Option<f64>, SolveError> {
-    prize_walks_within(legs, prompt, uavs, members, (start, limit), PRIZE_WORK)
+    let within = Within {
+        budget: PRIZE_WORK,
+        near: PRIZE_NEAR,
+    };
+    prize_walks_within(legs, prompt, uavs, members, (start, limit), within)
 }
 
-/// [`prize_walks`] within `budget` label extensions; `(start, limit)` as there.
+/// How far the prize walks go: `budget` label extensions in all, and after the first round
+/// chains up to `near` times the best passing time so far.
+#[derive(Debug, Clone, Copy)]
+struct Within {
+    budget: usize,
+    near: f64,
+}
+
+/// [`prize_walks`] within `budget` label extensions, growing chains up to `near` times the best
+/// so far after the first round; `(start, limit)` as there.
 fn prize_walks_within(
     legs: &LegBounds,
     prompt: &PromptLegs,
     uavs: usize,
     members: &[usize],
     (start, limit): (f64, f64),
-    budget: usize,
+    Within {
+        budget,
+        near: near_factor,
+    }: Within,
 ) -> Result<Option<f64>, SolveError> {
     let (m, n) = (members.len(), legs.states());
     let reach = (start * PRIZE_REACH).min(limit);
@@ -264,17 +286,37 @@ fn prize_walks_within(
         if (demand + 1) * m * n * 2 >= NONE as usize {
             break;
         }
-        let Some(scores) = (0..uavs)
-            .map(|k| {
-                let scores = score_chains(&tables, k, &prices, demand, reach, budget - work)?;
-                work += scores.work;
-                Some(scores)
-            })
-            .collect::<Option<Vec<Scores>>>()
-        else {
+        let mut grow = |reach: f64| {
+            (0..uavs)
+                .map(|k| {
+                    let scores = score_chains(&tables, k, &prices, demand, reach, budget - work)?;
+                    work += scores.work;
+                    Some(scores)
+                })
+                .collect::<Option<Vec<Scores>>>()
+        };
+        // After the first round the chains are grown only a little past the best passing time
+        // so far: where the round passes below that, its passing time and chains are those of
+        // the full reach (parent module docs); where nothing does, every mission ends after it,
+        // and the round is grown again to the full reach for its chains.
+        let near = if best.is_finite() {
+            (best * near_factor).min(reach)
+        } else {
+            reach
+        };
+        let Some(mut scores) = grow(near) else {
             break;
         };
-        let Some(passing) = passing_time(&scores, demand, reach) else {
+        let mut passing = passing_time(&scores, demand, near);
+        if passing.is_none() && near < reach {
+            best = best.max(near);
+            let Some(full) = grow(reach) else {
+                break;
+            };
+            scores = full;
+            passing = passing_time(&scores, demand, reach);
+        }
+        let Some(passing) = passing else {
             if reach >= limit {
                 // A real mission's own chains pass at its time.
                 return Err(contradiction(format!(
@@ -463,7 +505,11 @@ mod tests {
             .walks
             .unwrap();
         let within = |limit: f64, budget: usize| {
-            prize_walks_within(&legs, &prompt, 3, &needed, (start, limit), budget)
+            let within = Within {
+                budget,
+                near: PRIZE_NEAR,
+            };
+            prize_walks_within(&legs, &prompt, 3, &needed, (start, limit), within)
         };
         assert_eq!(within(f64::INFINITY, 10).unwrap(), None);
         let mission = Ptcfa
@@ -475,6 +521,93 @@ mod tests {
         // No chain arrives within a microsecond, so a "mission" that short contradicts them.
         let err = within(1e-6, PRIZE_WORK).unwrap_err().to_string();
         assert!(err.contains("no prize walks pass"), "{err}");
+    }
+
+    /// A reach the round passes below gives the full reach's passing time and chains, which
+    /// move the prices; one just below the passing time lets nothing pass.
+    #[test]
+    fn a_nearer_reach_that_passes_changes_nothing_the_prices_read() {
+        let settings = GeneratorSettings {
+            capacity_max: Some(7),
+            ..GeneratorSettings::new(4, 10).unwrap()
+        };
+        let mut compared = 0;
+        for seed in [1, 2, 3] {
+            let s = generate(&settings, seed).unwrap();
+            let legs = LegBounds::new(&s, HeadingIntervals::new(16).unwrap()).unwrap();
+            let prompt = PromptLegs::new(&s, &legs).unwrap();
+            let tables = FiniteLegs::new(&legs, &prompt, 10).unwrap();
+            let needed: Vec<usize> = (0..10)
+                .map(|j| super::super::walks::members_needed(&s, j).unwrap())
+                .collect();
+            for (location, free) in [(3, 2), (4, 3), (2, 5)] {
+                let prices = Prices {
+                    location: (0..10).map(|j| location + j % 3).collect(),
+                    free,
+                };
+                let demand = prices.demand(&needed);
+                let grow = |reach: f64| -> Vec<Scores> {
+                    (0..4)
+                        .map(|k| score_chains(&tables, k, &prices, demand, reach, usize::MAX))
+                        .collect::<Option<_>>()
+                        .unwrap()
+                };
+                let full = grow(f64::INFINITY);
+                let passing = passing_time(&full, demand, f64::INFINITY).unwrap();
+                for near in [passing, passing * (1.0 + 1e-9), passing * 1.05] {
+                    let nearer = grow(near);
+                    assert_eq!(passing_time(&nearer, demand, near), Some(passing));
+                    for (a, b) in full.iter().zip(&nearer) {
+                        assert_eq!(a.chain(passing), b.chain(passing), "seed {seed}");
+                        assert_eq!(a.within(passing), b.within(passing), "seed {seed}");
+                    }
+                    compared += 1;
+                }
+                let below = passing.next_down();
+                assert_eq!(passing_time(&grow(below), demand, below), None);
+            }
+        }
+        assert_eq!(compared, 27);
+    }
+
+    /// Growing each round after the first only up to the best so far (so that every round
+    /// passing above it is grown again to the full reach) gives the value of growing every round
+    /// to the full reach, and the default factor no less, where the work does not run out.
+    #[test]
+    fn a_round_grown_again_gives_the_full_reachs_value() {
+        let settings = GeneratorSettings {
+            capacity_max: Some(7),
+            ..GeneratorSettings::new(3, 8).unwrap()
+        };
+        let mut raised = 0;
+        for seed in 1..=4 {
+            let s = generate(&settings, seed).unwrap();
+            let legs = LegBounds::new(&s, HeadingIntervals::new(8).unwrap()).unwrap();
+            let prompt = PromptLegs::new(&s, &legs).unwrap();
+            let needed: Vec<usize> = (0..8)
+                .map(|j| super::super::walks::members_needed(&s, j).unwrap())
+                .collect();
+            let start = super::super::prompt_bounds(&s, &legs, &prompt, f64::INFINITY)
+                .unwrap()
+                .walks
+                .unwrap();
+            let value = |near: f64| {
+                let within = Within {
+                    budget: usize::MAX,
+                    near,
+                };
+                prize_walks_within(&legs, &prompt, 3, &needed, (start, f64::INFINITY), within)
+                    .unwrap()
+                    .unwrap()
+            };
+            let full = value(f64::INFINITY);
+            assert_eq!(value(1.0), full, "seed {seed}");
+            assert_eq!(value(PRIZE_NEAR), full, "seed {seed}");
+            raised += usize::from(full > shaded(start));
+        }
+        // The prices must move the value above the prompt walks somewhere, or no round after
+        // the first was compared.
+        assert!(raised >= 1, "{raised}");
     }
 
     /// Where few UAVs serve many locations the prices raise the prompt walks' bound, and it stays
