@@ -34,12 +34,11 @@
 //! - the default lower bound (`dlp-route`) on 20 × 20 (`bound_20x20`) and on 5 × 20
 //!   (`bound_5x20`, where each UAV serves several locations): ≤ 5 s per instance each.
 //!   Measured 2.41–2.54 s and 3.12–3.84 s with the prize walks' rounds after the first grown
-//!   only a little past the best so far, up to 16 rounds (at 5 × 20 the work budget binds, so
-//!   the time stays and the rounds grow), against 2.45–2.64 s and 3.37–3.93 s for the code
-//!   before both changes, on the same noisy day; 2.29–2.51 s and 2.92–3.41 s with the prize
-//!   walks reading only the finite legs,
-//!   against 2.45–2.64 s and 3.37–3.93 s for the code before in the same session (a noisy one:
-//!   `bound_transport_20x20`, which it does not touch, read 47 % slower than before); earlier
+//!   only a little past the best so far, up to 16 rounds (at 5 × 20 the work budget binds: the
+//!   rounds grow, the time does not); 2.29–2.51 s and 2.92–3.41 s in an earlier run of the same
+//!   session with only the finite legs read; 2.45–2.64 s and 3.37–3.93 s for the code before
+//!   both, in that session (a noisy one: `bound_transport_20x20`, which neither touches, read
+//!   47 % slower than before); earlier
 //!   2.40–2.74 s and 3.01–3.57 s with the prize walks (a work budget of their own;
 //!   the first version, with 1.5 times the reach and 1.2·10⁹ extensions, took 3.94–4.32 s at
 //!   5 × 20, 2.33–2.36 s at 20 × 20); 2.12–2.26 s and 1.91–2.06 s with the couplings' parts

@@ -1,7 +1,7 @@
 //! # uav-coalitions-solvers
 //!
-//! The coalition-formation solvers of uav-coalitions, each a [`Solver`](uav_coalitions::Solver) measured by the one
-//! mission engine of the core crate:
+//! The coalition-formation solvers of uav-coalitions, each a
+//! [`Solver`](uav_coalitions::Solver) measured by the one mission engine of the core crate:
 //!
 //! - [`Ptcfa`] (paper §3.1) and [`Ocfa`] (§3.2, its second part an exact MILP in good_lp) —
 //!   online rules ([`PtcfaRule`], [`OcfaRule`]) that decide at every event;
@@ -15,9 +15,9 @@
 //! - [`registry`]: the [`Registry`] of [`SolverDescriptor`]s, the one list of solvers, with
 //!   their typed options ([`options`], declared with [`solver_options!`]).
 //!
-//! A new solver is one module that implements [`Solver`](uav_coalitions::Solver) and declares a `descriptor()`, plus
-//! its name in the `builtin_solvers!` line of this file (or [`Registry::register`] from a
-//! user's own crate).
+//! A new solver is one module that implements [`Solver`](uav_coalitions::Solver) and declares
+//! a `descriptor()`, plus its name in the `builtin_solvers!` line of this file (or
+//! [`Registry::register`] from a user's own crate).
 //!
 //! ```
 //! use uav_coalitions::{generate, GeneratorSettings, Objective, SolveContext, Status};

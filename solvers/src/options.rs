@@ -1,6 +1,7 @@
-//! Solver parameters: typed options structs declared once with [`solver_options!`](crate::solver_options), which
-//! derives serde (defaults for omitted keys, unknown keys rejected), `Default`, and the table of
-//! [`Parameter`]s (name, type, doc) that `uavc solvers`, manifests and result columns read.
+//! Solver parameters: typed options structs declared once with
+//! [`solver_options!`](crate::solver_options), which derives serde (defaults for omitted keys,
+//! unknown keys rejected), `Default`, and the table of [`Parameter`]s (name, type, doc) that
+//! `uavc solvers`, manifests and result columns read.
 
 use serde::{de::DeserializeOwned, Serialize};
 use std::fmt::Debug;
@@ -94,7 +95,8 @@ impl ParameterError {
     }
 }
 
-/// The table of parameters of an options type (written by [`solver_options!`](crate::solver_options)).
+/// The table of parameters of an options type (written by
+/// [`solver_options!`](crate::solver_options)).
 pub trait Parameters {
     const PARAMETERS: &'static [Parameter];
 }

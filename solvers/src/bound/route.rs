@@ -102,10 +102,12 @@
 //!   at some t ≤ ρ': a chain's time only grows along it, so every chain up to ρ' and every
 //!   label it extends are those of the reach ρ, each score's least time up to ρ' is too, and
 //!   so are the passing time and the chains at it, which move the prices. Where nothing passes
-//!   up to ρ', T > ρ' by the argument above, so ρ' is a bound, and the round is grown again up
-//!   to ρ for its chains. The scores are integers, so the test is exact; the times are the
-//!   legs' sums, shaded. It rests on the prompt legs and the budget, so it holds where the
-//!   prompt walks do.
+//!   up to ρ', T > ρ' by the argument above, so ρ' is a bound (kept even if the rest of the
+//!   round is cut short), and the round is grown again up to ρ for its chains, charged as that
+//!   growth alone: its labels include the first try's, so no round costs more work than at the
+//!   reach ρ, and every round that growing each to ρ would finish within the budget finishes.
+//!   The scores are integers, so the test is exact; the times are the legs' sums, shaded. It
+//!   rests on the prompt legs and the budget, so it holds where the prompt walks do.
 //!
 //! The routes are decided on the legs' values exactly (comparisons, sums and integer flows),
 //! the walks' counts too, and their memberships by the LP, read as infeasible only far above

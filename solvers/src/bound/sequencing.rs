@@ -81,8 +81,8 @@ pub fn binaries(scenario: &Scenario) -> usize {
 }
 
 /// The MILP's optimum, or `None` when it is too large. `upper` is a real mission's time
-/// (`mission_upper_bound` in the parent module). A reach above it, or an infeasible MILP, contradicts the proofs
-/// and is an error.
+/// (`mission_upper_bound` in the parent module). A reach above it, or an infeasible MILP,
+/// contradicts the proofs and is an error.
 pub fn sequencing_bound(
     scenario: &Scenario,
     reach: &[Vec<f64>],

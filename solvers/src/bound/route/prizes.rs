@@ -226,7 +226,9 @@ fn passing_time(scores: &[Scores], demand: usize, reach: f64) -> Option<f64> {
 /// The prize walks' bound (parent module docs): over at most [`PRIZE_ROUNDS`] rounds of
 /// prices, within [`PRIZE_WORK`] label extensions in all (a round cut short proves nothing and
 /// ends the search), moved by the subgradient of the chains that pass, the largest least
-/// passing time, or the reach `start`·[`PRIZE_REACH`] where nothing passes up to it;
+/// passing time, or a round's nearer reach (after the first, [`PRIZE_NEAR`] times the best so
+/// far) where nothing passes up to it, or the reach `start`·[`PRIZE_REACH`] where nothing
+/// passes up to that;
 /// `members[j]` the fewest members location j needs. Nothing passing up to `limit`, a real
 /// mission's time, is a contradiction (an error). `None` where no round finished, or where
 /// there is nothing to price (no locations, no positive reach).
@@ -242,7 +244,7 @@ pub(super) fn prize_walks(
         budget: PRIZE_WORK,
         near: PRIZE_NEAR,
     };
-    prize_walks_within(legs, prompt, uavs, members, (start, limit), within)
+    Ok(prize_walks_within(legs, prompt, uavs, members, (start, limit), within)?.value)
 }
 
 /// How far the prize walks go: `budget` label extensions in all, and after the first round
@@ -251,6 +253,29 @@ pub(super) fn prize_walks(
 struct Within {
     budget: usize,
     near: f64,
+}
+
+/// One round of the prize walks' search, as it went.
+#[derive(Debug, Clone, PartialEq)]
+struct Round {
+    prices: Prices,
+    /// How far its chains were grown first.
+    near: f64,
+    /// Nothing passed up to `near`, so it was grown again to the full reach.
+    grown_again: bool,
+    /// The least passing time.
+    passing: f64,
+    /// Label extensions charged before and after it.
+    work: (usize, usize),
+}
+
+/// What the prize walks' search found: its value and its rounds.
+#[derive(Debug)]
+struct Search {
+    value: Option<f64>,
+    /// Read by the tests, which compare searches round by round.
+    #[cfg_attr(not(test), allow(dead_code))]
+    rounds: Vec<Round>,
 }
 
 /// [`prize_walks`] within `budget` label extensions, growing chains up to `near` times the best
@@ -265,15 +290,22 @@ fn prize_walks_within(
         budget,
         near: near_factor,
     }: Within,
-) -> Result<Option<f64>, SolveError> {
+) -> Result<Search, SolveError> {
     let (m, n) = (members.len(), legs.states());
     let reach = (start * PRIZE_REACH).min(limit);
+    let mut rounds = Vec::new();
     if !(reach.is_finite() && reach > 0.0) || m == 0 {
-        return Ok(None);
+        return Ok(Search {
+            value: None,
+            rounds,
+        });
     }
     // Stops and states are held as u16.
     let Some(tables) = FiniteLegs::new(legs, prompt, m) else {
-        return Ok(None);
+        return Ok(Search {
+            value: None,
+            rounds,
+        });
     };
     let mut prices = Prices {
         location: vec![3; m],
@@ -286,11 +318,12 @@ fn prize_walks_within(
         if (demand + 1) * m * n * 2 >= NONE as usize {
             break;
         }
-        let mut grow = |reach: f64| {
+        let before = work;
+        let grow = |reach: f64, work: &mut usize| {
             (0..uavs)
                 .map(|k| {
-                    let scores = score_chains(&tables, k, &prices, demand, reach, budget - work)?;
-                    work += scores.work;
+                    let scores = score_chains(&tables, k, &prices, demand, reach, budget - *work)?;
+                    *work += scores.work;
                     Some(scores)
                 })
                 .collect::<Option<Vec<Scores>>>()
@@ -298,19 +331,23 @@ fn prize_walks_within(
         // After the first round the chains are grown only a little past the best passing time
         // so far: where the round passes below that, its passing time and chains are those of
         // the full reach (parent module docs); where nothing does, every mission ends after it,
-        // and the round is grown again to the full reach for its chains.
+        // and the round is grown again to the full reach for its chains, charged as that alone
+        // (its labels include the first try's), so that no round costs more than at the full
+        // reach.
         let near = if best.is_finite() {
             (best * near_factor).min(reach)
         } else {
             reach
         };
-        let Some(mut scores) = grow(near) else {
+        let Some(mut scores) = grow(near, &mut work) else {
             break;
         };
         let mut passing = passing_time(&scores, demand, near);
-        if passing.is_none() && near < reach {
+        let grown_again = passing.is_none() && near < reach;
+        if grown_again {
             best = best.max(near);
-            let Some(full) = grow(reach) else {
+            work = before;
+            let Some(full) = grow(reach, &mut work) else {
                 break;
             };
             scores = full;
@@ -324,9 +361,19 @@ fn prize_walks_within(
                 )));
             }
             // Nothing passes up to the reach, so every mission ends after it.
-            return Ok(Some(shaded(reach)));
+            return Ok(Search {
+                value: Some(shaded(reach)),
+                rounds,
+            });
         };
         best = best.max(passing);
+        rounds.push(Round {
+            prices: prices.clone(),
+            near,
+            grown_again,
+            passing,
+            work: (before, work),
+        });
         // The chains that pass at the least passing time: raise the prices of the locations
         // they leave short of members, lower those they visit more often than needed, and move
         // the free legs' price up where they spend more than the budget 2·(V − M), down where
@@ -355,7 +402,10 @@ fn prize_walks_within(
         }
         prices = next;
     }
-    Ok(best.is_finite().then(|| shaded(best)))
+    Ok(Search {
+        value: best.is_finite().then(|| shaded(best)),
+        rounds,
+    })
 }
 
 #[cfg(test)]
@@ -510,6 +560,7 @@ mod tests {
                 near: PRIZE_NEAR,
             };
             prize_walks_within(&legs, &prompt, 3, &needed, (start, limit), within)
+                .map(|search| search.value)
         };
         assert_eq!(within(f64::INFINITY, 10).unwrap(), None);
         let mission = Ptcfa
@@ -571,15 +622,16 @@ mod tests {
     }
 
     /// Growing each round after the first only up to the best so far (so that every round
-    /// passing above it is grown again to the full reach) gives the value of growing every round
-    /// to the full reach, and the default factor no less, where the work does not run out.
+    /// passing above it is grown again to the full reach) or up to the default factor takes the
+    /// rounds of growing every round to the full reach, price for price and passing time for
+    /// passing time, and at most their work; both ways of growing a round occur.
     #[test]
-    fn a_round_grown_again_gives_the_full_reachs_value() {
+    fn a_round_grown_again_takes_the_full_reachs_rounds() {
         let settings = GeneratorSettings {
             capacity_max: Some(7),
             ..GeneratorSettings::new(3, 8).unwrap()
         };
-        let mut raised = 0;
+        let (mut again, mut near_enough) = (0, 0);
         for seed in 1..=4 {
             let s = generate(&settings, seed).unwrap();
             let legs = LegBounds::new(&s, HeadingIntervals::new(8).unwrap()).unwrap();
@@ -591,23 +643,92 @@ mod tests {
                 .unwrap()
                 .walks
                 .unwrap();
-            let value = |near: f64| {
+            let search = |near: f64, budget: usize| {
+                let within = Within { budget, near };
+                prize_walks_within(&legs, &prompt, 3, &needed, (start, f64::INFINITY), within)
+                    .unwrap()
+            };
+            let full = search(f64::INFINITY, usize::MAX);
+            assert!(full.rounds.len() >= 2, "seed {seed}: {:?}", full.rounds);
+            for factor in [1.0, PRIZE_NEAR] {
+                let nearer = search(factor, usize::MAX);
+                assert_eq!(nearer.value, full.value, "seed {seed} × {factor}");
+                assert_eq!(
+                    nearer.rounds.len(),
+                    full.rounds.len(),
+                    "seed {seed} × {factor}"
+                );
+                for (a, b) in full.rounds.iter().zip(&nearer.rounds) {
+                    assert_eq!(
+                        (&a.prices, a.passing),
+                        (&b.prices, b.passing),
+                        "seed {seed}"
+                    );
+                    assert!(b.work.1 - b.work.0 <= a.work.1 - a.work.0, "seed {seed}");
+                }
+                for round in &nearer.rounds[1..] {
+                    again += usize::from(round.grown_again);
+                    near_enough +=
+                        usize::from(!round.grown_again && round.near < full.rounds[0].near);
+                }
+            }
+        }
+        assert!(again >= 1 && near_enough >= 1, "{again} {near_enough}");
+    }
+
+    /// A round grown again that runs out of work keeps its nearer reach, which nothing passed
+    /// below, as the bound: above every round before it, below the full search's value.
+    #[test]
+    fn a_round_cut_short_when_grown_again_keeps_its_nearer_reach() {
+        let settings = GeneratorSettings {
+            capacity_max: Some(7),
+            ..GeneratorSettings::new(3, 8).unwrap()
+        };
+        let mut cut = 0;
+        for seed in 1..=4 {
+            let s = generate(&settings, seed).unwrap();
+            let legs = LegBounds::new(&s, HeadingIntervals::new(8).unwrap()).unwrap();
+            let prompt = PromptLegs::new(&s, &legs).unwrap();
+            let needed: Vec<usize> = (0..8)
+                .map(|j| super::super::walks::members_needed(&s, j).unwrap())
+                .collect();
+            let start = super::super::prompt_bounds(&s, &legs, &prompt, f64::INFINITY)
+                .unwrap()
+                .walks
+                .unwrap();
+            let search = |budget: usize| {
+                // A hair above the best so far: nearly every round that passes above it is
+                // grown again, and its nearer reach is above every round before it.
                 let within = Within {
-                    budget: usize::MAX,
-                    near,
+                    budget,
+                    near: 1.0 + 1e-6,
                 };
                 prize_walks_within(&legs, &prompt, 3, &needed, (start, f64::INFINITY), within)
                     .unwrap()
-                    .unwrap()
             };
-            let full = value(f64::INFINITY);
-            assert_eq!(value(1.0), full, "seed {seed}");
-            assert_eq!(value(PRIZE_NEAR), full, "seed {seed}");
-            raised += usize::from(full > shaded(start));
+            let whole = search(usize::MAX);
+            let Some((index, round)) =
+                (whole.rounds.iter().enumerate()).find(|(_, round)| round.grown_again)
+            else {
+                continue;
+            };
+            // Work for every round before it, and one extension short of its full growth.
+            let short = search(round.work.1 - 1);
+            let before = whole.rounds[..index]
+                .iter()
+                .map(|r| r.passing)
+                .fold(f64::NEG_INFINITY, f64::max);
+            assert_eq!(short.rounds, whole.rounds[..index], "seed {seed}");
+            assert_eq!(
+                short.value,
+                Some(shaded(before.max(round.near))),
+                "seed {seed}"
+            );
+            assert!(round.near > before, "seed {seed}");
+            assert!(short.value <= whole.value, "seed {seed}");
+            cut += 1;
         }
-        // The prices must move the value above the prompt walks somewhere, or no round after
-        // the first was compared.
-        assert!(raised >= 1, "{raised}");
+        assert!(cut >= 1, "{cut}");
     }
 
     /// Where few UAVs serve many locations the prices raise the prompt walks' bound, and it stays
