@@ -5,7 +5,6 @@
 use super::finite_legs::FiniteLegs;
 use crate::bound::contradiction;
 use std::cmp::Ordering;
-use uav_coalitions::legs::{LegBounds, PromptLegs};
 use uav_coalitions::reach::shaded;
 use uav_coalitions::SolveError;
 
@@ -233,8 +232,7 @@ fn passing_time(scores: &[Scores], demand: usize, reach: f64) -> Option<f64> {
 /// mission's time, is a contradiction (an error). `None` where no round finished, or where
 /// there is nothing to price (no locations, no positive reach).
 pub(super) fn prize_walks(
-    legs: &LegBounds,
-    prompt: &PromptLegs,
+    tables: &FiniteLegs,
     uavs: usize,
     members: &[usize],
     start: f64,
@@ -244,7 +242,7 @@ pub(super) fn prize_walks(
         budget: PRIZE_WORK,
         near: PRIZE_NEAR,
     };
-    Ok(prize_walks_within(legs, prompt, uavs, members, (start, limit), within)?.value)
+    Ok(prize_walks_within(tables, uavs, members, (start, limit), within)?.value)
 }
 
 /// How far the prize walks go: `budget` label extensions in all, and after the first round
@@ -281,8 +279,7 @@ struct Search {
 /// [`prize_walks`] within `budget` label extensions, growing chains up to `near` times the best
 /// so far after the first round; `(start, limit)` as there.
 fn prize_walks_within(
-    legs: &LegBounds,
-    prompt: &PromptLegs,
+    tables: &FiniteLegs,
     uavs: usize,
     members: &[usize],
     (start, limit): (f64, f64),
@@ -291,7 +288,7 @@ fn prize_walks_within(
         near: near_factor,
     }: Within,
 ) -> Result<Search, SolveError> {
-    let (m, n) = (members.len(), legs.states());
+    let (m, n) = (members.len(), tables.legs.states());
     let reach = (start * PRIZE_REACH).min(limit);
     let mut rounds = Vec::new();
     if !(reach.is_finite() && reach > 0.0) || m == 0 {
@@ -300,13 +297,6 @@ fn prize_walks_within(
             rounds,
         });
     }
-    // Stops and states are held as u16.
-    let Some(tables) = FiniteLegs::new(legs, prompt, m) else {
-        return Ok(Search {
-            value: None,
-            rounds,
-        });
-    };
     let mut prices = Prices {
         location: vec![3; m],
         free: 2,
@@ -322,7 +312,7 @@ fn prize_walks_within(
         let grow = |reach: f64, work: &mut usize| {
             (0..uavs)
                 .map(|k| {
-                    let scores = score_chains(&tables, k, &prices, demand, reach, budget - *work)?;
+                    let scores = score_chains(tables, k, &prices, demand, reach, budget - *work)?;
                     *work += scores.work;
                     Some(scores)
                 })

@@ -3,6 +3,7 @@
 //! prompt routes ([`super::prompt_routes`]) and the prize walks ([`super::prizes`]); the
 //! argument is in the parent module's docs.
 
+use super::finite_legs::FiniteLegs;
 use super::prizes::prize_walks;
 use super::prompt_routes::prompt_routes;
 use super::walks::{members_needed, not_from, offer};
@@ -27,13 +28,8 @@ pub struct PromptBounds {
 
 /// UAV k's least chains of q arrivals with f free legs (f saturating at [`FREE_LEG_CAP`]),
 /// `[f][q − 1]`, grown while at or below `limit` (as [`super::walks::walk_times`]).
-fn prompt_walk_times(
-    legs: &LegBounds,
-    prompt: &PromptLegs,
-    k: usize,
-    m: usize,
-    limit: f64,
-) -> Vec<Vec<f64>> {
+fn prompt_walk_times(tables: &FiniteLegs, k: usize, m: usize, limit: f64) -> Vec<Vec<f64>> {
+    let (legs, prompt) = (tables.legs, tables.prompt);
     let n = legs.states();
     let cap = FREE_LEG_CAP;
     let width = m * n;
@@ -69,16 +65,15 @@ fn prompt_walk_times(
                 if !value.is_finite() || value > limit {
                     continue;
                 }
-                let (promptly, waiting) =
-                    (prompt.leg_times(a, from, b), legs.leg_times(a, from, b));
-                debug_assert!(promptly.len() == n && waiting.len() == n);
-                let (kept, spent) = (f * width + b * n, free * width + b * n);
-                for (to, (&prompt_leg, &waiting_leg)) in promptly.iter().zip(waiting).enumerate() {
-                    // No prompt leg lands there: +∞ is never below a chain.
-                    if prompt_leg != f64::INFINITY {
-                        offer(&mut next[kept + to], value + prompt_leg, a);
+                // The prompt legs keep the free legs' count, the others spend one; only the
+                // states a leg lands in (+∞ is never below a chain), each cell offered one leg
+                // of each kind, the prompt one first.
+                for (cells, free_leg) in [(f * width + b * n, false), (free * width + b * n, true)]
+                {
+                    let (states, times) = tables.from(a, from, b, free_leg);
+                    for (&to, &leg) in states.iter().zip(times) {
+                        offer(&mut next[cells + usize::from(to)], value + leg, a);
                     }
-                    offer(&mut next[spent + to], value + waiting_leg, a);
                 }
             }
         }
@@ -151,9 +146,17 @@ pub(crate) fn prompt_bounds(
             prizes: None,
         });
     };
+    // Stops and states are held as u16 (far above the locations the walks run for).
+    let Some(tables) = FiniteLegs::new(legs, prompt, m) else {
+        return Ok(PromptBounds {
+            walks: None,
+            routes: None,
+            prizes: None,
+        });
+    };
     let members: usize = needed.iter().sum();
     let walks: Vec<Vec<Vec<f64>>> = (0..scenario.uavs.len())
-        .map(|k| prompt_walk_times(legs, prompt, k, m, limit))
+        .map(|k| prompt_walk_times(&tables, k, m, limit))
         .collect();
     let mut candidates: Vec<f64> = walks
         .iter()
@@ -200,7 +203,7 @@ pub(crate) fn prompt_bounds(
         )));
     }
     let prizes = match walk {
-        Some(start) => prize_walks(legs, prompt, scenario.uavs.len(), &needed, start, limit)?,
+        Some(start) => prize_walks(&tables, scenario.uavs.len(), &needed, start, limit)?,
         None => None,
     };
     if let Some(value) = prizes.filter(|&v| v > limit) {

@@ -3,8 +3,8 @@
 
 use super::*;
 use crate::{Alns, Ptcfa};
-use uav_coalitions::legs::HeadingIntervals;
-use uav_coalitions::{generate, GeneratorSettings, Objective, SolveContext, Solver};
+use uav_coalitions::legs::{HeadingIntervals, LegBounds, PromptLegs};
+use uav_coalitions::{generate, GeneratorSettings, Objective, Scenario, SolveContext, Solver};
 
 /// Every walk of at most `arrivals` arrivals without an immediate return, over every
 /// heading state and every choice of prompt or free leg, extending only walks at most
@@ -133,23 +133,13 @@ fn score_chains_match_every_walk() {
 /// to a real mission's time reports a contradiction, not a bound.
 #[test]
 fn a_cut_round_proves_nothing_and_nothing_passing_under_a_mission_is_an_error() {
-    let s = generate(&GeneratorSettings::new(3, 5).unwrap(), 4).unwrap();
-    let legs = LegBounds::new(&s, HeadingIntervals::new(16).unwrap()).unwrap();
-    let prompt = PromptLegs::new(&s, &legs).unwrap();
-    let needed: Vec<usize> = (0..5)
-        .map(|j| super::super::walks::members_needed(&s, j).unwrap())
-        .collect();
-    let start = super::super::prompt_bounds(&s, &legs, &prompt, f64::INFINITY)
-        .unwrap()
-        .walks
-        .unwrap();
+    let (s, search) = prize_search(&GeneratorSettings::new(3, 5).unwrap(), 4, 16);
     let within = |limit: f64, budget: usize| {
         let within = Within {
             budget,
             near: PRIZE_NEAR,
         };
-        prize_walks_within(&legs, &prompt, 3, &needed, (start, limit), within)
-            .map(|search| search.value)
+        search(limit, within).map(|search| search.value)
     };
     assert_eq!(within(f64::INFINITY, 10).unwrap(), None);
     let mission = Ptcfa
@@ -210,27 +200,41 @@ fn a_nearer_reach_that_passes_changes_nothing_the_prices_read() {
     assert_eq!(compared, 27);
 }
 
-/// The prize walks' searches on one 3-UAV × 8-location instance (8 heading intervals), by
-/// the factor of their nearer reach and their work budget, from the prompt walks' value.
-fn searches(seed: u64) -> impl Fn(f64, usize) -> Search {
-    let settings = GeneratorSettings {
-        capacity_max: Some(7),
-        ..GeneratorSettings::new(3, 8).unwrap()
-    };
-    let s = generate(&settings, seed).unwrap();
-    let legs = LegBounds::new(&s, HeadingIntervals::new(8).unwrap()).unwrap();
+/// The prize walks' search on one generated instance with `intervals` heading intervals, by
+/// its limit (a real mission's time) and how far it goes, from the prompt walks' value; the
+/// scenario beside it.
+fn prize_search(
+    settings: &GeneratorSettings,
+    seed: u64,
+    intervals: usize,
+) -> (Scenario, impl Fn(f64, Within) -> Result<Search, SolveError>) {
+    let s = generate(settings, seed).unwrap();
+    let legs = LegBounds::new(&s, HeadingIntervals::new(intervals).unwrap()).unwrap();
     let prompt = PromptLegs::new(&s, &legs).unwrap();
-    let needed: Vec<usize> = (0..8)
+    let (uavs, m) = (s.uavs.len(), s.locations.len());
+    let needed: Vec<usize> = (0..m)
         .map(|j| super::super::walks::members_needed(&s, j).unwrap())
         .collect();
     let start = super::super::prompt_bounds(&s, &legs, &prompt, f64::INFINITY)
         .unwrap()
         .walks
         .unwrap();
-    move |near, budget| {
-        let within = Within { budget, near };
-        prize_walks_within(&legs, &prompt, 3, &needed, (start, f64::INFINITY), within).unwrap()
-    }
+    let search = move |limit, within| {
+        let tables = FiniteLegs::new(&legs, &prompt, m).unwrap();
+        prize_walks_within(&tables, uavs, &needed, (start, limit), within)
+    };
+    (s, search)
+}
+
+/// The prize walks' searches on one 3-UAV × 8-location instance (8 heading intervals), by
+/// the factor of their nearer reach and their work budget.
+fn searches(seed: u64) -> impl Fn(f64, usize) -> Search {
+    let settings = GeneratorSettings {
+        capacity_max: Some(7),
+        ..GeneratorSettings::new(3, 8).unwrap()
+    };
+    let (_, search) = prize_search(&settings, seed, 8);
+    move |near, budget| search(f64::INFINITY, Within { budget, near }).unwrap()
 }
 
 /// Growing each round after the first only up to the best so far (so that every round
