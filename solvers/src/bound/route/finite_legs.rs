@@ -1,11 +1,11 @@
-//! The finite entries of the leg tables the prize walks extend chains along
-//! ([`FiniteLegs`]): most arrival states of a leg are out of its reach (+∞), above all the
-//! exact-bearing states of every location but the one it comes from, so the labelling reads
-//! only the states a leg lands in, in the tables' own order.
+//! The finite entries of the leg tables the prompt walks and the prize walks extend chains
+//! along ([`FiniteLegs`]): most arrival states of a leg are out of its reach (+∞), above all
+//! the exact-bearing states of every location but the one it comes from, so both labellings
+//! read only the states a leg lands in, in the tables' own order.
 
 use uav_coalitions::legs::{LegBounds, PromptLegs};
 
-/// The leg tables of a [`LegBounds`] and its [`PromptLegs`], both read by the labelling, with
+/// The leg tables of a [`LegBounds`] and its [`PromptLegs`], both read by the labellings, with
 /// the finite legs of each run (from location, from state, to location, prompt or free) kept
 /// apart: their arrival states in increasing order and their times.
 pub(super) struct FiniteLegs<'a> {
