@@ -122,6 +122,7 @@ pub use sides::{
 pub use table::LegBounds;
 
 use crate::flight::SearchRule;
+use crate::geometry::Wrap;
 use crate::geometry::{check_coordinate, GeometryError};
 use nalgebra::Point2;
 use std::cmp::Ordering;
@@ -174,7 +175,7 @@ impl HeadingIntervals {
     /// The interval a heading falls in (the lower one on a shared end).
     pub fn index_of(&self, heading: f64) -> usize {
         let width = TAU / self.count as f64;
-        ((heading.rem_euclid(TAU) / width) as usize).min(self.count - 1)
+        ((heading.wrap(TAU) / width) as usize).min(self.count - 1)
     }
 }
 
@@ -186,7 +187,7 @@ pub(crate) fn contains(interval: (f64, f64), angle: f64) -> bool {
 /// Whether `angle` lies in `[low, high]` widened by `margin`, modulo 2π.
 pub(crate) fn contains_within(interval: (f64, f64), angle: f64, margin: f64) -> bool {
     let (low, high) = interval;
-    let offset = (angle - low).rem_euclid(TAU);
+    let offset = (angle - low).wrap(TAU);
     offset <= high - low + margin || offset >= TAU - margin
 }
 
@@ -210,6 +211,11 @@ pub(crate) fn position_scale(search: &SearchRule, from: &Point2<f64>, to: &Point
     [from.x, from.y, to.x, to.y, search.low, search.high]
         .iter()
         .fold(1.0f64, |a, v| a.max(v.abs()))
+}
+
+thread_local! {
+    /// The leaves' buffer of [`lipschitz_floor_until`] (empty while a search holds it).
+    static LEAVES: std::cell::Cell<Vec<Leaf>> = const { std::cell::Cell::new(Vec::new()) };
 }
 
 struct Leaf {
@@ -264,8 +270,10 @@ pub(crate) fn lipschitz_floor_until(
             floor: value - lipschitz * 0.5 * (high - low),
         }
     };
-    // Most searches end within a few dozen leaves: one allocation for them.
-    let mut heap = BinaryHeap::with_capacity(64);
+    // Most searches end within a few dozen leaves, and a bound runs about a million of them:
+    // each thread keeps one buffer for its leaves (a floor computed within `f` finds it taken,
+    // and allocates its own). The heap's order does not depend on its capacity.
+    let mut heap = BinaryHeap::from(LEAVES.take());
     heap.push(leaf(low, high, &mut best));
     let mut evaluations = 1;
     loop {
@@ -278,6 +286,9 @@ pub(crate) fn lipschitz_floor_until(
             || next.floor >= cap
             || evaluations >= MAX_EVALUATIONS
         {
+            let mut leaves = heap.into_vec();
+            leaves.clear();
+            LEAVES.set(leaves);
             // A NaN value proves nothing: the floor is then minus infinity.
             return if next.floor.is_nan() {
                 f64::NEG_INFINITY

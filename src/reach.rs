@@ -68,6 +68,7 @@
 //! ```
 
 use crate::flight::{Motion, Piece, SearchRule};
+use crate::geometry::Wrap;
 use crate::geometry::{
     angle_of, arc_then_tangent, check_inputs, dlp_turn, normalize_angle, GeometryError, Pose, Turn,
 };
@@ -221,7 +222,7 @@ impl Problem<'_> {
                     return None; // inside the circle: a tangent never points at it
                 }
                 let angle = angle_of(to) - (radius / d).min(1.0).acos();
-                let sweep = (normalize_angle(angle - start_angle)).rem_euclid(TAU);
+                let sweep = (normalize_angle(angle - start_angle)).wrap(TAU);
                 let mut t = piece.start_time + sweep * radius / self.speed;
                 if t < from {
                     t += TAU * radius / self.speed;

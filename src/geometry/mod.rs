@@ -210,6 +210,32 @@ pub fn normalize_angle(angle: f64) -> f64 {
     }
 }
 
+/// `f64::rem_euclid` by a positive period, bit for bit, without the library's `fmod` (slow) for
+/// values within two periods of zero, where the constructions' angles lie.
+pub(crate) trait Wrap {
+    /// `self.rem_euclid(period)` for a positive finite `period`.
+    fn wrap(self, period: f64) -> f64;
+}
+
+impl Wrap for f64 {
+    #[inline]
+    fn wrap(self, period: f64) -> f64 {
+        // rem_euclid is `r = self % period; if r < 0 { r + period } else { r }`, and `%` is
+        // exact: it is `self` itself for |self| < period, and `self − period` (exact by
+        // Sterbenz's lemma) for period ≤ self < 2·period. −period itself (whose remainder is
+        // −0), larger values and NaN take the library's way.
+        if (0.0..period).contains(&self) {
+            self
+        } else if self > -period && self < 0.0 {
+            self + period
+        } else if self >= period && self < 2.0 * period {
+            self - period
+        } else {
+            self.rem_euclid(period)
+        }
+    }
+}
+
 pub(crate) fn check_finite(field: &'static str, value: f64) -> Result<(), GeometryError> {
     if value.is_finite() {
         Ok(())
@@ -284,5 +310,62 @@ pub(crate) mod test_support {
         position +=
             straight * Vector2::new(path.incoming_heading.cos(), path.incoming_heading.sin());
         Pose { position, heading }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Wrap;
+    use proptest::prelude::*;
+    use std::f64::consts::{PI, TAU};
+
+    fn same_as_rem_euclid(value: f64, period: f64) {
+        let (fast, library) = (value.wrap(period), value.rem_euclid(period));
+        assert!(
+            fast.to_bits() == library.to_bits() || (fast.is_nan() && library.is_nan()),
+            "{value:e} mod {period}: {fast:e} against {library:e}"
+        );
+    }
+
+    /// The edges of every branch, and a rounding unit either side of them.
+    #[test]
+    fn wrap_is_rem_euclid_at_the_edges() {
+        for period in [TAU, PI, 1.0, 0.1] {
+            for edge in [
+                0.0,
+                -0.0,
+                period,
+                -period,
+                2.0 * period,
+                -2.0 * period,
+                1e-300,
+            ] {
+                for value in [edge, edge.next_up(), edge.next_down(), -edge] {
+                    same_as_rem_euclid(value, period);
+                }
+            }
+            for value in [
+                f64::NAN,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                1e300,
+                -1e300,
+                5e-324,
+            ] {
+                same_as_rem_euclid(value, period);
+            }
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn wrap_is_rem_euclid(value in -30.0f64..30.0, period in prop::sample::select(vec![TAU, PI, 1.0])) {
+            same_as_rem_euclid(value, period);
+        }
+
+        #[test]
+        fn wrap_is_rem_euclid_near_the_period(offset in -1e-12f64..1e-12, k in -2i32..=2) {
+            same_as_rem_euclid(f64::from(k) * TAU + offset, TAU);
+        }
     }
 }

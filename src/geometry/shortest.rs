@@ -1,8 +1,10 @@
 //! The free-heading shortest distance from a pose to a point (CS or CC, Bui, Boissonnat,
 //! Souères & Laumond 1994) and full three-segment Dubins paths between poses.
 
-use super::two_segment::{arc_then_tangent, turning_away_path};
-use super::{angle_of, check_inputs, dlp_turn, normalize_angle, turning_center};
+use super::two_segment::{
+    arc_then_tangent_in, dlp_turn_in, turning_away_path_in, turning_center_in,
+};
+use super::{angle_of, check_inputs, normalize_angle};
 use super::{GeometryError, Pose, Turn, TwoSegmentPath};
 use nalgebra::{Point2, Vector2};
 use std::f64::consts::TAU;
@@ -105,7 +107,9 @@ pub fn shortest_path_to_point(
     radius: f64,
 ) -> Result<FreeHeadingPath, GeometryError> {
     check_inputs(pose, target, radius)?;
-    let away = dlp_turn(pose, target);
+    // One sine–cosine pair for the turn's choice, both CS paths and both CC centres.
+    let direction = pose.direction();
+    let away = dlp_turn_in(direction, target - pose.position);
     let mut best: Option<FreeHeadingPath> = None;
     // As `f64::min` does, a NaN length gives way to any number.
     let mut consider = |candidate: FreeHeadingPath| {
@@ -114,8 +118,9 @@ pub fn shortest_path_to_point(
         }
     };
     if away == Turn::Straight {
-        consider(FreeHeadingPath::ArcStraight(turning_away_path(
+        consider(FreeHeadingPath::ArcStraight(turning_away_path_in(
             pose,
+            direction,
             target,
             radius,
             Turn::Straight,
@@ -125,14 +130,14 @@ pub fn shortest_path_to_point(
         // The circle turning away from the target never contains it, so that CS path always
         // exists, even where rounding puts the target on its circle; the other may not.
         let path = if turn == away {
-            Some(turning_away_path(pose, target, radius, turn))
+            Some(turning_away_path_in(pose, direction, target, radius, turn))
         } else {
-            arc_then_tangent(pose, target, radius, turn)
+            arc_then_tangent_in(pose, direction, target, radius, turn)
         };
         if let Some(path) = path {
             consider(FreeHeadingPath::ArcStraight(path));
         }
-        if let Some(path) = arc_arc_path(pose, target, radius, turn) {
+        if let Some(path) = arc_arc_path(pose, direction, target, radius, turn) {
             consider(FreeHeadingPath::ArcArc(path));
         }
     }
@@ -142,9 +147,16 @@ pub fn shortest_path_to_point(
 
 /// Shortest arc–arc path: first arc with `first` turn, then an arc of the opposite turn, both of
 /// radius `radius`, ending on the target; `None` when the target is not reachable that way.
-fn arc_arc_path(pose: &Pose, target: &Point2<f64>, radius: f64, first: Turn) -> Option<ArcArcPath> {
+/// `direction` is the unit vector of the pose's heading.
+fn arc_arc_path(
+    pose: &Pose,
+    direction: Vector2<f64>,
+    target: &Point2<f64>,
+    radius: f64,
+    first: Turn,
+) -> Option<ArcArcPath> {
     let sign = first.sign();
-    let c1 = turning_center(pose, radius, first);
+    let c1 = turning_center_in(pose, direction, radius, first);
     let w = target - c1;
     let d = w.norm();
     // The second centre c2 lies at 2r from c1 and at r from the target.

@@ -36,7 +36,18 @@ pub(crate) fn dlp_turn_in(direction: Vector2<f64>, to: Vector2<f64>) -> Turn {
 /// Centre of the turning circle (paper eqs 22–25): to the left of the heading for a left turn,
 /// to the right for a right turn.
 pub fn turning_center(pose: &Pose, radius: f64, turn: Turn) -> Point2<f64> {
-    let (sin, cos) = pose.heading.sin_cos();
+    turning_center_in(pose, pose.direction(), radius, turn)
+}
+
+/// [`turning_center`] with the pose's direction (the unit vector of its heading) given: the
+/// same numbers, since the direction is the heading's cosine and sine.
+pub(crate) fn turning_center_in(
+    pose: &Pose,
+    direction: Vector2<f64>,
+    radius: f64,
+    turn: Turn,
+) -> Point2<f64> {
+    let (sin, cos) = (direction.y, direction.x);
     match turn {
         // eqs 22–23: x_c = x_i − r sin α, y_c = y_i + r cos α
         Turn::Left => Point2::new(
@@ -82,25 +93,27 @@ pub(crate) fn arc_then_tangent(
     radius: f64,
     turn: Turn,
 ) -> Option<TwoSegmentPath> {
-    arc_then_tangent_with(pose, pose.direction(), target, radius, turn, false)
+    arc_then_tangent_in(pose, pose.direction(), target, radius, turn)
 }
 
-/// The arc-then-tangent path that turns away from the target ([`dlp_turn`]'s side, or any side
-/// for a target exactly behind), at any radius. The target is never inside that circle: its
-/// centre lies on the far side of the heading line, so the distance from the centre exceeds
-/// the radius whenever the target is off the UAV's position. Rounding can still put a target
-/// within a hair of the UAV exactly on (or a hair inside) the circle; it is then taken as on
-/// it, where the tangent from the target is the radius's perpendicular, and the path exists.
-pub(crate) fn turning_away_path(
+/// [`arc_then_tangent`] with the pose's direction (the unit vector of its heading) given.
+pub(crate) fn arc_then_tangent_in(
     pose: &Pose,
+    direction: Vector2<f64>,
     target: &Point2<f64>,
     radius: f64,
     turn: Turn,
-) -> TwoSegmentPath {
-    turning_away_path_in(pose, pose.direction(), target, radius, turn)
+) -> Option<TwoSegmentPath> {
+    arc_then_tangent_with(pose, direction, target, radius, turn, false)
 }
 
-/// [`turning_away_path`] with the pose's direction (the unit vector of its heading) given.
+/// The arc-then-tangent path that turns away from the target ([`dlp_turn`]'s side, or any side
+/// for a target exactly behind), at any radius, for a UAV heading along `direction` (the unit
+/// vector of its heading). The target is never inside that circle: its centre lies on the far
+/// side of the heading line, so the distance from the centre exceeds the radius whenever the
+/// target is off the UAV's position. Rounding can still put a target within a hair of the UAV
+/// exactly on (or a hair inside) the circle; it is then taken as on it, where the tangent from
+/// the target is the radius's perpendicular, and the path exists.
 pub(crate) fn turning_away_path_in(
     pose: &Pose,
     direction: Vector2<f64>,

@@ -10,6 +10,7 @@ use super::planar::{
 use super::{pointing_margin, ANGLE_MARGIN, BOUNDARY_MARGIN};
 use crate::flight::SearchRule;
 use crate::geometry::angle_of;
+use crate::geometry::Wrap;
 use crate::reach::shaded;
 use nalgebra::{Point2, Vector2};
 use std::f64::consts::{PI, TAU};
@@ -60,7 +61,7 @@ pub fn first_piece_region(
     };
     let mut inner: Vec<(f64, Point2<f64>)> = corners
         .iter()
-        .map(|&c| ((angle_of(c - from) - a).rem_euclid(TAU), c))
+        .map(|&c| ((angle_of(c - from) - a).wrap(TAU), c))
         .filter(|&(offset, _)| offset > 0.0 && offset < b - a)
         .collect();
     inner.sort_by(|x, y| x.0.total_cmp(&y.0));
@@ -368,7 +369,7 @@ fn turn_sides(
     let bearing = angle_of(offset);
     // The side is read from rounded positions along the line: within `margin` of the bearing
     // (or its reverse) either turn may be taken.
-    let holds = |angle: f64| (angle - a0 + margin).rem_euclid(TAU) <= a1 - a0 + 2.0 * margin;
+    let holds = |angle: f64| (angle - a0 + margin).wrap(TAU) <= a1 - a0 + 2.0 * margin;
     let both = a1 - a0 >= PI || holds(bearing) || holds(bearing + PI);
     let side = unit(0.5 * (a0 + a1)).perp(&offset);
     Some((both || side <= 0.0, both || side > 0.0))

@@ -7,6 +7,7 @@ use super::{
     first_piece_region, lipschitz_floor_until, ExitSegments, ANGLE_MARGIN, BOUNDARY_MARGIN,
 };
 use crate::flight::SearchRule;
+use crate::geometry::Wrap;
 use nalgebra::Point2;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
@@ -165,7 +166,7 @@ pub fn landed_detour_behind(
 /// reduction.
 fn ccw_turn_floor(from: (f64, f64), to: (f64, f64)) -> f64 {
     let span = (to.1 - to.0) + (from.1 - from.0);
-    let low = (to.0 - from.1).rem_euclid(TAU);
+    let low = (to.0 - from.1).wrap(TAU);
     // Intervals that touch at an end (`to`'s upper end at `from`'s lower one) share a
     // direction, and the reduction may leave `low + span` a rounding unit short of 2π: read
     // within TURN_SLACK as sharing.
@@ -239,7 +240,7 @@ mod tests {
             for i in 0..=40 {
                 for j in 0..=40 {
                     let (a, b) = (a0 + wa * i as f64 / 40.0, b0 + wb * j as f64 / 40.0);
-                    least = least.min((b - a).rem_euclid(TAU));
+                    least = least.min((b - a).wrap(TAU));
                 }
             }
             assert!(floor <= least + 1e-12, "{floor} > {least}");

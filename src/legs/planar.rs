@@ -3,6 +3,7 @@
 
 use super::{ANGLE_MARGIN, BOUNDARY_MARGIN};
 use crate::geometry::angle_of;
+use crate::geometry::Wrap;
 use nalgebra::{Point2, Vector2};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
@@ -40,8 +41,8 @@ pub(super) fn line_angle_gap(first: (f64, f64), second: (f64, f64)) -> f64 {
     if w1 >= PI || w2 >= PI {
         return 0.0;
     }
-    let ahead = (second.0 - first.0).rem_euclid(PI);
-    let behind = (first.0 - second.0).rem_euclid(PI);
+    let ahead = (second.0 - first.0).wrap(PI);
+    let behind = (first.0 - second.0).wrap(PI);
     if ahead <= w1 || behind <= w2 {
         return 0.0;
     }
@@ -125,7 +126,7 @@ pub(super) fn sighted_line_distance(
 /// Whether two arcs of angles (as intervals, modulo 2π) share a point.
 pub(super) fn arcs_meet(x: (f64, f64), y: (f64, f64)) -> bool {
     let (wx, wy) = (x.1 - x.0, y.1 - y.0);
-    wx >= TAU || wy >= TAU || (y.0 - x.0).rem_euclid(TAU) <= wx || (x.0 - y.0).rem_euclid(TAU) <= wy
+    wx >= TAU || wy >= TAU || (y.0 - x.0).wrap(TAU) <= wx || (x.0 - y.0).wrap(TAU) <= wy
 }
 pub(super) fn unit(angle: f64) -> Vector2<f64> {
     let (sin, cos) = angle.sin_cos();

@@ -43,6 +43,7 @@
 use super::table::state_headings;
 use super::{contains_within, pointing_margin, position_scale, LegBounds, ANGLE_MARGIN};
 use crate::flight::SearchRule;
+use crate::geometry::Wrap;
 use crate::geometry::{angle_of, dubins_longest_path, GeometryError, Pose};
 use crate::reach::shaded;
 use crate::Scenario;
@@ -128,7 +129,7 @@ impl Landings {
             row.iter_mut().for_each(|v| *v = v.min(floor));
             return;
         }
-        let start = low.rem_euclid(TAU);
+        let start = low.wrap(TAU);
         let first = (start / self.width).floor() as usize;
         let last = ((start + (high - low)) / self.width).floor() as usize;
         for q in first..=last.min(first + self.intervals - 1) {
@@ -284,7 +285,7 @@ fn outside(range: (f64, f64), hole: (f64, f64)) -> Vec<(f64, f64)> {
         return vec![(hole.1, hole.0 + TAU)];
     }
     // Offsets from the range's start, in [0, 2π).
-    let start = (hole.0 - range.0).rem_euclid(TAU);
+    let start = (hole.0 - range.0).wrap(TAU);
     let end = start + (hole.1 - hole.0);
     let mut parts = Vec::with_capacity(2);
     if end - TAU > 0.0 {
@@ -330,7 +331,7 @@ impl Piece {
         let lipschitz = self.distance.min(2.0 * self.radius) * (1.0 + 1e-12);
         // Dead behind, moved into [low − margin, low − margin + 2π): its gap then meets the
         // piece only here (the piece is narrower than 2π − 2·margin, outside the hole).
-        let behind = low - margin + (behind - (low - margin)).rem_euclid(TAU);
+        let behind = low - margin + (behind - (low - margin)).wrap(TAU);
         let (gap_low, gap_high) = (behind - margin, behind + margin);
         if gap_high <= low || gap_low >= high {
             return self.bisect(landings, row, j, (low, high), lipschitz);
@@ -377,7 +378,7 @@ impl Piece {
                 continue;
             }
             let bound = growth_rate * width + 2.0 * self.landing_tolerance;
-            let mut growth = (a_w - a_u).rem_euclid(TAU);
+            let mut growth = (a_w - a_u).wrap(TAU);
             if growth > TAU - 2.0 * self.landing_tolerance {
                 // Rounding below zero.
                 growth = 0.0;

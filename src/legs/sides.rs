@@ -6,6 +6,7 @@ use super::{
     position_scale, ANGLE_MARGIN, BOUNDARY_MARGIN,
 };
 use crate::flight::SearchRule;
+use crate::geometry::Wrap;
 use crate::geometry::{angle_of, shortest_distance_to_point, GeometryError, Pose};
 use crate::reach::{loop_length, shaded};
 use nalgebra::Point2;
@@ -63,7 +64,7 @@ impl ExitSegments {
             walls.into_iter().enumerate()
         {
             // Relative angles of the interval's rays to the normal, as one range from (−π, π].
-            let mut relative = (start - normal).rem_euclid(TAU);
+            let mut relative = (start - normal).wrap(TAU);
             if relative > PI {
                 relative -= TAU;
             }
