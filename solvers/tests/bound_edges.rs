@@ -233,8 +233,9 @@ fn routes_through_collinear_locations_and_locations_on_or_beyond_the_edge() {
 }
 
 /// Large, exactly tight requirements: the sequencing MILP's solver fails on one (a singular
-/// matrix) and its part is left out, named; the cover search on the other is bounded in time.
-/// Both bounds stay at or below a complete mission.
+/// matrix) and its part is left out, named (the route bound does not solve it there: a point
+/// of it lies below the route parts); the cover search on the other is bounded in time. Both
+/// bounds stay at or below a complete mission.
 #[test]
 fn badly_scaled_and_tight_instances_still_get_a_bound() {
     for (file, solver) in [
@@ -260,8 +261,15 @@ fn badly_scaled_and_tight_instances_still_get_a_bound() {
             mission.mission_time
         );
         if file == "milp_singular.json" {
-            assert!(bound.milp_failure.is_some(), "{bound:?}");
-            assert!(bound.parts.iter().all(|(p, _)| p.as_str() != "sequencing"));
+            // The route bound finds a point of the MILP below its route parts and leaves it
+            // unsolved; solved, under dlp-sequencing, it fails.
+            assert!(bound.milp_dominated.is_some(), "{bound:?}");
+            let sequencing = lower_bound(&s, BoundMethod::DlpSequencing).unwrap();
+            assert!(sequencing.milp_failure.is_some(), "{sequencing:?}");
+            for b in [&bound, &sequencing] {
+                assert!(b.parts.iter().all(|(p, _)| p.as_str() != "sequencing"));
+            }
+            assert!(sequencing.mission_time.unwrap() <= mission.mission_time);
         }
     }
 }

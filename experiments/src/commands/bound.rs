@@ -62,6 +62,7 @@ pub fn run(args: BoundArgs) -> anyhow::Result<()> {
             "milp_nodes": bound.milp_nodes,
             "milp_optimal": bound.milp_optimal,
             "milp_failure": bound.milp_failure,
+            "milp_dominated": bound.milp_dominated,
             "binding_part": bound.binding_part().map(|p| p.as_str()),
             "parts": bound
                 .parts
@@ -99,6 +100,11 @@ pub fn run(args: BoundArgs) -> anyhow::Result<()> {
     );
     if let (Some(binaries), Some(reason)) = (bound.milp_binaries, &bound.milp_failure) {
         outln!("  sequencing MILP   {binaries} binaries, its solver failed ({reason}): not used");
+    } else if let (Some(binaries), Some(point)) = (bound.milp_binaries, bound.milp_dominated) {
+        outln!(
+            "  sequencing MILP   {binaries} binaries, not solved: a point at {point:.6} s, below the other parts, found in {} nodes",
+            bound.milp_nodes
+        );
     } else if let Some(binaries) = bound.milp_binaries {
         outln!(
             "  sequencing MILP   {binaries} binaries, {} nodes, {}",

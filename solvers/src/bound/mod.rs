@@ -157,6 +157,10 @@ pub struct LowerBound {
     /// Why the sequencing MILP's solver gave no answer, when it failed (its part is then left
     /// out: it proves nothing).
     pub milp_failure: Option<String>,
+    /// A point of the MILP with T this many seconds, below the route parts (`dlp-route`): the
+    /// MILP could not raise the bound, so it was not solved and has no part (see
+    /// [`sequencing::sequencing_bound`]).
+    pub milp_dominated: Option<f64>,
     pub compute_ms: f64,
     /// Each part's own proven bound, in the order they are combined: the transportation
     /// bound over reach times, then the sequencing MILP's where it ran. `mission_time` is the
@@ -222,14 +226,34 @@ pub(crate) fn contradiction(detail: impl Into<String>) -> SolveError {
 /// PTCFA's mission time, padded past rounding, when it serves every location: a real
 /// mission, so the optimum and every arrival in it are at or below it (`None` when PTCFA
 /// leaves locations unserved: no upper bound).
-fn mission_upper_bound(scenario: &Scenario) -> Result<Option<f64>, SolveError> {
+fn mission_upper_bound(scenario: &Scenario) -> Result<Option<UpperBound>, SolveError> {
     let upper = Ptcfa.solve(scenario, &SolveContext::new(Objective::MissionTime))?;
     if !upper.unserved.is_empty() || !upper.mission_time.is_finite() {
         return Ok(None);
     }
-    // Padded so that PTCFA's own mission satisfies every row of the sequencing MILP, and a
-    // relaxation above it is a contradiction.
-    Ok(Some(upper.mission_time * (1.0 + 1e-9) + 1e-6))
+    let mut records = upper.coalitions;
+    records.sort_by(|a, b| {
+        a.formed_at
+            .total_cmp(&b.formed_at)
+            .then(a.arrival.total_cmp(&b.arrival))
+            .then(a.location.cmp(&b.location))
+    });
+    Ok(Some(UpperBound {
+        // Padded so that PTCFA's own mission satisfies every row of the sequencing MILP, and a
+        // relaxation above it is a contradiction.
+        time: upper.mission_time * (1.0 + 1e-9) + 1e-6,
+        coalitions: records
+            .into_iter()
+            .map(|r| (r.location, r.members))
+            .collect(),
+    }))
+}
+
+/// PTCFA's complete mission: its time, padded ([`mission_upper_bound`]), and its coalitions
+/// (location and members) in the order they formed.
+struct UpperBound {
+    time: f64,
+    coalitions: Vec<(usize, Vec<usize>)>,
 }
 
 pub(crate) fn backend(reason: impl ToString) -> SolveError {
@@ -392,6 +416,7 @@ pub fn lower_bound_with(
         milp_nodes: 0,
         milp_optimal: false,
         milp_failure: None,
+        milp_dominated: None,
         compute_ms: started.elapsed().as_secs_f64() * 1e3,
         parts: Vec::new(),
     };
@@ -418,26 +443,14 @@ pub fn lower_bound_with(
         && sequencing::binaries(scenario) <= sequencing::MAX_BINARIES;
     let routes_wanted =
         method == BoundMethod::DlpRoute && scenario.locations.len() <= MAX_WALK_LOCATIONS;
-    let upper = if sequencing_wanted {
+    let ptcfa = if sequencing_wanted {
         mission_upper_bound(scenario)?
     } else if routes_wanted {
         mission_upper_bound(scenario).ok().flatten()
     } else {
         None
     };
-    if let Some(upper) = upper.filter(|_| sequencing_wanted) {
-        if let Some(milp) = sequencing::sequencing_bound(scenario, &times, upper)? {
-            // Shaded by the LP solver's tolerances.
-            let value = milp.value * (1.0 - 1e-9) - 1e-7;
-            bound.milp_binaries = Some(sequencing::binaries(scenario));
-            bound.milp_nodes = milp.nodes;
-            bound.milp_optimal = milp.optimal;
-            match milp.failure {
-                Some(reason) => bound.milp_failure = Some(reason),
-                None => bound.parts.push((BoundPart::Sequencing, value)),
-            }
-        }
-    }
+    let upper = ptcfa.as_ref().map(|p| p.time);
     if routes_wanted {
         let legs = LegBounds::new(scenario, intervals).map_err(backend)?;
         // The transportation relaxation found a feasible point, so every location has members
@@ -466,6 +479,31 @@ pub fn lower_bound_with(
             }
         }
     }
+    // The MILP last: where the route parts are there, it is solved only if it could raise
+    // them (`sequencing_bound`'s `others`). Its part stays second, after the transport bound.
+    if let Some(ptcfa) = ptcfa.as_ref().filter(|_| sequencing_wanted) {
+        let others = routes_wanted.then(|| sequencing::Others {
+            bound: bound
+                .parts
+                .iter()
+                .map(|&(_, v)| v)
+                .fold(f64::NEG_INFINITY, f64::max),
+            ptcfa: &ptcfa.coalitions,
+        });
+        if let Some(milp) = sequencing::sequencing_bound(scenario, &times, ptcfa.time, others)? {
+            // Shaded by the LP solver's tolerances.
+            let value = milp.value * (1.0 - 1e-9) - 1e-7;
+            bound.milp_binaries = Some(sequencing::binaries(scenario));
+            bound.milp_nodes = milp.nodes;
+            bound.milp_optimal = milp.optimal;
+            bound.milp_dominated = milp.dominated;
+            match (milp.failure, milp.dominated) {
+                (Some(reason), _) => bound.milp_failure = Some(reason),
+                (None, Some(_)) => {}
+                (None, None) => bound.parts.insert(1, (BoundPart::Sequencing, value)),
+            }
+        }
+    }
     bound.mission_time = bound.parts.iter().map(|&(_, v)| v).reduce(f64::max);
     bound.compute_ms = started.elapsed().as_secs_f64() * 1e3;
     Ok(bound)
@@ -484,6 +522,47 @@ mod tests {
         }
         let err = "lp".parse::<BoundMethod>().unwrap_err();
         assert!(err.contains("dlp-transport"), "{err}");
+    }
+
+    /// Where the route bound leaves the sequencing MILP unsolved (a point of it below the other
+    /// parts), the MILP solved anyway is no higher than that point and, shaded, below the bound:
+    /// the bound is the one it would have been with the MILP solved.
+    #[test]
+    fn a_milp_left_unsolved_could_not_have_raised_the_bound() {
+        let (mut dominated, mut solved) = (0, 0);
+        for (uavs, locations) in [(3, 4), (5, 5), (3, 7)] {
+            for seed in 0..20 {
+                let settings = GeneratorSettings {
+                    sensor_range: 1500.0,
+                    ..GeneratorSettings::new(uavs, locations).unwrap()
+                };
+                let s = generate(&settings, seed).unwrap();
+                let bound = lower_bound(&s, BoundMethod::DlpRoute).unwrap();
+                let Some(point) = bound.milp_dominated else {
+                    solved += usize::from(bound.parts.iter().any(|p| p.0 == BoundPart::Sequencing));
+                    continue;
+                };
+                dominated += 1;
+                assert!(bound.parts.iter().all(|p| p.0 != BoundPart::Sequencing));
+                let (times, _) = reach_times(&s, BoundMethod::DlpRoute).unwrap();
+                let upper = mission_upper_bound(&s).unwrap().unwrap().time;
+                let milp = sequencing::sequencing_bound(&s, &times, upper, None)
+                    .unwrap()
+                    .unwrap();
+                let shaded = milp.value * (1.0 - 1e-9) - 1e-7;
+                let value = bound.mission_time.unwrap();
+                assert!(
+                    milp.value <= point + 1e-6 && shaded < value,
+                    "{uavs}x{locations} seed {seed}: the MILP gives {} (a point at {point}), the bound {value}",
+                    milp.value
+                );
+            }
+        }
+        eprintln!("{dominated} left unsolved, {solved} solved");
+        assert!(
+            dominated >= 15 && solved >= 5,
+            "{dominated} left unsolved, {solved} solved"
+        );
     }
 
     /// Every method on 500 small instances: never above the proven optimum, and each method at
