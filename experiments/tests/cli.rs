@@ -480,9 +480,16 @@ fn bound_prints_each_method_and_refuses_bad_input() {
         let binding = v["binding_part"].as_str().unwrap();
         assert_eq!(parts[binding].as_f64().unwrap(), bound, "{v}");
         assert!(parts.values().all(|p| p.as_f64().unwrap() <= bound), "{v}");
+        // The route bound leaves the MILP unsolved where a point of it lies below its other
+        // parts, and says where.
+        let dominated = v["milp_dominated"].as_f64();
+        assert!(
+            dominated.is_none_or(|t| method == "dlp-route" && t < bound),
+            "{v}"
+        );
         assert_eq!(
             parts.contains_key("sequencing"),
-            method.starts_with("dlp-") && method != "dlp-transport",
+            method.starts_with("dlp-") && method != "dlp-transport" && dominated.is_none(),
             "{v}"
         );
         // The route parts, exact routes included at 4 locations, with their intervals.

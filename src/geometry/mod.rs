@@ -220,6 +220,7 @@ pub(crate) trait Wrap {
 impl Wrap for f64 {
     #[inline]
     fn wrap(self, period: f64) -> f64 {
+        debug_assert!(period > 0.0 && period.is_finite(), "period {period}");
         // rem_euclid is `r = self % period; if r < 0 { r + period } else { r }`, and `%` is
         // exact: it is `self` itself for |self| < period, and `self − period` (exact by
         // Sterbenz's lemma) for period ≤ self < 2·period. −period itself (whose remainder is

@@ -102,8 +102,7 @@ pub fn run(args: BoundArgs) -> anyhow::Result<()> {
         outln!("  sequencing MILP   {binaries} binaries, its solver failed ({reason}): not used");
     } else if let (Some(binaries), Some(point)) = (bound.milp_binaries, bound.milp_dominated) {
         outln!(
-            "  sequencing MILP   {binaries} binaries, not solved: a point at {point:.6} s, below the other parts, found in {} nodes",
-            bound.milp_nodes
+            "  sequencing MILP   {binaries} binaries, not solved: a point of it at {point:.6} s lies below the other parts"
         );
     } else if let Some(binaries) = bound.milp_binaries {
         outln!(

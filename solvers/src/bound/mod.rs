@@ -147,8 +147,8 @@ pub struct LowerBound {
     pub candidates: usize,
     /// Time intervals the earliest-arrival searches examined (zero for `transport`).
     pub arrival_intervals: usize,
-    /// Binary variables of the sequencing MILP, when it was solved (`dlp-sequencing` on a small
-    /// enough instance).
+    /// Binary variables of the sequencing MILP, where it was attempted (`dlp-sequencing` or
+    /// `dlp-route` on a small enough instance), solved or left unsolved (`milp_dominated`).
     pub milp_binaries: Option<usize>,
     /// Branch-and-bound nodes of the MILP, and whether it was solved to optimality (else its
     /// best proven bound was used).

@@ -137,7 +137,7 @@ pub struct Others<'a> {
 ///
 /// `others` is the bound the caller has without the MILP, if any. The MILP can raise it only
 /// if its optimum is above it, so a point of the MILP is first built greedily
-/// (`point::least_point`: every row exactly satisfied, microlp not involved). If its T is at
+/// (`point::least_point`: every row as written holds exactly, no solver involved). If its T is at
 /// most `others` less [`DOMINATED_MARGIN`], the optimum is no higher, so the MILP could not
 /// raise the bound: it is left unsolved, and `dominated` says so. Otherwise the MILP is solved
 /// as without `others`.

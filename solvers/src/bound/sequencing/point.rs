@@ -8,7 +8,9 @@
 //! what it can of each type, within what it has left. The location's arrival is the latest of
 //! its earliest reach, its members' reaches, and, for every location a member served before,
 //! that arrival plus the straight leg between them. Each such sum is rounded up to the next
-//! float, so every row of the MILP holds exactly, not only up to rounding:
+//! float, so every row of the MILP as its module docs write it holds exactly, not only up to
+//! rounding (the rows microlp is handed fold their big-M constants in floating point, which
+//! moves them by about 10⁻¹³ s: far inside its tolerances and `DOMINATED_MARGIN`):
 //!
 //! - a_j ≥ reach_kj·y_kj and a_j ≥ earliest_j, by construction;
 //! - for a UAV serving i before j, a_j − a_i ≥ leg_ij, and the other big-M row reads
@@ -41,6 +43,9 @@ pub(crate) struct Point {
     pub arrival: Vec<f64>,
     /// By location: each member and what it hands over, by type.
     pub members: Vec<Vec<(usize, Vec<u32>)>>,
+    /// The locations in the order they were served: a UAV serving two serves the earlier in
+    /// it first (the order bits).
+    pub order: Vec<usize>,
 }
 
 /// The least of the points built from PTCFA's coalitions (`ptcfa`: each location with its
@@ -106,6 +111,7 @@ struct Build<'s> {
     earliest: Vec<f64>,
     arrival: Vec<f64>,
     members: Vec<Vec<(usize, Vec<u32>)>>,
+    order: Vec<usize>,
     left: Vec<Vec<u32>>,
     served: Vec<Vec<usize>>,
 }
@@ -127,6 +133,7 @@ impl<'s> Build<'s> {
             earliest: earliest(scenario, reach, useful),
             arrival: vec![f64::NAN; locations],
             members: vec![Vec::new(); locations],
+            order: Vec::with_capacity(locations),
             left: scenario.uavs.iter().map(|u| u.capacity.clone()).collect(),
             served: vec![Vec::new(); uavs],
         }
@@ -197,6 +204,7 @@ impl<'s> Build<'s> {
             }
         }
         self.members[j] = step.members;
+        self.order.push(j);
     }
 
     /// The finished point, or `None` where a location is unserved or an arrival is above
@@ -210,6 +218,7 @@ impl<'s> Build<'s> {
             time,
             arrival: self.arrival,
             members: self.members,
+            order: self.order,
         })
     }
 }
@@ -247,7 +256,16 @@ mod tests {
         }
         let mut used = vec![vec![0u32; scenario.resource_types()]; uavs];
         let mut serves: Vec<Vec<usize>> = vec![Vec::new(); uavs];
-        for (j, location) in scenario.locations.iter().enumerate() {
+        let mut order = point.order.clone();
+        order.sort_unstable();
+        if order != (0..scenario.locations.len()).collect::<Vec<_>>() {
+            return Err(format!(
+                "the order {:?} is not every location once",
+                point.order
+            ));
+        }
+        for &j in &point.order {
+            let location = &scenario.locations[j];
             if !(a[j] >= earliest[j] && a[j] <= upper) || point.members[j].is_empty() {
                 return Err(format!("location {j}: arrival {} or no member", a[j]));
             }
@@ -281,10 +299,10 @@ mod tests {
             if used[k].iter().zip(&uav.capacity).any(|(u, c)| u > c) {
                 return Err(format!("UAV {k} hands over more than it holds"));
             }
-            for &i in &serves[k] {
-                for &j in serves[k].iter().filter(|&&j| j != i && a[j] >= a[i]) {
-                    // i before j: a_j − a_i ≥ leg; the other row, with its M, switched off; and
-                    // T ≥ min(reach) + leg.
+            for (p, &i) in serves[k].iter().enumerate() {
+                for &j in &serves[k][p + 1..] {
+                    // i served before j: a_j − a_i ≥ leg; the other row, with its M, switched
+                    // off; and T ≥ min(reach) + leg.
                     let leg = leg_time(scenario, i, j);
                     let big = leg + upper - earliest[i];
                     if !sum_at_most(a[i], leg, a[j])
