@@ -104,6 +104,23 @@ pub(crate) fn check_planner_size(solver: &str, scenario: &Scenario) -> Result<()
     })
 }
 
+/// A mission's coalitions as a plan in the order they formed (ties by arrival, then location):
+/// each location with its members, every UAV's coalitions in its own order.
+pub(crate) fn formation_order(
+    mut records: Vec<uav_coalitions::CoalitionRecord>,
+) -> Vec<(usize, Vec<usize>)> {
+    records.sort_by(|a, b| {
+        a.formed_at
+            .total_cmp(&b.formed_at)
+            .then(a.arrival.total_cmp(&b.arrival))
+            .then(a.location.cmp(&b.location))
+    });
+    records
+        .into_iter()
+        .map(|r| (r.location, r.members))
+        .collect()
+}
+
 /// Execute a planner's plan through the engine (the one yardstick) and report it; the compute
 /// time runs from `started` (planning included). An incomplete execution is `incomplete`.
 pub(crate) fn plan_report(

@@ -426,21 +426,11 @@ fn initial_schedule<'s>(
     late: &dyn Fn() -> bool,
 ) -> Result<Schedule<'s>, SolveError> {
     let ptcfa = Ptcfa.solve(scenario, &SolveContext::new(objective))?;
-    let mut records = ptcfa.coalitions;
-    records.sort_by(|a, b| {
-        a.formed_at
-            .total_cmp(&b.formed_at)
-            .then(a.arrival.total_cmp(&b.arrival))
-            .then(a.location.cmp(&b.location))
-    });
     let from_ptcfa = Schedule::new(
         start,
-        records
+        crate::formation_order(ptcfa.coalitions)
             .into_iter()
-            .map(|r| PlannedCoalition {
-                location: r.location,
-                members: r.members,
-            })
+            .map(|(location, members)| PlannedCoalition { location, members })
             .collect(),
         member_sets,
     );

@@ -231,21 +231,11 @@ fn mission_upper_bound(scenario: &Scenario) -> Result<Option<UpperBound>, SolveE
     if !upper.unserved.is_empty() || !upper.mission_time.is_finite() {
         return Ok(None);
     }
-    let mut records = upper.coalitions;
-    records.sort_by(|a, b| {
-        a.formed_at
-            .total_cmp(&b.formed_at)
-            .then(a.arrival.total_cmp(&b.arrival))
-            .then(a.location.cmp(&b.location))
-    });
     Ok(Some(UpperBound {
         // Padded so that PTCFA's own mission satisfies every row of the sequencing MILP, and a
         // relaxation above it is a contradiction.
         time: upper.mission_time * (1.0 + 1e-9) + 1e-6,
-        coalitions: records
-            .into_iter()
-            .map(|r| (r.location, r.members))
-            .collect(),
+        coalitions: crate::formation_order(upper.coalitions),
     }))
 }
 
