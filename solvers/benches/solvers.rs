@@ -51,6 +51,13 @@
 //!   0.70–0.73 s before them, with the exact states' sides computed once and the walks grown
 //!   only up to PTCFA's mission (`dlp-sequencing` took about 0.02–0.1 s); the free-heading
 //!   `transport` bound beside them (17–20 ms), no target;
+//! - the default lower bound and the oracle's proof on the `gap` study's largest cell, 5 × 5 at
+//!   sensor range 1500 m (`gap_5x5`, eight instances in turn; the mean is per instance), no
+//!   target: the bound there is mostly the sequencing MILP's branch and bound, and it costs more
+//!   than the oracle's proof. Measured 125.8 and 142.7 ms (two runs) with the MILP left
+//!   unsolved where a point of it lies below the route parts, against 168.0 and 170.9 ms for
+//!   the code before in the same sessions (−24 % and −22 %); the oracle beside it 38.0 and
+//!   34.8 ms against 46.2 and 36.8 ms (no change it could tell from the noise);
 //! - the oracle on 6 × 6, proven optimal: ≤ 10 s per instance (`oracle_6x6`, four instances in
 //!   turn; the mean is what the target is about);
 //! - the oracle where UAVs serve locations in turn, on one instance each (seed 77), proven
@@ -182,6 +189,42 @@ fn bench(c: &mut Criterion) {
             let r = Oracle::default()
                 .solve(
                     black_box(&six[i]),
+                    &SolveContext::new(Objective::MissionTime),
+                )
+                .unwrap();
+            assert_eq!(r.status.as_str(), "optimal");
+            r.mission_time
+        })
+    });
+    group.finish();
+    // The `gap` study's largest cell: the bound and the oracle's proof on the same instances.
+    let mut group = c.benchmark_group("gap_5x5");
+    group.sample_size(10);
+    let gap: Vec<_> = (0..8)
+        .map(|seed| {
+            let settings = GeneratorSettings {
+                sensor_range: 1500.0,
+                ..GeneratorSettings::new(5, 5).unwrap()
+            };
+            generate(&settings, seed).unwrap()
+        })
+        .collect();
+    let mut i = 0;
+    group.bench_function("bound_5x5", |b| {
+        b.iter(|| {
+            i = (i + 1) % gap.len();
+            mission_time_lower_bound(black_box(&gap[i]))
+                .unwrap()
+                .mission_time
+        })
+    });
+    let mut i = 0;
+    group.bench_function("oracle_5x5", |b| {
+        b.iter(|| {
+            i = (i + 1) % gap.len();
+            let r = Oracle::default()
+                .solve(
+                    black_box(&gap[i]),
                     &SolveContext::new(Objective::MissionTime),
                 )
                 .unwrap();
