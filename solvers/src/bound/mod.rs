@@ -548,7 +548,6 @@ mod tests {
                 );
             }
         }
-        eprintln!("{dominated} left unsolved, {solved} solved");
         assert!(
             dominated >= 15 && solved >= 5,
             "{dominated} left unsolved, {solved} solved"

@@ -2,15 +2,19 @@
 //! optimum from above, so where it lies below the bound's other parts the MILP cannot raise
 //! the bound and need not be solved.
 //!
-//! Locations are taken by their earliest reach (ties by index). Each takes members one at a
-//! time, the useful UAV that could arrive first (given the locations it already serves) among
-//! those that still hold something it lacks, until its requirement is met; a member hands over
-//! what it can of each type, within what it has left. The location's arrival is the latest of
-//! its earliest reach, its members' reaches, and, for every location a member served before,
-//! that arrival plus the straight leg between them. Each such sum is rounded up to the next
-//! float, so every row of the MILP as its module docs write it holds exactly, not only up to
-//! rounding (the rows microlp is handed fold their big-M constants in floating point, which
-//! moves them by about 10⁻¹³ s: far inside its tolerances and `DOMINATED_MARGIN`):
+//! Two constructions serve the locations one at a time, and the point with the least T is
+//! kept: PTCFA's coalitions in the order they formed, each with members among PTCFA's; and
+//! list scheduling, which serves next the location that could be served earliest, with members
+//! among all UAVs, once plainly and [`RESTARTS`] times with seeded noise on both choices.
+//! A location takes members one at a time, among the UAVs that may serve it and still hold
+//! something it lacks: the one that delays its arrival least, and of those the one that hands
+//! over most; each hands over what it can of each type, within what it has left. The
+//! location's arrival is the latest of its earliest reach, its members' reaches, and, for
+//! every location a member served before, that arrival plus the straight leg between them.
+//! Each such sum is rounded up to the next float, so every row of the MILP as its module docs
+//! write it holds exactly, not only up to rounding (the rows microlp is handed fold their big-M
+//! constants in floating point, which moves them by about 10⁻¹³ s: far inside its tolerances
+//! and `DOMINATED_MARGIN`), with the order bits set by the order the locations were served in:
 //!
 //! - a_j ≥ reach_kj·y_kj and a_j ≥ earliest_j, by construction;
 //! - for a UAV serving i before j, a_j − a_i ≥ leg_ij, and the other big-M row reads
@@ -21,8 +25,8 @@
 //! - flows within min(requirement, capacity), requirements met, capacities kept, a member at
 //!   every location.
 //!
-//! The greedy may fail where the MILP has points (capacities spent early): the caller then
-//! solves the MILP.
+//! Both may fail where the MILP has points (capacities spent early) or give a point above the
+//! other parts where a lower one exists: the caller then solves the MILP.
 
 use super::{earliest, leg_time};
 use rand::{RngExt, SeedableRng};
@@ -34,8 +38,8 @@ const RESTARTS: u64 = 256;
 /// The noise's relative size on each candidate's arrival.
 const NOISE: f64 = 0.3;
 
-/// A point of the MILP: each location's arrival, and its members with what each hands over
-/// by type (the y's and flows; the order bits follow from the arrivals).
+/// A point of the MILP: each location's arrival, its members with what each hands over by
+/// type (the y's and flows), and the order the locations were served in (the order bits).
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Point {
     /// T: the latest arrival.
@@ -362,7 +366,6 @@ mod tests {
                 }
             }
         }
-        eprintln!("{built} points, {compared} compared");
         assert!(
             built >= 150 && compared >= 75,
             "{built} points, {compared} compared"
