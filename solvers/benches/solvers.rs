@@ -77,6 +77,28 @@ use uav_coalitions_solvers::{
     lower_bound, mission_time_lower_bound, Alns, AlnsOptions, BoundMethod, Ocfa, Oracle, Pso, Ptcfa,
 };
 
+/// The oracle on `instances` in turn, each proven optimal (the mean is per instance).
+fn bench_oracle(
+    group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    name: &str,
+    instances: &[uav_coalitions::Scenario],
+) {
+    let mut i = 0;
+    group.bench_function(name, |b| {
+        b.iter(|| {
+            i = (i + 1) % instances.len();
+            let r = Oracle::default()
+                .solve(
+                    black_box(&instances[i]),
+                    &SolveContext::new(Objective::MissionTime),
+                )
+                .unwrap();
+            assert_eq!(r.status.as_str(), "optimal");
+            r.mission_time
+        })
+    });
+}
+
 fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("mission_20x20");
     for range in [1500.0, 300.0] {
@@ -165,37 +187,11 @@ fn bench(c: &mut Criterion) {
     let small: Vec<_> = (0..4)
         .map(|seed| generate(&GeneratorSettings::new(4, 4).unwrap(), seed).unwrap())
         .collect();
-    let mut i = 0;
-    group.bench_function("oracle_4x4", |b| {
-        b.iter(|| {
-            i = (i + 1) % small.len();
-            let r = Oracle::default()
-                .solve(
-                    black_box(&small[i]),
-                    &SolveContext::new(Objective::MissionTime),
-                )
-                .unwrap();
-            assert_eq!(r.status.as_str(), "optimal");
-            r.mission_time
-        })
-    });
+    bench_oracle(&mut group, "oracle_4x4", &small);
     let six: Vec<_> = (0..4)
         .map(|seed| generate(&GeneratorSettings::new(6, 6).unwrap(), seed).unwrap())
         .collect();
-    let mut i = 0;
-    group.bench_function("oracle_6x6", |b| {
-        b.iter(|| {
-            i = (i + 1) % six.len();
-            let r = Oracle::default()
-                .solve(
-                    black_box(&six[i]),
-                    &SolveContext::new(Objective::MissionTime),
-                )
-                .unwrap();
-            assert_eq!(r.status.as_str(), "optimal");
-            r.mission_time
-        })
-    });
+    bench_oracle(&mut group, "oracle_6x6", &six);
     group.finish();
     // The `gap` study's largest cell: the bound and the oracle's proof on the same instances.
     let mut group = c.benchmark_group("gap_5x5");
@@ -218,20 +214,7 @@ fn bench(c: &mut Criterion) {
                 .mission_time
         })
     });
-    let mut i = 0;
-    group.bench_function("oracle_5x5", |b| {
-        b.iter(|| {
-            i = (i + 1) % gap.len();
-            let r = Oracle::default()
-                .solve(
-                    black_box(&gap[i]),
-                    &SolveContext::new(Objective::MissionTime),
-                )
-                .unwrap();
-            assert_eq!(r.status.as_str(), "optimal");
-            r.mission_time
-        })
-    });
+    bench_oracle(&mut group, "oracle_5x5", &gap);
     group.finish();
     // Each of these takes seconds: ten samples each.
     let mut group = c.benchmark_group("oracle_in_turn");
