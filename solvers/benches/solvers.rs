@@ -58,6 +58,14 @@
 //!   unsolved where a point of it lies below the route parts, against 168.0 and 170.9 ms for
 //!   the code before in the same sessions (−24 % and −22 %); the oracle beside it 38.0 and
 //!   34.8 ms against 46.2 and 36.8 ms (no change it could tell from the noise);
+//! - ALNS with its default budget on the same eight instances, all eight in each sample
+//!   (`gap_5x5/alns_5x5_eight`; their runs differ by more than the machine's noise), no target:
+//!   the cell where ALNS spends its whole budget of formations on a few plans. Measured
+//!   797.8 ms [716.5, 871.6] with the insertion scans run again answered from the schedule's
+//!   memo, against 886.4 ms [873.0, 899.3] for the code before in the same session (−10 %,
+//!   criterion's interval −19 to −1 %); whole `uavc solve` processes on twelve other 5 × 5
+//!   instances, paired with `farm-bench`, took 0.71 times as long (medians of two runs of 8
+//!   pairs), on 3 × 3 0.54 times;
 //! - the oracle on 6 × 6, proven optimal: ≤ 10 s per instance (`oracle_6x6`, four instances in
 //!   turn; the mean is what the target is about);
 //! - the oracle where UAVs serve locations in turn, on one instance each (seed 77), proven
@@ -215,6 +223,19 @@ fn bench(c: &mut Criterion) {
         })
     });
     bench_oracle(&mut group, "oracle_5x5", &gap);
+    // All eight in each sample: their runs differ by more than the machine's noise.
+    group.bench_function("alns_5x5_eight", |b| {
+        b.iter(|| {
+            gap.iter()
+                .map(|s| {
+                    Alns::default()
+                        .solve(black_box(s), &SolveContext::new(Objective::MissionTime))
+                        .unwrap()
+                        .mission_time
+                })
+                .sum::<f64>()
+        })
+    });
     group.finish();
     // Each of these takes seconds: ten samples each.
     let mut group = c.benchmark_group("oracle_in_turn");

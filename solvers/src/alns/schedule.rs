@@ -6,7 +6,8 @@
 //! members the change did not touch is not formed again: the schedule keeps each coalition's
 //! formation and counts it again (see [Reusing a formation](#reusing-a-formation)). The plan
 //! simulator's exact formation cache answers many of the others, so an insertion costs about as
-//! many fresh formations as coalitions it actually moves.
+//! many fresh formations as coalitions it actually moves. A whole scan without noise that ran
+//! before on the same plan is not run again: [`memo`] answers it, counts included.
 //!
 //! # Reusing a formation
 //!
@@ -51,9 +52,12 @@
 //! a preview whose bound reaches the threshold is stopped. The penalised fitness of the partial
 //! plan would not do: it charges every coalition of the tail not yet pushed as unserved.
 
+mod memo;
+
 use super::members::{member_options, MemberSets};
 use super::members::EXHAUSTIVE_UP_TO;
 use crate::pso::{Penalty, Shortfall};
+use memo::{LookUp, ScanKey, ScanMemo};
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use std::cell::{Cell, RefCell};
@@ -192,6 +196,16 @@ impl Previews {
             formations: self.formations - earlier.formations,
         }
     }
+
+    /// This count with `more` added.
+    pub fn plus(&self, more: &Previews) -> Previews {
+        Previews {
+            scored: self.scored + more.scored,
+            pruned: self.pruned + more.pruned,
+            infeasible: self.infeasible + more.infeasible,
+            formations: self.formations + more.formations,
+        }
+    }
 }
 
 /// An ordered plan and `states[i]`, the simulator after its first i coalitions.
@@ -215,6 +229,9 @@ pub struct Schedule<'s> {
     scratch: Rc<RefCell<Scratch<'s>>>,
     /// Previews run by this schedule and every clone of it.
     previews: Rc<Cell<Previews>>,
+    /// The insertion scans without noise this schedule and its clones have run (see
+    /// [`memo`]); `None` runs every scan.
+    memo: Option<Rc<RefCell<ScanMemo>>>,
     /// Member sets tried per insertion position (see [`member_options`]).
     member_sets: usize,
     /// Whether previews stop early on their lower bound (see the module docs).
@@ -251,6 +268,7 @@ impl<'s> Schedule<'s> {
             scratch: Rc::default(),
             states: vec![start.scoring_copy()],
             previews: Rc::default(),
+            memo: Some(Rc::default()),
             member_sets: member_sets.max(1),
             prune: true,
             penalty: Penalty::for_scenario(start.scenario()),
@@ -265,6 +283,23 @@ impl<'s> Schedule<'s> {
     pub fn without_pruning(mut self) -> Self {
         self.prune = false;
         self
+    }
+
+    /// The same schedule running every insertion scan, none answered from the memo (for
+    /// checking the memo, which must change no insertion and no count).
+    pub fn without_memo(mut self) -> Self {
+        self.memo = None;
+        self
+    }
+
+    /// Insertion scans answered from the memo so far, by this schedule and its clones.
+    pub fn memo_hits(&self) -> u64 {
+        self.memo.as_ref().map_or(0, |memo| memo.borrow().hits())
+    }
+
+    /// Whether the memo was given up, its repeats too rare (see [`memo::PROBATION`]).
+    pub fn memo_given_up(&self) -> bool {
+        self.memo.as_ref().is_some_and(|memo| memo.borrow().given_up())
     }
 
     /// Plans scored so far by this schedule and its clones: each preview carried to the end of
@@ -456,8 +491,47 @@ impl<'s> Schedule<'s> {
         keep: usize,
         noise: Option<(&mut ChaCha8Rng, f64)>,
     ) -> Vec<Insertion> {
-        let scenario = self.last().scenario();
         let keep = keep.max(1);
+        // A scan without noise that ran before on this plan is answered as it ran (see
+        // [`memo`]), its previews counted again.
+        let Some(memo) = self.memo.as_ref().filter(|_| noise.is_none()) else {
+            return self.scan(location, objective, keep, noise);
+        };
+        let key = ScanKey {
+            coalitions: &self.coalitions,
+            location,
+            keep,
+            objective,
+            prune: self.prune,
+        };
+        let looked_up = memo.borrow_mut().look_up(key);
+        match looked_up {
+            LookUp::Hit(found, counts) => {
+                self.previews.set(self.previews.get().plus(&counts));
+                found
+            }
+            LookUp::Miss(None) => self.scan(location, objective, keep, None),
+            LookUp::Miss(Some(key)) => {
+                let before = self.previews.get();
+                let found = self.scan(location, objective, keep, None);
+                let counts = self.previews.get().since(&before);
+                memo.borrow_mut().store(key, &found, counts);
+                found
+            }
+        }
+    }
+
+    /// [`Schedule::insertions`] computed: every useful position and member set previewed
+    /// (out of line: the look-up around it runs on every call and adds nothing to its loop).
+    #[inline(never)]
+    fn scan(
+        &self,
+        location: usize,
+        objective: Objective,
+        keep: usize,
+        noise: Option<(&mut ChaCha8Rng, f64)>,
+    ) -> Vec<Insertion> {
+        let scenario = self.last().scenario();
         let requirement = &scenario.locations[location].requirement;
         let needs_any = requirement.iter().any(|&r| r > 0);
         // UAVs whose resources could ever count for this location; only they can be members.
