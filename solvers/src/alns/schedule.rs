@@ -52,7 +52,7 @@
 //! a preview whose bound reaches the threshold is stopped. The penalised fitness of the partial
 //! plan would not do: it charges every coalition of the tail not yet pushed as unserved.
 
-mod memo;
+pub mod memo;
 
 use super::members::{member_options, MemberSets};
 use super::members::EXHAUSTIVE_UP_TO;
