@@ -19,7 +19,8 @@
 //! scored) are spent exactly alike and the search takes the same path. On small instances the
 //! repairs meet the same partial plans again and again (at five locations most scans repeat, at
 //! three nearly all); from about eight locations few do, and the memo is given up after
-//! [`PROBATION`] look-ups that found too few.
+//! [`PROBATION`] look-ups that found too few. A run with fewer look-ups (about 800 scans at
+//! 20 × 20) keeps its memo throughout, at a cost the 20 × 20 benchmarks do not tell from noise.
 
 use super::{Insertion, Previews};
 use rustc_hash::FxBuildHasher;
