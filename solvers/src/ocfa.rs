@@ -9,9 +9,9 @@
 use crate::descriptor::{SolverDescriptor, SolverInfo, SolverKind};
 use crate::options::NoOptions;
 use crate::ptcfa::{covering_prefix, PtcfaRule};
-use std::time::Instant;
 use crate::run_online_solver;
 use good_lp::{constraint, variable, Expression, ProblemVariables, Solution, SolverModel};
+use std::time::Instant;
 use uav_coalitions::coalition::covers;
 use uav_coalitions::engine::{Candidate, CoalitionRule, RuleError};
 use uav_coalitions::{MissionReport, Scenario, SolveContext, SolveError, Solver, Status};

@@ -134,9 +134,7 @@ pub fn member_options(
     // Keys unique (the UAV breaks ties), so an unstable sort gives the one order.
     candidates.sort_unstable_by(|a, b| (a.0 + a.1).total_cmp(&(b.0 + b.1)).then(a.2.cmp(&b.2)));
     let candidates = &*candidates;
-    let covered = |set: &[usize]| {
-        covers(requirement, set.iter().map(|&m| state.remaining(m)))
-    };
+    let covered = |set: &[usize]| covers(requirement, set.iter().map(|&m| state.remaining(m)));
     let term_of = |k: usize| {
         let c = candidates.iter().find(|c| c.2 == k).expect("a candidate");
         (c.0, c.1)
@@ -182,7 +180,10 @@ pub fn member_options(
     // The `limit` best by estimate, ties by the sets' order.
     keyed.clear();
     keyed.extend((0..found.len()).map(|i| (estimate(found.get(i)), i)));
-    keyed.sort_by(|a, b| a.0.total_cmp(&b.0).then_with(|| found.get(a.1).cmp(found.get(b.1))));
+    keyed.sort_by(|a, b| {
+        a.0.total_cmp(&b.0)
+            .then_with(|| found.get(a.1).cmp(found.get(b.1)))
+    });
     for &(_, i) in keyed.iter().take(limit) {
         options.push(found.get(i).iter().copied());
     }
@@ -314,14 +315,10 @@ mod tests {
                         .zip(requirement)
                         .any(|(&h, &r)| h > 0 && r > 0)
             })
-            .map(|k| {
-                (uavs[k].free_at * factors[k], flight_of(k) * factors[k], k)
-            })
+            .map(|k| (uavs[k].free_at * factors[k], flight_of(k) * factors[k], k))
             .collect();
         candidates.sort_by(|a, b| (a.0 + a.1).total_cmp(&(b.0 + b.1)).then(a.2.cmp(&b.2)));
-        let covered = |set: &[usize]| {
-            covers(requirement, set.iter().map(|&m| state.remaining(m)))
-        };
+        let covered = |set: &[usize]| covers(requirement, set.iter().map(|&m| state.remaining(m)));
         let estimate = |set: &[usize]| {
             let of = |k: usize| candidates.iter().find(|c| c.2 == k).expect("a candidate");
             let free = set.iter().map(|&k| of(k).0).fold(0.0, f64::max);
@@ -367,7 +364,11 @@ mod tests {
             let mut keyed: Vec<(f64, Vec<usize>)> =
                 sets.into_iter().map(|s| (estimate(&s), s)).collect();
             keyed.sort_by(|a, b| a.0.total_cmp(&b.0).then_with(|| a.1.cmp(&b.1)));
-            keyed.into_iter().take(take).map(|(_, s)| s).collect::<Vec<_>>()
+            keyed
+                .into_iter()
+                .take(take)
+                .map(|(_, s)| s)
+                .collect::<Vec<_>>()
         };
         let mut options = ranked(sets, limit);
         // A member beyond a minimal cover changes who gives what (members give in order of their
@@ -417,7 +418,14 @@ mod tests {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(6);
         let mut sets = MemberSets::default();
         let mut compared = [0usize; 3];
-        for (n, m, seed) in [(3, 4, 1), (4, 6, 2), (5, 5, 3), (8, 6, 4), (20, 20, 5), (14, 9, 6)] {
+        for (n, m, seed) in [
+            (3, 4, 1),
+            (4, 6, 2),
+            (5, 5, 3),
+            (8, 6, 4),
+            (20, 20, 5),
+            (14, 9, 6),
+        ] {
             let s = generate(&GeneratorSettings::new(n, m).unwrap(), seed).unwrap();
             let mut sim = PlanSimulator::new(&s).unwrap();
             for j in 0..m {

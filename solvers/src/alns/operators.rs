@@ -197,17 +197,14 @@ pub fn repair_until(
                     // location with one option has infinite regret), cheaper on ties.
                     let key = match (operator, options.get(1)) {
                         (Repair::Greedy, _) => best.cost.search_value(),
-                        (_, Some(second)) => {
-                            best.cost.search_value() - second.cost.search_value()
-                        }
+                        (_, Some(second)) => best.cost.search_value() - second.cost.search_value(),
                         (_, None) => f64::NEG_INFINITY,
                     };
                     let better = match &chosen {
                         None => true,
                         Some((k, c)) => {
                             key < *k
-                                || (key == *k
-                                    && best.cost.search_value() < c.cost.search_value())
+                                || (key == *k && best.cost.search_value() < c.cost.search_value())
                         }
                     };
                     if better {
@@ -298,13 +295,23 @@ mod tests {
         let s = generate(&GeneratorSettings::new(6, 8).unwrap(), 5).unwrap();
         let start = PlanSimulator::new(&s).unwrap();
         let mut schedule = Schedule::new(&start, Vec::new(), 4);
-        repair(Repair::Greedy, &mut schedule, &[], Objective::MissionTime, &mut ChaCha8Rng::seed_from_u64(0));
+        repair(
+            Repair::Greedy,
+            &mut schedule,
+            &[],
+            Objective::MissionTime,
+            &mut ChaCha8Rng::seed_from_u64(0),
+        );
         assert!(schedule.unserved().is_empty());
         let mut rng = ChaCha8Rng::seed_from_u64(1);
         for &operator in Destroy::ALL {
             for count in 1..=4 {
                 let mut chosen = destroy(operator, &schedule, count, &mut rng);
-                assert!(!chosen.is_empty() && chosen.len() <= count, "{}", operator.as_str());
+                assert!(
+                    !chosen.is_empty() && chosen.len() <= count,
+                    "{}",
+                    operator.as_str()
+                );
                 let drawn = chosen.len();
                 chosen.sort_unstable();
                 chosen.dedup();
@@ -315,7 +322,13 @@ mod tests {
                 assert_eq!(broken.unserved(), chosen);
                 for &fix in Repair::ALL {
                     let mut repaired = broken.clone();
-                    repair(fix, &mut repaired, &chosen, Objective::MissionTime, &mut rng);
+                    repair(
+                        fix,
+                        &mut repaired,
+                        &chosen,
+                        Objective::MissionTime,
+                        &mut rng,
+                    );
                     assert!(repaired.unserved().is_empty(), "{}", fix.as_str());
                 }
             }

@@ -37,8 +37,8 @@
 //! coalition's length has no simple bound).
 
 use super::routes::RouteTables;
-use std::cell::{Cell, OnceCell, RefCell};
 use rustc_hash::FxHashMap;
+use std::cell::{Cell, OnceCell, RefCell};
 use uav_coalitions::coalition::{covers, fewest_members};
 use uav_coalitions::flight::SearchRule;
 use uav_coalitions::geometry::shortest_distance_to_point;
@@ -138,7 +138,9 @@ impl<'s> CompletionBound<'s> {
         if memo.len() * m >= MEMO_ENTRIES {
             memo.clear(); // bounded memory; the values are recomputed on demand
         }
-        f(memo.entry(key).or_insert_with(|| vec![Arrival::default(); m]))
+        f(memo
+            .entry(key)
+            .or_insert_with(|| vec![Arrival::default(); m]))
     }
 
     /// The entry of [`Self::first_arrival`] in `u`'s memo row, computed once.
@@ -184,7 +186,9 @@ impl<'s> CompletionBound<'s> {
             .collect();
         // Resources left must cover what is still required.
         for t in 0..types {
-            let left: u64 = (0..sim.uavs().len()).map(|k| sim.remaining(k)[t] as u64).sum();
+            let left: u64 = (0..sim.uavs().len())
+                .map(|k| sim.remaining(k)[t] as u64)
+                .sum();
             let needed: u64 = unserved
                 .iter()
                 .map(|&j| scenario.locations[j].requirement[t] as u64)
@@ -226,8 +230,7 @@ impl<'s> CompletionBound<'s> {
     fn reach(&self, sim: &PlanSimulator<'_>, unserved: &[usize], dlp: bool) -> Vec<Vec<f64>> {
         let scenario = self.scenario;
         let v = scenario.speed;
-        sim
-            .uavs()
+        sim.uavs()
             .iter()
             .map(|u| {
                 let mut first = Vec::with_capacity(unserved.len());
@@ -266,7 +269,8 @@ impl<'s> CompletionBound<'s> {
         for (a, &j) in unserved.iter().enumerate() {
             let requirement = &scenario.locations[j].requirement;
             order.clear();
-            order.extend((0..sim.uavs().len()).filter(|&k| can_give(requirement, sim.remaining(k))));
+            order
+                .extend((0..sim.uavs().len()).filter(|&k| can_give(requirement, sim.remaining(k))));
             order.sort_by(|&x, &y| reach[x][a].total_cmp(&reach[y][a]));
             // The first prefix of that order that covers j: its last member's reach.
             let mut earliest = f64::INFINITY;
@@ -312,7 +316,10 @@ impl<'s> CompletionBound<'s> {
         let required: Vec<bool> = (0..types)
             .map(|t| requirements.iter().any(|r| r[t] > 0))
             .collect();
-        let free_stops = requirements.iter().filter(|r| r.iter().all(|&x| x == 0)).count();
+        let free_stops = requirements
+            .iter()
+            .filter(|r| r.iter().all(|&x| x == 0))
+            .count();
         let mut stops: Vec<f64> = Vec::new();
         let (mut chains, mut next, mut serves) = (Vec::new(), Vec::new(), Vec::new());
         for (k, reach) in reach.iter().enumerate() {
@@ -323,7 +330,9 @@ impl<'s> CompletionBound<'s> {
                 .filter(|&t| required[t])
                 .map(|t| u64::from(held[t]))
                 .sum();
-            let most = serves.len().min((units as usize).saturating_add(free_stops));
+            let most = serves
+                .len()
+                .min((units as usize).saturating_add(free_stops));
             chains.clear();
             chains.extend(serves.iter().map(|&a| reach[a]));
             // chains[i]: W at this step ending at serves[i]; the running maximum is W_k(d).
@@ -340,14 +349,13 @@ impl<'s> CompletionBound<'s> {
                 }
                 next.clear();
                 next.extend(serves.iter().enumerate().map(|(bi, &b)| {
-                    serves
-                        .iter()
-                        .enumerate()
-                        .filter(|&(ai, _)| ai != bi)
-                        .fold(f64::INFINITY, |best, (ai, &a)| {
+                    serves.iter().enumerate().filter(|&(ai, _)| ai != bi).fold(
+                        f64::INFINITY,
+                        |best, (ai, &a)| {
                             let leg = self.straight[unserved[a] * m + unserved[b]];
                             best.min(shaded(chains[ai] + leg))
-                        })
+                        },
+                    )
                 }));
                 std::mem::swap(&mut chains, &mut next);
             }
@@ -388,9 +396,15 @@ mod tests {
             for c in &plan.coalitions {
                 sim.push(c.location, &c.members).unwrap();
                 let b = bound.of(&sim, Objective::MissionTime, f64::INFINITY);
-                assert!(b <= result.value + 1e-9, "seed {seed}: {b} > {}", result.value);
+                assert!(
+                    b <= result.value + 1e-9,
+                    "seed {seed}: {b} > {}",
+                    result.value
+                );
             }
-            assert!((bound.of(&sim, Objective::MissionTime, f64::INFINITY) - result.value).abs() < 1e-9);
+            assert!(
+                (bound.of(&sim, Objective::MissionTime, f64::INFINITY) - result.value).abs() < 1e-9
+            );
         }
     }
 }

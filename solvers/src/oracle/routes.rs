@@ -83,7 +83,11 @@ impl RouteTables {
                 }
             };
             // A release at c never goes back to c (it is served).
-            let excluded = if origin < n { 0 } else { 1 << ((origin - n) / states) };
+            let excluded = if origin < n {
+                0
+            } else {
+                1 << ((origin - n) / states)
+            };
             let row = &mut chains[origin * sets..(origin + 1) * sets];
             row[0] = 0.0;
             for (set, value) in row.iter_mut().enumerate().skip(1) {
@@ -185,7 +189,7 @@ mod tests {
     fn plain(s: &Scenario) -> crate::oracle::OracleResult {
         crate::oracle::plain_enumeration()
             .search(s, Objective::MissionTime, None)
-        .unwrap()
+            .unwrap()
     }
 
     /// Shapes where UAVs serve several locations in turn, across radii, speeds and types.
@@ -202,7 +206,10 @@ mod tests {
                 capacity_max: Some((2 * m as u32).div_ceil(n as u32).max(2)),
                 ..GeneratorSettings::new(n, m).unwrap()
             };
-            (format!("{n}x{m} seed {seed}"), generate(&settings, 300 + seed).unwrap())
+            (
+                format!("{n}x{m} seed {seed}"),
+                generate(&settings, 300 + seed).unwrap(),
+            )
         })
     }
 
@@ -253,10 +260,16 @@ mod tests {
                 );
             }
             let sim = PlanSimulator::new(&s).unwrap();
-            if !RouteTables::new(&s).unwrap().cover_possible(&sim, 0.8 * optimum.value) {
+            if !RouteTables::new(&s)
+                .unwrap()
+                .cover_possible(&sim, 0.8 * optimum.value)
+            {
                 refused += 1;
             }
         }
-        assert!(refused >= 10, "the root refused only {refused} cutoffs at 80 % of the optimum");
+        assert!(
+            refused >= 10,
+            "the root refused only {refused} cutoffs at 80 % of the optimum"
+        );
     }
 }

@@ -11,10 +11,12 @@
 //!
 //! [`SeriesStyle`]: crate::figure::style::SeriesStyle
 
+mod axes;
 mod errorbar;
+mod look;
 mod render;
 
-pub use render::Look;
+pub use look::Look;
 
 use crate::figure::{write_figure, Format};
 use crate::frames::SummaryRow;

@@ -97,7 +97,12 @@ impl ScanMemo {
             Objective::CoalitionTime => 1,
         };
         // Each coalition's member count is written before its members: no two plans share a key.
-        self.key.extend([key.keep as u64, key.location as u64, objective, u64::from(key.prune)]);
+        self.key.extend([
+            key.keep as u64,
+            key.location as u64,
+            objective,
+            u64::from(key.prune),
+        ]);
         for c in key.coalitions {
             self.key.extend([c.location as u64, c.members.len() as u64]);
             self.key.extend(c.members.iter().map(|&k| k as u64));
@@ -158,12 +163,20 @@ mod tests {
             let mut memo = Schedule::new(&start, Vec::new(), 4);
             let mut plain = Schedule::new(&start, Vec::new(), 4).without_memo();
             // The operators' own draws, the same in both copies; the test's choices apart.
-            let (mut draws, mut plain_draws) =
-                (ChaCha8Rng::seed_from_u64(seed), ChaCha8Rng::seed_from_u64(seed));
+            let (mut draws, mut plain_draws) = (
+                ChaCha8Rng::seed_from_u64(seed),
+                ChaCha8Rng::seed_from_u64(seed),
+            );
             let mut choices = ChaCha8Rng::seed_from_u64(seed + 100);
             let all: Vec<usize> = (0..locations).collect();
             repair(Repair::Regret2, &mut memo, &all, objective, &mut draws);
-            repair(Repair::Regret2, &mut plain, &all, objective, &mut plain_draws);
+            repair(
+                Repair::Regret2,
+                &mut plain,
+                &all,
+                objective,
+                &mut plain_draws,
+            );
             for step in 0..600 {
                 let removal = Destroy::ALL[choices.random_range(0..Destroy::ALL.len())];
                 let fix = Repair::ALL[choices.random_range(0..Repair::ALL.len())];
@@ -187,9 +200,17 @@ mod tests {
             // Repeats are rare at ten locations: the memo is given up there, and the copies
             // agree all the same.
             if locations < 10 {
-                assert!(memo.memo_hits() >= 50, "{uavs} × {locations}: {}", memo.memo_hits());
+                assert!(
+                    memo.memo_hits() >= 50,
+                    "{uavs} × {locations}: {}",
+                    memo.memo_hits()
+                );
             } else {
-                assert!(memo.memo_given_up(), "{uavs} × {locations}: {}", memo.memo_hits());
+                assert!(
+                    memo.memo_given_up(),
+                    "{uavs} × {locations}: {}",
+                    memo.memo_hits()
+                );
             }
             assert_eq!(plain.memo_hits(), 0);
         }
