@@ -45,8 +45,8 @@ pub struct Provenance {
     pub host: Option<String>,
     /// The CPU model, where the system tells it.
     pub cpu: Option<String>,
-    /// The HEAD commit of the git checkout `uavc` was built from, when it was (changes not
-    /// yet committed are not marked).
+    /// The HEAD commit of the git checkout `uavc` was built from, when it was; followed by
+    /// `-modified` when the sources it was built from differed from that commit.
     pub commit: Option<String>,
     /// Worker threads (`--jobs`, else the pool's default: `RAYON_NUM_THREADS` or every core).
     pub jobs: usize,
