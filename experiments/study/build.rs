@@ -44,8 +44,13 @@ fn main() {
     println!("cargo:rerun-if-changed=build.rs");
     let manifest_dir = PathBuf::from(std::env::var_os("CARGO_MANIFEST_DIR").unwrap_or_default());
     let root = manifest_dir.join("../..");
-    let Some(commit) = git(&root, &["rev-parse", "--short=12", "HEAD"]).filter(|c| !c.is_empty())
-    else {
+    // Only the project's own checkout: a packaged crate may sit inside another repository.
+    let top = git(&root, &["rev-parse", "--show-toplevel"]).map(PathBuf::from);
+    let in_checkout = top
+        .and_then(|top| top.canonicalize().ok())
+        .is_some_and(|top| root.canonicalize().is_ok_and(|root| root == top));
+    let commit = git(&root, &["rev-parse", "--short=12", "HEAD"]).filter(|c| !c.is_empty());
+    let Some(commit) = commit.filter(|_| in_checkout) else {
         return;
     };
     // Tracked sources that differ from HEAD; untracked files are not read by the build unless
