@@ -1,15 +1,17 @@
-//! Records the commit `uavc` is built from (`UAVC_COMMIT`), when it is built from a git
-//! checkout, so a results folder's run record can name it; elsewhere (a package) it has none.
-//! Where the sources the tool is built from differ from that commit (changed, staged or
-//! deleted), the commit is marked `-modified`, so a run record never names a commit whose code
-//! did not make its rows.
+//! Records the commit `uavc` is built from (`UAVC_COMMIT`), when it is built from the project's
+//! own git checkout, so a results folder's run record can name it; elsewhere (a package, a
+//! vendored copy) it has none. Where the tracked sources the tool is built from differ from
+//! that commit (changed, staged or deleted), the commit is marked `-modified`; where git cannot
+//! tell, no commit is named. Also writes the list of those sources ([`SOURCES`]) for the crate
+//! (`record::BUILD_SOURCES`), so a test can check the mark against the same list.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// What `uavc` is built from, relative to the workspace root: every crate's sources and
-/// manifest, the lock file, and the files the sources embed (the paper's manifests, the
-/// scenario schema). Tests, benchmarks, docs and reports are not.
+/// What `uavc` is built from, relative to the workspace root: every crate's sources (their unit
+/// tests included) and manifest, the lock file, and the files the sources embed (the paper's
+/// manifests and numbers, the scenario schema). End-to-end tests, benchmarks, docs and reports
+/// are not.
 const SOURCES: &[&str] = &[
     "Cargo.toml",
     "Cargo.lock",
@@ -20,6 +22,7 @@ const SOURCES: &[&str] = &[
     "experiments/Cargo.toml",
     "experiments/src",
     "experiments/manifests",
+    "experiments/data",
     "experiments/study/Cargo.toml",
     "experiments/study/build.rs",
     "experiments/study/src",
@@ -29,10 +32,14 @@ const SOURCES: &[&str] = &[
     "experiments/plots/src",
 ];
 
-fn git(root: &Path, args: &[&str]) -> Option<String> {
+/// Where this crate sits in the project's checkout.
+const CRATE_PREFIX: &str = "experiments/study/";
+
+fn git(dir: &Path, args: &[&str]) -> Option<String> {
     let output = Command::new("git")
         .arg("-C")
-        .arg(root)
+        .arg(dir)
+        .arg("--no-optional-locks")
         .args(args)
         .output()
         .ok()?;
@@ -41,15 +48,37 @@ fn git(root: &Path, args: &[&str]) -> Option<String> {
 }
 
 fn main() {
-    println!("cargo:rerun-if-changed=build.rs");
     let manifest_dir = PathBuf::from(std::env::var_os("CARGO_MANIFEST_DIR").unwrap_or_default());
     let root = manifest_dir.join("../..");
-    // Only the project's own checkout: a packaged crate may sit inside another repository.
-    let top = git(&root, &["rev-parse", "--show-toplevel"]).map(PathBuf::from);
-    let in_checkout = top
-        .and_then(|top| top.canonicalize().ok())
-        .is_some_and(|top| root.canonicalize().is_ok_and(|root| root == top));
+    let out_dir = PathBuf::from(std::env::var_os("OUT_DIR").unwrap_or_default());
+    let list = format!(
+        "/// The paths, relative to the workspace root, whose changes mark a build `-modified`.\n\
+         pub const BUILD_SOURCES: &[&str] = &{SOURCES:?};\n"
+    );
+    std::fs::write(out_dir.join("build_sources.rs"), list).expect("OUT_DIR is writable");
+    // Run again when a source changes (also after a build where git could not tell), or when
+    // HEAD moves; only paths that exist are watched, since a missing one would make every build
+    // run this script.
+    println!("cargo:rerun-if-changed=build.rs");
+    let mut watched: Vec<PathBuf> = SOURCES.iter().map(|source| root.join(source)).collect();
+    // Only the project's own checkout: a packaged or vendored copy of this crate sits elsewhere
+    // in another repository, or in none.
+    let in_checkout = git(&manifest_dir, &["rev-parse", "--show-prefix"])
+        .is_some_and(|prefix| prefix == CRATE_PREFIX);
     let commit = git(&root, &["rev-parse", "--short=12", "HEAD"]).filter(|c| !c.is_empty());
+    let git_dir = git(&root, &["rev-parse", "--absolute-git-dir"]).map(PathBuf::from);
+    if let Some(dir) = git_dir.as_ref().filter(|_| in_checkout) {
+        // HEAD, the branch it names and where refs are stored, whatever git's ref format.
+        let branch = git(&root, &["symbolic-ref", "-q", "HEAD"]);
+        let refs = ["HEAD", "logs/HEAD", "packed-refs", "reftable"]
+            .map(|file| dir.join(file))
+            .into_iter()
+            .chain(branch.map(|b| dir.join(b)));
+        watched.extend(refs);
+    }
+    for path in watched.iter().filter(|path| path.exists()) {
+        println!("cargo:rerun-if-changed={}", path.display());
+    }
     let Some(commit) = commit.filter(|_| in_checkout) else {
         return;
     };
@@ -57,17 +86,9 @@ fn main() {
     // a tracked file names them, which then differs itself.
     let mut status = vec!["status", "--porcelain", "--untracked-files=no", "--"];
     status.extend(SOURCES);
-    let modified = git(&root, &status).is_some_and(|changes| !changes.is_empty());
-    let suffix = if modified { "-modified" } else { "" };
+    let Some(changes) = git(&root, &status) else {
+        return; // git cannot tell whether the sources are HEAD's: no commit is named
+    };
+    let suffix = if changes.is_empty() { "" } else { "-modified" };
     println!("cargo:rustc-env=UAVC_COMMIT={commit}{suffix}");
-    // Build again when HEAD moves (a commit, a checkout) or a source changes; only paths that
-    // exist are watched, since a missing one would make every build run this script.
-    let watched = SOURCES.iter().map(|source| root.join(source));
-    let git_dir = git(&root, &["rev-parse", "--absolute-git-dir"]).map(PathBuf::from);
-    let heads = git_dir
-        .into_iter()
-        .flat_map(|dir| ["HEAD", "logs/HEAD"].map(|file| dir.join(file)));
-    for path in watched.chain(heads).filter(|path| path.exists()) {
-        println!("cargo:rerun-if-changed={}", path.display());
-    }
 }

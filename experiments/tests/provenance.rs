@@ -3,6 +3,8 @@
 mod support;
 use support::run_manifest;
 
+use uav_coalitions_study::record::BUILD_SOURCES;
+
 use std::process::Command;
 
 const MANIFEST: &str = r#"
@@ -29,35 +31,41 @@ fn git(args: &[&str]) -> Option<String> {
 
 #[test]
 fn the_run_record_names_the_commit_the_tool_was_built_from() {
-    let head = git(&["rev-parse", "--short=12", "HEAD"]).filter(|h| !h.is_empty());
     let dir = tempfile::tempdir().unwrap();
     let (out, _) = run_manifest(dir.path(), MANIFEST);
     let record: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
     let commit = record["runs"][0]["commit"].as_str();
-    let Some(head) = head else {
-        // Built outside a checkout (a package): no commit to name.
-        assert_eq!(commit, None);
+    // The lab crate is `experiments/` of the project's checkout, or no commit is named.
+    let in_checkout = git(&["rev-parse", "--show-prefix"]).is_some_and(|p| p == "experiments/");
+    let head = git(&["rev-parse", "--short=12", "HEAD"]).filter(|h| !h.is_empty());
+    let Some(head) = head.filter(|_| in_checkout) else {
+        assert_eq!(commit, None, "built outside the project's checkout");
         return;
     };
-    let commit = commit.expect("a build from a checkout names its commit");
-    // The tests and the binary are built from this tree: HEAD, marked when a source differs.
-    // The core's and the solvers' sources are among those the mark watches.
-    let core_modified = git(&[
-        "status",
-        "--porcelain",
-        "--untracked-files=no",
-        "--",
-        "../src",
-        "../solvers/src",
-    ])
-    .is_some_and(|changes| !changes.is_empty());
-    let modified = format!("{head}-modified");
-    assert!(
-        commit == head || commit == modified,
-        "{commit} is neither {head} nor {modified}"
+    // The tests and the binary are built from this tree: HEAD, marked exactly when one of the
+    // build's tracked sources differs from it.
+    let mut status = vec!["status", "--porcelain", "--untracked-files=no", "--"];
+    let sources: Vec<String> = BUILD_SOURCES.iter().map(|s| format!("../{s}")).collect();
+    status.extend(sources.iter().map(String::as_str));
+    let changes = git(&status).expect("git status runs where rev-parse did");
+    let expected = if changes.is_empty() {
+        head
+    } else {
+        format!("{head}-modified")
+    };
+    assert_eq!(
+        commit,
+        Some(expected.as_str()),
+        "changed sources: {changes:?}"
     );
-    if core_modified {
-        assert_eq!(commit, modified);
+    // The list covers the core, the solvers and what the paper embeds.
+    for source in [
+        "src",
+        "solvers/src",
+        "experiments/manifests",
+        "experiments/data",
+    ] {
+        assert!(BUILD_SOURCES.contains(&source), "{source}");
     }
 }

@@ -14,6 +14,9 @@ use crate::seeds::fnv1a64;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
+// `BUILD_SOURCES`, written by the build script from its own list.
+include!(concat!(env!("OUT_DIR"), "/build_sources.rs"));
+
 /// The file name of the run record in a results folder.
 pub const RUN_RECORD: &str = "run.json";
 
@@ -45,8 +48,9 @@ pub struct Provenance {
     pub host: Option<String>,
     /// The CPU model, where the system tells it.
     pub cpu: Option<String>,
-    /// The HEAD commit of the git checkout `uavc` was built from, when it was; followed by
-    /// `-modified` when the sources it was built from differed from that commit.
+    /// The HEAD commit of the project's git checkout `uavc` was built from, when it was;
+    /// followed by `-modified` when the tracked sources it was built from ([`BUILD_SOURCES`])
+    /// differed from that commit. None where git could not tell.
     pub commit: Option<String>,
     /// Worker threads (`--jobs`, else the pool's default: `RAYON_NUM_THREADS` or every core).
     pub jobs: usize,
